@@ -1,0 +1,58 @@
+# gouge-dem: build, test and figure targets. `make help` lists them.
+SHELL := /bin/bash
+.DEFAULT_GOAL := all
+
+CXX      ?= g++
+OPT      ?= -O3 -march=x86-64-v2
+SAN      ?=
+VERSION  := $(shell git describe --always --dirty --tags 2>/dev/null || echo unknown)
+HDF5_INC := /usr/include/hdf5/serial
+HDF5_LIB := /usr/lib/x86_64-linux-gnu/hdf5/serial
+BUILD    := build$(if $(SAN),-san)
+CXXFLAGS := -std=c++17 $(OPT) -g -fopenmp -Wall -Wextra -Wno-unknown-pragmas -Ilib -I/usr/include/eigen3 \
+            -I$(HDF5_INC) -DGOUGE_VERSION='"$(VERSION)"' -MMD -MP $(if $(SAN),-fsanitize=$(SAN) -fno-omit-frame-pointer)
+LDFLAGS  := -fopenmp -L$(HDF5_LIB) $(if $(SAN),-fsanitize=$(SAN))
+LDLIBS   := -lhdf5 -lboost_program_options
+
+LIB_SRC  := $(shell find lib -name '*.cpp' | sort)
+LIB_OBJ  := $(LIB_SRC:%.cpp=$(BUILD)/%.o)
+TOOLS    := $(patsubst tools/%.cpp,%,$(wildcard tools/*.cpp))
+BINS     := $(TOOLS:%=bin/%)
+TEST_SRC := $(wildcard tests/*.cpp)
+TEST_OBJ := $(TEST_SRC:%.cpp=$(BUILD)/%.o)
+PYTHON   := /usr/bin/python3
+
+include mk/deps.mk
+
+.PHONY: all test help clean deps
+all: deps $(BINS)
+
+help:
+	@echo "make            build bin/ (installs missing Debian packages when run as root)"
+	@echo "make test       build and run the test suite (SAN=address,undefined for sanitizers)"
+	@echo "make clean      remove build products"
+
+$(BUILD)/%.o: %.cpp | deps
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS) -c $< -o $@
+
+$(BUILD)/libgouge.a: $(LIB_OBJ)
+	ar rcs $@ $^
+
+bin/%: $(BUILD)/tools/%.o $(BUILD)/libgouge.a
+	@mkdir -p bin
+	$(CXX) $(LDFLAGS) $^ -o $@ $(LDLIBS)
+
+$(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libgouge.a
+	$(CXX) $(LDFLAGS) $^ -o $@ $(LDLIBS) -lgtest -lgtest_main -pthread
+
+test: deps $(BINS) $(BUILD)/unit_tests
+	@start=$$(date +%s.%N); \
+	$(BUILD)/unit_tests --gtest_brief=1 && \
+	BIN=bin $(SHELL) tests/cli/run_all.sh && \
+	end=$$(date +%s.%N); echo "make test: all passed in $$(echo "$$end - $$start" | bc) s"
+
+clean:
+	rm -rf build build-san bin
+
+-include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(TOOLS:%=$(BUILD)/tools/%.d)

@@ -1,0 +1,35 @@
+// Unbreakable elastic bonds (normal and shear springs) between block particles, in a fixed
+// list that needs no neighbour search.
+#pragma once
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/particles.hpp"
+
+namespace gouge {
+
+struct BondTable {
+  std::vector<Index> i, j;            // storage indices
+  std::vector<Vec3> rest;             // x_j - x_i at creation, in the frame of the pair
+  std::vector<double> kn, ks;
+
+  std::size_t size() const { return i.size(); }
+  void add(Index a, Index b, const Vec3& rest_vector, double normal_stiffness, double shear_stiffness);
+
+  // Sorted partner rows per particle, for excluding bonded pairs from contact search.
+  void index_partners(std::size_t particle_count);
+  bool bonded(Index a, Index b) const;
+
+  // Adds bond forces and torques to p.force / p.torque; returns the elastic energy.
+  // The reference vector turns with the pair's mean orientation, so a rigidly rotating pair
+  // stores no energy; the shear force acts at the midpoint, conserving angular momentum.
+  double accumulate(Particles& p, const Box& box) const;
+
+  // After a permutation of particle storage: old index k now lives at new_of_old[k].
+  void remap(const std::vector<Index>& new_of_old);
+
+ private:
+  std::vector<Index> partner_start_, partners_;
+};
+
+}  // namespace gouge

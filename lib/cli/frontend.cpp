@@ -1,0 +1,124 @@
+#include "cli/frontend.hpp"
+
+#include <boost/program_options.hpp>
+#include <fstream>
+#include <iostream>
+
+#include "core/error.hpp"
+
+namespace po = boost::program_options;
+
+namespace gouge {
+
+Invocation::Invocation(std::string tool, ConfigSchema& schema, std::vector<std::string> argv,
+                       std::map<std::string, std::string> explicit_values, bool quiet, bool print_config)
+    : tool_(std::move(tool)),
+      schema_(schema),
+      argv_(std::move(argv)),
+      explicit_(std::move(explicit_values)),
+      quiet_(quiet),
+      print_config_(print_config) {
+  schema_.apply(explicit_, "command line");
+}
+
+void Invocation::apply_base(const std::map<std::string, std::string>& stored, const std::string& origin) {
+  std::map<std::string, std::string> known;
+  for (const auto& [key, value] : stored) {
+    const auto* entry = schema_.find(key);
+    if (!entry) throw Error(origin + ": unknown configuration key '" + key + "' in /parameters");
+    if (entry->persistent) known[key] = value;
+  }
+  try {
+    schema_.apply(known, origin);
+  } catch (const UsageError& e) {
+    throw Error(origin + ": " + e.what());  // a bad stored value is a bad file, not bad usage
+  }
+  schema_.apply(explicit_, "command line");
+}
+
+bool Invocation::stop_after_print_config() const {
+  if (print_config_) std::cout << schema_.to_ini();
+  return print_config_;
+}
+
+std::string Invocation::command_line() const {
+  std::string s;
+  for (const auto& a : argv_) {
+    if (!s.empty()) s += ' ';
+    const bool plain = !a.empty() && a.find_first_of(" \t\"'\\$") == std::string::npos;
+    s += plain ? a : "'" + a + "'";
+  }
+  return s;
+}
+
+Provenance Invocation::provenance() const {
+  Provenance p;
+  p.tool = tool_;
+  p.version = version_string();
+  p.command_line = command_line();
+  p.config_ini = schema_.to_ini();
+  return p;
+}
+
+Frontend::Frontend(std::string tool, std::string summary) : tool_(std::move(tool)), summary_(std::move(summary)) {}
+
+int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>& body) {
+  try {
+    po::options_description generic("General options");
+    generic.add_options()("help,h", "show this help and exit")("version", "show the version and exit")(
+        "config", po::value<std::string>(), "read settings from an INI file ([section] key = value)")(
+        "print-config", "print the effective configuration as INI and exit")("quiet,q", "no progress output");
+    po::options_description settings("Settings (also valid in --config files as [section] key = value)");
+    for (const auto& e : schema_.entries())
+      settings.add_options()(e.key.c_str(), po::value<std::string>(),
+                             (e.help + " [" + e.get() + "]").c_str());
+    po::options_description all;
+    all.add(generic).add(settings);
+
+    po::variables_map cli;
+    try {
+      po::store(po::command_line_parser(argc, argv).options(all).run(), cli);
+    } catch (const po::error& e) {
+      throw UsageError(e.what());
+    }
+    if (cli.count("help")) {
+      std::cout << "Usage: " << tool_ << " [options]\n\n" << summary_ << "\n\n" << generic << "\n" << settings;
+      return 0;
+    }
+    if (cli.count("version")) {
+      std::cout << tool_ << " (gouge-dem) " << version_string() << "\n";
+      return 0;
+    }
+    std::map<std::string, std::string> values;
+    for (const auto& e : schema_.entries())
+      if (cli.count(e.key)) values[e.key] = cli[e.key].as<std::string>();
+    if (cli.count("config")) {
+      const std::string path = cli["config"].as<std::string>();
+      std::ifstream in(path);
+      if (!in) throw UsageError(path + ": cannot open configuration file");
+      po::variables_map file_values;
+      try {
+        po::store(po::parse_config_file(in, settings, false), file_values);
+      } catch (const po::error& e) {
+        throw UsageError(path + ": " + e.what());
+      }
+      for (const auto& e : schema_.entries())
+        if (file_values.count(e.key) && !values.count(e.key)) values[e.key] = file_values[e.key].as<std::string>();
+    }
+    std::vector<std::string> args(argv, argv + argc);
+    Invocation inv(tool_, schema_, args, values, cli.count("quiet") > 0, cli.count("print-config") > 0);
+    body(inv);
+    return 0;
+  } catch (const UsageError& e) {
+    std::cerr << tool_ << ": error: " << e.what() << " (see " << tool_ << " --help)\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << tool_ << ": error: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << tool_ << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace gouge

@@ -1,0 +1,51 @@
+// The one command-line front-end every tool shares: --help, --version, --config FILE.ini,
+// dotted keys on the command line (command line over file over input checkpoint over
+// defaults), --print-config, --quiet, and the mapping of failures to exit statuses.
+#pragma once
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "config/schema.hpp"
+#include "io/provenance.hpp"
+
+namespace gouge {
+
+class Invocation {
+ public:
+  Invocation(std::string tool, ConfigSchema& schema, std::vector<std::string> argv,
+             std::map<std::string, std::string> explicit_values, bool quiet, bool print_config);
+
+  // Applies the configuration stored in an input file, then the user's explicit values again,
+  // so that the command line and --config win over the checkpoint.
+  void apply_base(const std::map<std::string, std::string>& stored, const std::string& origin);
+  // With --print-config: prints the effective configuration and returns true (tool stops).
+  bool stop_after_print_config() const;
+  bool quiet() const { return quiet_; }
+  bool given(const std::string& key) const { return explicit_.count(key) > 0; }
+  std::string command_line() const;
+  Provenance provenance() const;  // tool, version, command line, effective configuration
+
+ private:
+  std::string tool_;
+  ConfigSchema& schema_;
+  std::vector<std::string> argv_;
+  std::map<std::string, std::string> explicit_;
+  bool quiet_, print_config_;
+};
+
+class Frontend {
+ public:
+  // summary: one paragraph saying what the tool reads and writes (shown by --help).
+  Frontend(std::string tool, std::string summary);
+  ConfigSchema& schema() { return schema_; }
+  // Parses argv, then runs body; returns the exit status (0 ok, 2 usage, 1 other failure).
+  int main(int argc, char** argv, const std::function<void(Invocation&)>& body);
+
+ private:
+  std::string tool_, summary_;
+  ConfigSchema schema_;
+};
+
+}  // namespace gouge

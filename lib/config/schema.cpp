@@ -1,0 +1,159 @@
+#include "config/schema.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace gouge {
+
+std::string format_double(double v) {
+  char buf[40];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+namespace {
+
+[[noreturn]] void bad_value(const std::string& key, const std::string& text, const std::string& why) {
+  throw UsageError("bad value '" + text + "' for " + key + ": " + why);
+}
+
+double parse_double(const std::string& key, const std::string& text) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  while (end && *end == ' ') ++end;
+  if (end == begin || *end != '\0') bad_value(key, text, "not a number");
+  if (!std::isfinite(v)) bad_value(key, text, "must be finite");
+  return v;
+}
+
+void check_range(const std::string& key, const std::string& text, double v, const Range& r) {
+  if (r.min_open ? !(v > r.min) : !(v >= r.min))
+    bad_value(key, text, std::string("must be ") + (r.min_open ? "> " : ">= ") + format_double(r.min));
+  if (!(v <= r.max)) bad_value(key, text, "must be <= " + format_double(r.max));
+}
+
+}  // namespace
+
+void ConfigSchema::add(const std::string& key, double* target, const std::string& help, Range range,
+                       bool persistent) {
+  entries_.push_back({key, help, persistent,
+                      [=](const std::string& t) {
+                        const double v = parse_double(key, t);
+                        check_range(key, t, v, range);
+                        *target = v;
+                      },
+                      [=] { return format_double(*target); }});
+}
+
+void ConfigSchema::add(const std::string& key, long* target, const std::string& help, Range range,
+                       bool persistent) {
+  entries_.push_back({key, help, persistent,
+                      [=](const std::string& t) {
+                        char* end = nullptr;
+                        const long v = std::strtol(t.c_str(), &end, 10);
+                        if (t.empty() || *end != '\0') bad_value(key, t, "not an integer");
+                        check_range(key, t, static_cast<double>(v), range);
+                        *target = v;
+                      },
+                      [=] { return std::to_string(*target); }});
+}
+
+void ConfigSchema::add(const std::string& key, bool* target, const std::string& help, bool persistent) {
+  entries_.push_back({key, help, persistent,
+                      [=](const std::string& t) {
+                        if (t == "true" || t == "1" || t == "yes" || t == "on")
+                          *target = true;
+                        else if (t == "false" || t == "0" || t == "no" || t == "off")
+                          *target = false;
+                        else
+                          bad_value(key, t, "expected true or false");
+                      },
+                      [=] { return std::string(*target ? "true" : "false"); }});
+}
+
+void ConfigSchema::add(const std::string& key, Vec3* target, const std::string& help, bool persistent) {
+  entries_.push_back({key, help, persistent,
+                      [=](const std::string& t) {
+                        std::string s = t;
+                        for (char& c : s)
+                          if (c == ',') c = ' ';
+                        std::istringstream in(s);
+                        std::string a, b, c, extra;
+                        if (!(in >> a >> b >> c) || (in >> extra))
+                          bad_value(key, t, "expected three numbers 'x,y,z'");
+                        *target = Vec3(parse_double(key, a), parse_double(key, b), parse_double(key, c));
+                      },
+                      [=] {
+                        return format_double((*target)[0]) + "," + format_double((*target)[1]) + "," +
+                               format_double((*target)[2]);
+                      }});
+}
+
+void ConfigSchema::add(const std::string& key, std::string* target, const std::string& help,
+                       std::vector<std::string> choices, bool persistent) {
+  std::string full_help = help;
+  if (!choices.empty()) {
+    full_help += " (";
+    for (std::size_t k = 0; k < choices.size(); ++k) full_help += (k ? "|" : "") + choices[k];
+    full_help += ")";
+  }
+  entries_.push_back({key, full_help, persistent,
+                      [=](const std::string& t) {
+                        if (!choices.empty()) {
+                          bool ok = false;
+                          for (const auto& c : choices) ok = ok || c == t;
+                          if (!ok) bad_value(key, t, "not one of the choices");
+                        }
+                        *target = t;
+                      },
+                      [=] { return *target; }});
+}
+
+const ConfigSchema::Entry* ConfigSchema::find(const std::string& key) const {
+  for (const auto& e : entries_)
+    if (e.key == key) return &e;
+  return nullptr;
+}
+
+void ConfigSchema::apply(const std::map<std::string, std::string>& values, const std::string& origin) {
+  for (const auto& [key, value] : values) {
+    const Entry* e = find(key);
+    if (!e) throw UsageError(origin + ": unknown configuration key '" + key + "'");
+    e->set(value);
+  }
+}
+
+std::map<std::string, std::string> ConfigSchema::persistent_values() const {
+  std::map<std::string, std::string> out;
+  for (const auto& e : entries_)
+    if (e.persistent) out[e.key] = e.get();
+  return out;
+}
+
+std::string ConfigSchema::to_ini() const {
+  std::map<std::string, std::vector<const Entry*>> sections;
+  for (const auto& e : entries_) {
+    const auto dot = e.key.find('.');
+    sections[dot == std::string::npos ? "" : e.key.substr(0, dot)].push_back(&e);
+  }
+  std::ostringstream out;
+  for (const auto& [section, list] : sections) {
+    if (!section.empty()) out << "[" << section << "]\n";
+    for (const Entry* e : list) {
+      const std::string name = section.empty() ? e->key : e->key.substr(section.size() + 1);
+      out << "# " << e->help << "\n" << name << " = " << e->get() << "\n";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace gouge

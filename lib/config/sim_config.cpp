@@ -1,0 +1,69 @@
+#include "config/sim_config.hpp"
+
+#include "contact/contact_law.hpp"
+#include "core/error.hpp"
+
+namespace gouge {
+
+void SimConfig::register_keys(ConfigSchema& s) {
+  s.add("contact.model", &contact.model, "contact law", {"linear", "hertz"});
+  s.add("contact.kn", &contact.kn,
+        "linear law normal stiffness; a modulus E (k = E (ri+rj)/4) if scale_by_radius",
+        Range::positive());
+  s.add("contact.kt", &contact.kt, "linear law tangential stiffness, scaled like kn",
+        Range::non_negative());
+  s.add("contact.scale_by_radius", &contact.scale_by_radius,
+        "linear law: kn and kt are moduli scaled by the mean radius (ESyS-Particle convention)");
+  s.add("contact.youngs_modulus", &contact.youngs_modulus, "hertz law: Young's modulus",
+        Range::positive());
+  s.add("contact.poisson_ratio", &contact.poisson_ratio, "hertz law: Poisson ratio",
+        Range{-1.0, 0.5, true});
+  s.add("contact.mu_static", &contact.mu_static, "static friction coefficient", Range::non_negative());
+  s.add("contact.mu_dynamic", &contact.mu_dynamic, "dynamic friction coefficient",
+        Range::non_negative());
+  s.add("contact.restitution", &contact.restitution,
+        "normal coefficient of restitution (1 = no contact damping)", Range{0.0, 1.0, true});
+  s.add("time.dt", &time.dt, "time step; 0 = dt_fraction of the critical step",
+        Range::non_negative());
+  s.add("time.dt_fraction", &time.dt_fraction, "time step as a fraction of the critical step",
+        Range{0.0, 10.0, true});
+  s.add("time.safety_fraction", &time.safety_fraction,
+        "largest accepted dt as a fraction of the critical step", Range{0.0, 10.0, true});
+  s.add("time.allow_unstable", &time.allow_unstable,
+        "accept a dt above the safety fraction (for stress tests)");
+  s.add("neighbor.skin", &neighbor.skin, "Verlet list skin distance", Range::positive());
+  s.add("damping.viscous", &damping.viscous, "background viscous damping rate nu (1/t0)",
+        Range::non_negative());
+  s.add("damping.groups", &damping.groups,
+        "comma-separated groups damped; empty = every moving particle");
+  s.add("body.gravity", &gravity, "body acceleration 'gx,gy,gz'");
+  s.add("guard.max_overlap", &guard.max_overlap,
+        "stop when an overlap exceeds this fraction of the smaller radius", Range{0.0, 1.0, true});
+  s.add("run.threads", &threads, "OpenMP threads", Range{1, 256}, false);
+}
+
+ContactModel make_contact_model(const ContactSettings& c) {
+  if (c.mu_dynamic > c.mu_static)
+    throw UsageError("contact.mu_dynamic must not exceed contact.mu_static");
+  const double beta = RestitutionDamping::beta_from_restitution(c.restitution);
+  if (c.model == "linear") {
+    LinearLaw law;
+    law.normal = {c.kn, c.scale_by_radius};
+    law.damping = {beta, 2.0};
+    law.tangential.stiffness = {c.kt, c.scale_by_radius};
+    law.tangential.mu_static = c.mu_static;
+    law.tangential.mu_dynamic = c.mu_dynamic;
+    return law;
+  }
+  const double nu = c.poisson_ratio;
+  const double shear_modulus = c.youngs_modulus / (2.0 * (1.0 + nu));
+  HertzMindlinLaw law;
+  law.normal.effective_modulus = c.youngs_modulus / (2.0 * (1.0 - nu * nu));
+  law.damping = {beta, 2.0 * std::sqrt(5.0 / 6.0)};
+  law.tangential.stiffness.effective_shear_modulus = shear_modulus / (2.0 * (2.0 - nu));
+  law.tangential.mu_static = c.mu_static;
+  law.tangential.mu_dynamic = c.mu_dynamic;
+  return law;
+}
+
+}  // namespace gouge

@@ -1,0 +1,55 @@
+// The physics configuration of a simulation: contact law, time step, neighbour search,
+// damping, body force and run-time guards. It travels with the state in every checkpoint.
+#pragma once
+#include <string>
+
+#include "config/schema.hpp"
+#include "core/types.hpp"
+
+namespace gouge {
+
+struct ContactSettings {
+  std::string model = "linear";  // linear | hertz
+  // linear law: normal and shear stiffness; moduli if scale_by_radius (k = value * rbar / 2)
+  double kn = 3e7, kt = 3e7;
+  bool scale_by_radius = true;
+  // hertz law: material of all spheres and walls
+  double youngs_modulus = 1e8, poisson_ratio = 0.25;
+  double mu_static = 0.5, mu_dynamic = 0.5;
+  double restitution = 1.0;  // normal restitution; 1 switches damping off
+};
+
+struct TimeSettings {
+  double dt = 0.0;             // 0: dt = dt_fraction * critical step
+  double dt_fraction = 0.1;
+  double safety_fraction = 0.5;  // a dt above this fraction of the critical step is refused
+  bool allow_unstable = false;   // explicit override of that refusal
+};
+
+struct NeighborSettings {
+  double skin = 0.1;  // Verlet skin (length); rebuild when a particle moved skin/2
+};
+
+struct DampingSettings {
+  double viscous = 0.0;     // background damping rate nu: F = -nu m v, T = -nu I w
+  std::string groups = "";  // comma-separated groups it acts on; empty = all moving particles
+};
+
+struct GuardSettings {
+  double max_overlap = 0.1;  // largest overlap allowed, as a fraction of the smaller radius
+};
+
+struct SimConfig {
+  ContactSettings contact;
+  TimeSettings time;
+  NeighborSettings neighbor;
+  DampingSettings damping;
+  Vec3 gravity = Vec3::Zero();
+  GuardSettings guard;
+  long threads = 1;
+
+  // Registers every key ("contact.kn", ...) bound to this object's fields.
+  void register_keys(ConfigSchema& schema);
+};
+
+}  // namespace gouge

@@ -1,0 +1,46 @@
+// A contact law is a normal part, a damping part and a tangential part; the configured law is
+// one alternative of ContactModel, dispatched once per force pass rather than per contact.
+#pragma once
+#include <algorithm>
+#include <string>
+#include <variant>
+
+#include "contact/damping.hpp"
+#include "contact/normal.hpp"
+#include "contact/tangential.hpp"
+
+namespace gouge {
+
+template <class Normal, class Damping, class Tangential>
+struct ContactLaw {
+  Normal normal;
+  Damping damping;
+  Tangential tangential;
+  // Only the tangential part carries per-contact state in the laws shipped so far.
+  using History = typename Tangential::History;
+
+  ContactForce evaluate(const ContactGeometry& g, History& h) const {
+    const NormalResponse nr = normal.evaluate(g);
+    const double fn =
+        nr.force - damping.coefficient(nr.tangent_stiffness, g.effective_mass) * g.normal_velocity;
+    const auto tr = tangential.evaluate(g, std::max(fn, 0.0), h);
+    return {tr.force_on_i - fn * g.normal, fn, nr.energy + tr.energy};
+  }
+
+  // Largest stiffness (normal or tangential) a pair of these radii can present, for the
+  // critical time step; max_overlap bounds the overlap where stiffness grows with it.
+  double stiffness_bound(double r_i, double r_j, double max_overlap) const {
+    return std::max(normal.stiffness_bound(r_i, r_j, max_overlap),
+                    tangential.stiffness.bound(r_i, r_j, max_overlap));
+  }
+};
+
+using LinearLaw = ContactLaw<LinearNormal, RestitutionDamping, TangentialSpring<LinearShear>>;
+using HertzMindlinLaw =
+    ContactLaw<HertzNormal, RestitutionDamping, TangentialSpring<MindlinShear>>;
+using ContactModel = std::variant<LinearLaw, HertzMindlinLaw>;
+
+struct ContactSettings;  // config/sim_config.hpp
+ContactModel make_contact_model(const ContactSettings& s);
+
+}  // namespace gouge

@@ -1,0 +1,32 @@
+// What a contact law needs to know about one touching pair (particle-particle or particle-wall).
+#pragma once
+#include "core/types.hpp"
+
+namespace gouge {
+
+struct ContactGeometry {
+  Vec3 normal;              // unit vector from i toward j (toward the wall for a wall contact)
+  double overlap;           // r_i + r_j - distance, > 0 while touching
+  double radius_i, radius_j;   // for a wall contact radius_j = radius_i (same-material image)
+  double effective_radius;     // R* = r_i r_j / (r_i + r_j); r_i for a wall
+  double effective_mass;       // m* = m_i m_j / (m_i + m_j); m_i for a wall or a kinematic partner
+  double normal_velocity;      // (v_j - v_i) . n at the contact point; negative while approaching
+  Vec3 tangential_velocity;    // tangential part of that relative velocity
+  double twist_angle;          // rotation of the contact frame about n during this step (rad)
+  double dt;
+};
+
+// Force on i (the force on j is its negative) and what analysis needs about the contact.
+struct ContactForce {
+  Vec3 force_on_i;
+  double normal_force;  // elastic plus damping, along -n on i; positive is repulsive
+  double energy;        // elastic energy stored in the normal and tangential springs
+};
+
+// Per-contact state of the incremental tangential spring.
+struct TangentialHistory {
+  Vec3 spring = Vec3::Zero();  // accumulated tangential displacement of j relative to i
+  std::uint8_t sliding = 0;    // 1 while the Coulomb cap is active
+};
+
+}  // namespace gouge

@@ -1,0 +1,82 @@
+// Incremental tangential spring with a Coulomb cap (static and dynamic friction).
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "contact/geometry.hpp"
+
+namespace gouge {
+
+// Shear stiffness of the linear law: constant, or a modulus scaled like LinearNormal.
+struct LinearShear {
+  double kt = 1e6;
+  bool scale_by_radius = true;
+  double operator()(const ContactGeometry& g) const {
+    return scale_by_radius ? kt * (g.radius_i + g.radius_j) * 0.25 : kt;
+  }
+  double bound(double r_i, double r_j, double) const {
+    return scale_by_radius ? kt * (r_i + r_j) * 0.25 : kt;
+  }
+};
+
+// Mindlin's no-slip shear stiffness kt = 8 G* sqrt(R* d), 1/G* = 2 (2 - nu) / G for one
+// material (Johnson 1985, eq. 7.29 with Mindlin 1949).
+struct MindlinShear {
+  double effective_shear_modulus = 1e6;  // G*
+  double operator()(const ContactGeometry& g) const {
+    return 8.0 * effective_shear_modulus * std::sqrt(g.effective_radius * g.overlap);
+  }
+  double bound(double r_i, double r_j, double max_overlap) const {
+    return 8.0 * effective_shear_modulus * std::sqrt(r_i * r_j / (r_i + r_j) * max_overlap);
+  }
+};
+
+template <class ShearStiffness>
+struct TangentialSpring {
+  ShearStiffness stiffness;
+  double mu_static = 0.5;
+  double mu_dynamic = 0.5;
+  using History = TangentialHistory;
+
+  struct Response {
+    Vec3 force_on_i;
+    double energy;
+  };
+
+  // normal_force is the (non-negative) normal force that sets the Coulomb limit.
+  Response evaluate(const ContactGeometry& g, double normal_force, History& h) const {
+    const Vec3& n = g.normal;
+    Vec3 s = h.spring;
+    // Keep the spring in the current tangent plane as the contact rotates: remove the normal
+    // part, restore the length, then turn it with the pair about n. A rigid rotation of the
+    // pair therefore rotates the spring without changing its length (frame indifference).
+    const double len2 = s.squaredNorm();
+    if (len2 > 0.0) {
+      s -= n * n.dot(s);
+      const double proj2 = s.squaredNorm();
+      if (proj2 > 0.0) s *= std::sqrt(len2 / proj2);
+      if (g.twist_angle != 0.0) {
+        const double c = std::cos(g.twist_angle), sn = std::sin(g.twist_angle);
+        s = s * c + n.cross(s) * sn;
+      }
+    }
+    s += g.tangential_velocity * g.dt;
+
+    const double kt = stiffness(g);
+    Vec3 f = kt * s;  // pulls i along with the tangential displacement of j
+    const double limit = (h.sliding ? mu_dynamic : mu_static) * normal_force;
+    const double f2 = f.squaredNorm();
+    if (f2 > limit * limit) {
+      const double fmag = std::sqrt(f2);
+      f *= (mu_dynamic * normal_force) / fmag;
+      s = (kt > 0.0) ? Vec3(f / kt) : Vec3::Zero();
+      h.sliding = 1;
+    } else {
+      h.sliding = 0;
+    }
+    h.spring = s;
+    return {f, kt > 0.0 ? 0.5 * f.squaredNorm() / kt : 0.0};
+  }
+};
+
+}  // namespace gouge

@@ -1,0 +1,447 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "core/error.hpp"
+
+namespace gouge {
+
+namespace {
+
+std::string id_text(const Particles& p, Index i) { return "particle id " + std::to_string(p.id[i]); }
+
+// Rotates q by the spin w over dt: q <- exp(w dt / 2) q (w in the lab frame).
+void rotate_orientation(Quat& q, const Vec3& w, double dt) {
+  const double angle = w.norm() * dt;
+  if (angle == 0.0) return;
+  q = Quat(Eigen::AngleAxisd(angle, w / w.norm())) * q;
+  q.normalize();
+}
+
+}  // namespace
+
+Simulation::Simulation(State state) : s_(std::move(state)) {
+  law_ = make_contact_model(s_.config.contact);
+#ifdef _OPENMP
+  omp_set_num_threads(static_cast<int>(s_.config.threads));
+#endif
+  validate_scene();
+  Particles& p = s_.particles;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) s_.box.wrap(p.position[i], p.image[i]);
+  inv_mass_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) inv_mass_[i] = p.is_kinematic(i) ? 0.0 : 1.0 / p.mass[i];
+
+  damped_.assign(n, 0);
+  if (s_.config.damping.viscous > 0.0) {
+    std::vector<int> groups;
+    std::stringstream list(s_.config.damping.groups);
+    for (std::string name; std::getline(list, name, ',');) {
+      if (name.empty()) continue;
+      const int g = p.find_group(name);
+      if (g < 0) throw Error("damping.groups names group '" + name + "', which the scene does not have");
+      groups.push_back(g);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      damped_[i] = !p.is_kinematic(i) &&
+                   (groups.empty() || std::find(groups.begin(), groups.end(), p.group[i]) != groups.end());
+  }
+  s_.bonds.index_partners(n);
+  choose_time_step();
+  build_neighbors();
+  restore_history();
+  if (!s_.forces_valid) refresh_forces();
+  s_.forces_valid = true;
+}
+
+void Simulation::validate_scene() const {
+  const Particles& p = s_.particles;
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!(p.flags[i] & kBondOnly)) rmax = std::max(rmax, p.radius[i]);
+  const double cut = 2.0 * rmax + s_.config.neighbor.skin;
+  static const char* axis = "xyz";
+  for (int a = 0; a < 3; ++a)
+    if (s_.box.periodic[a] && s_.box.edges[a] <= 2.0 * cut)
+      throw Error(std::string("box edge ") + axis[a] + " = " + format_double(s_.box.edges[a]) +
+                  " is periodic but not longer than twice the contact cutoff " + format_double(cut));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!s_.box.contains(p.position[i]))
+      throw Error(id_text(p, i) + " lies outside the box");
+  for (std::size_t w = 0; w < s_.walls.size(); ++w)
+    if (std::abs(s_.walls[w].normal.norm() - 1.0) > 1e-9)
+      throw Error("wall '" + s_.walls[w].name + "' has a normal that is not a unit vector");
+}
+
+void Simulation::choose_time_step() {
+  const Particles& p = s_.particles;
+  double m_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
+  bool rotating = false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.flags[i] & kBondOnly) continue;
+    r_max = std::max(r_max, p.radius[i]);
+    if (p.is_kinematic(i)) continue;
+    m_min = std::min(m_min, p.mass[i]);
+    rotating = rotating || p.rotates(i);
+  }
+  // Highest contact frequency: two of the lightest spheres on the stiffest contact. The
+  // tangential mode also turns both spheres: 1/m_t = 2/m + 2 r^2/I = 7/m for solid spheres.
+  double omega2 = 0.0;
+  if (std::isfinite(m_min) && r_max > 0.0) {
+    const double max_overlap = s_.config.guard.max_overlap * r_max;
+    std::visit(
+        [&](const auto& law) {
+          const double kn = law.normal.stiffness_bound(r_max, r_max, max_overlap);
+          const double kt = law.tangential.stiffness.bound(r_max, r_max, max_overlap);
+          omega2 = std::max(2.0 * kn, (rotating ? 7.0 : 2.0) * kt) / m_min;
+        },
+        law_);
+  }
+  for (std::size_t k = 0; k < s_.bonds.size(); ++k) {
+    const Index a = s_.bonds.i[k], b = s_.bonds.j[k];
+    const double inv = inv_mass_.empty() ? 0.0 : std::max(inv_mass_[a], inv_mass_[b]);
+    const bool rot = p.rotates(a) || p.rotates(b);
+    omega2 = std::max(omega2, std::max(2.0 * s_.bonds.kn[k], (rot ? 7.0 : 2.0) * s_.bonds.ks[k]) * inv);
+  }
+  // Velocity Verlet is stable for omega dt < 2.
+  critical_dt_ = omega2 > 0.0 ? 2.0 / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
+
+  const TimeSettings& t = s_.config.time;
+  if (t.dt > 0.0) {
+    dt_ = t.dt;
+  } else {
+    if (!std::isfinite(critical_dt_))
+      throw UsageError("time.dt must be given: nothing in the scene sets a critical time step");
+    dt_ = t.dt_fraction * critical_dt_;
+  }
+  if (dt_ > t.safety_fraction * critical_dt_ && !t.allow_unstable)
+    throw UsageError("time step " + format_double(dt_) + " exceeds time.safety_fraction = " +
+                     format_double(t.safety_fraction) + " of the critical step " +
+                     format_double(critical_dt_) + "; set time.allow_unstable = true to run it anyway");
+}
+
+void Simulation::build_neighbors() {
+  const Particles& p = s_.particles;
+  pairs_.build(p, s_.box, s_.config.neighbor.skin, [&](Index i, Index j) {
+    return (p.is_kinematic(i) && p.is_kinematic(j)) || s_.bonds.bonded(i, j);
+  });
+  wall_contacts_.build(s_.walls, p, s_.config.neighbor.skin);
+  wall_point_at_build_.clear();
+  for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);
+  ++diag_.neighbor_builds;
+}
+
+double Simulation::max_wall_travel() const {
+  double travel = 0.0;
+  for (std::size_t w = 0; w < s_.walls.size(); ++w)
+    travel = std::max(travel, (s_.walls[w].point - wall_point_at_build_[w]).norm());
+  return travel;
+}
+
+void Simulation::restore_history() {
+  const Particles& p = s_.particles;
+  std::map<std::pair<ParticleId, ParticleId>, std::size_t> by_ids;
+  for (std::size_t c = 0; c < s_.contacts.size(); ++c) {
+    const auto& r = s_.contacts[c];
+    by_ids[{std::min(r.a, r.b), std::max(r.a, r.b)}] = c;
+  }
+  std::vector<char> used(s_.contacts.size(), 0);
+  for (Index i = 0; i < static_cast<Index>(p.size()) && !by_ids.empty(); ++i) {
+    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+      const Index j = pairs_.partner[k];
+      const ParticleId a = p.id[i], b = p.id[j];
+      auto it = by_ids.find({std::min(a, b), std::max(a, b)});
+      if (it == by_ids.end()) continue;
+      const double rs = p.radius[i] + p.radius[j];
+      if (s_.box.min_image(p.position[j] - p.position[i]).squaredNorm() >= rs * rs) continue;
+      const ContactRecord& r = s_.contacts[it->second];
+      pairs_.history[k] = r.history;
+      if (r.a != a) pairs_.history[k].spring = -r.history.spring;  // stored with i and j swapped
+      used[it->second] = 1;
+    }
+  }
+  for (std::size_t c = 0; c < s_.contacts.size(); ++c)
+    if (!used[c])
+      throw Error("contact history names particles " + std::to_string(s_.contacts[c].a) + " and " +
+                  std::to_string(s_.contacts[c].b) +
+                  ", which do not touch (or are bonded, or both kinematic)");
+  s_.contacts.clear();
+
+  std::map<std::pair<int, ParticleId>, std::size_t> by_key;
+  for (std::size_t c = 0; c < s_.wall_contacts.size(); ++c)
+    by_key[{s_.wall_contacts[c].wall, s_.wall_contacts[c].particle}] = c;
+  std::vector<char> wall_used(s_.wall_contacts.size(), 0);
+  for (std::size_t k = 0; k < wall_contacts_.size() && !by_key.empty(); ++k) {
+    auto it = by_key.find({wall_contacts_.wall[k], p.id[wall_contacts_.particle[k]]});
+    if (it == by_key.end()) continue;
+    wall_contacts_.history[k] = s_.wall_contacts[it->second].history;
+    wall_used[it->second] = 1;
+  }
+  for (std::size_t c = 0; c < s_.wall_contacts.size(); ++c)
+    if (!wall_used[c])
+      throw Error("wall contact history names particle " + std::to_string(s_.wall_contacts[c].particle) +
+                  ", which is not near wall " + std::to_string(s_.wall_contacts[c].wall));
+  s_.wall_contacts.clear();
+}
+
+template <class Law>
+void Simulation::pair_pass(const Law& law, double spring_dt) {
+  const Particles& p = s_.particles;
+  const Box& box = s_.box;
+  const Index n = static_cast<Index>(p.size());
+  double energy = 0.0;
+  double best = 0.0;
+  Index best_pair = -1;
+#pragma omp parallel
+  {
+    double local_best = 0.0;
+    Index local_pair = -1;
+#pragma omp for schedule(static) reduction(+ : energy)
+    for (Index i = 0; i < n; ++i) {
+      const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
+      const double ri = p.radius[i], inv_i = inv_mass_[i];
+      for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+        const Index j = pairs_.partner[k];
+        const Vec3 d = box.min_image(p.position[j] - xi);
+        const double rj = p.radius[j], rs = ri + rj;
+        const double dist2 = d.squaredNorm();
+        if (dist2 >= rs * rs) {
+          pairs_.touching[k] = 0;
+          pairs_.history[k] = TangentialHistory{};
+          pairs_.normal_force[k] = 0.0;
+          continue;
+        }
+        const double dist = std::sqrt(dist2);
+        ContactGeometry g;
+        g.normal = d / dist;
+        g.overlap = rs - dist;
+        // Contact point in the middle of the overlap, so the arms add up to the distance.
+        const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
+        const Vec3& wj = p.angular_velocity[j];
+        const Vec3 vrel = (p.velocity[j] - aj * wj.cross(g.normal)) - (vi + ai * wi.cross(g.normal));
+        g.normal_velocity = vrel.dot(g.normal);
+        g.tangential_velocity = vrel - g.normal_velocity * g.normal;
+        g.radius_i = ri;
+        g.radius_j = rj;
+        g.effective_radius = ri * rj / rs;
+        g.effective_mass = 1.0 / (inv_i + inv_mass_[j]);
+        g.twist_angle = 0.5 * (wi + wj).dot(g.normal) * spring_dt;
+        g.dt = spring_dt;
+        const ContactForce cf = law.evaluate(g, pairs_.history[k]);
+        const Vec3 arm_cross_f = g.normal.cross(cf.force_on_i);
+        pairs_.touching[k] = 1;
+        pairs_.force_on_i[k] = cf.force_on_i;
+        pairs_.torque_on_i[k] = ai * arm_cross_f;
+        pairs_.torque_on_j[k] = aj * arm_cross_f;
+        pairs_.normal_force[k] = cf.normal_force;
+        energy += cf.energy;
+        const double frac = g.overlap / std::min(ri, rj);
+        if (frac > local_best) {
+          local_best = frac;
+          local_pair = k;
+        }
+      }
+    }
+#pragma omp critical
+    if (local_best > best || (local_best == best && local_pair >= 0 && local_pair < best_pair)) {
+      best = local_best;
+      best_pair = local_pair;
+    }
+  }
+  contact_energy_ = energy;
+  max_overlap_ = best;
+  overlap_i_ = overlap_j_ = -1;
+  if (best_pair >= 0) {
+    overlap_j_ = pairs_.partner[best_pair];
+    overlap_i_ = static_cast<Index>(std::upper_bound(pairs_.start.begin(), pairs_.start.end(), best_pair) -
+                                    pairs_.start.begin() - 1);
+  }
+}
+
+template <class Law>
+void Simulation::wall_pass(const Law& law, double spring_dt) {
+  Particles& p = s_.particles;
+  for (auto& w : s_.walls) w.force = Vec3::Zero();
+  for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+    PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
+    const Index i = wall_contacts_.particle[k];
+    const double ri = p.radius[i];
+    const double gap = (p.position[i] - w.point).dot(w.normal);
+    if (gap >= ri) {
+      wall_contacts_.history[k] = TangentialHistory{};
+      wall_contacts_.normal_force[k] = 0.0;
+      wall_contacts_.touching[k] = 0;
+      continue;
+    }
+    wall_contacts_.touching[k] = 1;
+    ContactGeometry g;
+    g.normal = -w.normal;
+    g.overlap = ri - gap;
+    const double arm = gap;  // the contact point lies on the wall plane
+    const Vec3 vrel = w.velocity - (p.velocity[i] + arm * p.angular_velocity[i].cross(g.normal));
+    g.normal_velocity = vrel.dot(g.normal);
+    g.tangential_velocity = vrel - g.normal_velocity * g.normal;
+    g.radius_i = g.radius_j = ri;
+    g.effective_radius = ri;
+    g.effective_mass = p.mass[i];
+    g.twist_angle = 0.0;  // the wall does not turn
+    g.dt = spring_dt;
+    const ContactForce cf = law.evaluate(g, wall_contacts_.history[k]);
+    p.force[i] += cf.force_on_i;
+    p.torque[i] += arm * g.normal.cross(cf.force_on_i);
+    w.force -= cf.force_on_i;
+    wall_contacts_.normal_force[k] = cf.normal_force;
+    contact_energy_ += cf.energy;
+    const double frac = g.overlap / ri;
+    if (frac > max_overlap_) {
+      max_overlap_ = frac;
+      overlap_i_ = i;
+      overlap_j_ = -1;
+    }
+  }
+}
+
+void Simulation::gather_and_body_forces() {
+  Particles& p = s_.particles;
+  const Index n = static_cast<Index>(p.size());
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+      if (!pairs_.touching[k]) continue;
+      f += pairs_.force_on_i[k];
+      t += pairs_.torque_on_i[k];
+    }
+    for (Index r = pairs_.reverse_start[i]; r < pairs_.reverse_start[i + 1]; ++r) {
+      const Index k = pairs_.reverse_pair[r];
+      if (!pairs_.touching[k]) continue;
+      f -= pairs_.force_on_i[k];
+      t += pairs_.torque_on_j[k];
+    }
+    p.force[i] = f;
+    p.torque[i] = t;
+  }
+}
+
+void Simulation::compute_forces(double spring_dt) {
+  std::visit(
+      [&](const auto& law) {
+        pair_pass(law, spring_dt);
+        gather_and_body_forces();
+        wall_pass(law, spring_dt);
+      },
+      law_);
+  Particles& p = s_.particles;
+  bond_energy_ = s_.bonds.accumulate(p, s_.box);
+  const Vec3 g = s_.config.gravity;
+  const double nu = s_.config.damping.viscous;
+  const bool has_gravity = g.squaredNorm() > 0.0;
+  if (has_gravity || nu > 0.0) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.is_kinematic(i)) continue;
+      if (has_gravity) p.force[i] += p.mass[i] * g;
+      if (damped_[i]) {
+        p.force[i] -= nu * p.mass[i] * p.velocity[i];
+        p.torque[i] -= nu * p.inertia[i] * p.angular_velocity[i];
+      }
+    }
+  }
+}
+
+void Simulation::refresh_forces() {
+  compute_forces(0.0);
+  check_overlap();
+}
+
+void Simulation::check_overlap() const {
+  if (max_overlap_ <= s_.config.guard.max_overlap) return;
+  const Particles& p = s_.particles;
+  std::string who = id_text(p, overlap_i_);
+  who += overlap_j_ >= 0 ? " and particle id " + std::to_string(p.id[overlap_j_]) : " and a wall";
+  throw SimulationError("step " + std::to_string(s_.step) + ": overlap of " + who + " is " +
+                        format_double(max_overlap_) + " of the smaller radius, above guard.max_overlap = " +
+                        format_double(s_.config.guard.max_overlap));
+}
+
+void Simulation::step() {
+  Particles& p = s_.particles;
+  const Index n = static_cast<Index>(p.size());
+  const double dt = dt_, half = 0.5 * dt_;
+  Index escaped = -1;
+#pragma omp parallel for schedule(static) reduction(max : escaped)
+  for (Index i = 0; i < n; ++i) {
+    if (!p.is_kinematic(i)) {
+      p.velocity[i] += (half * inv_mass_[i]) * p.force[i];
+      if (p.rotates(i)) p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
+    }
+    p.position[i] += dt * p.velocity[i];
+    if (!(p.flags[i] & kFixedOrientation)) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
+    s_.box.wrap(p.position[i], p.image[i]);
+    if (!s_.box.contains(p.position[i])) escaped = std::max(escaped, i);
+  }
+  ++s_.step;
+  s_.time += dt;
+  if (escaped >= 0) {
+    const bool finite = p.position[escaped].allFinite();
+    throw SimulationError("step " + std::to_string(s_.step) + ": " + id_text(p, escaped) +
+                          (finite ? " left the box" : " has a non-finite position (NaN or Inf)"));
+  }
+  for (auto& w : s_.walls) w.point += dt * w.velocity;
+
+  if (pairs_.needs_rebuild(p, s_.box, s_.config.neighbor.skin, max_wall_travel())) build_neighbors();
+  compute_forces(dt);
+  check_overlap();
+
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    if (p.is_kinematic(i)) continue;
+    p.velocity[i] += (half * inv_mass_[i]) * p.force[i];
+    if (p.rotates(i)) p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
+  }
+  diag_.max_overlap_fraction = max_overlap_;
+}
+
+void Simulation::run(std::int64_t steps) {
+  for (std::int64_t k = 0; k < steps; ++k) step();
+}
+
+EnergyBudget Simulation::energy() const {
+  const Particles& p = s_.particles;
+  EnergyBudget e;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_kinematic(i)) continue;
+    e.kinetic_translational += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
+    e.kinetic_rotational += 0.5 * p.inertia[i] * p.angular_velocity[i].squaredNorm();
+    const Vec3 unwrapped = p.position[i] + p.image[i].cast<double>().cwiseProduct(s_.box.edges);
+    e.gravitational -= p.mass[i] * s_.config.gravity.dot(unwrapped);
+  }
+  e.contact_elastic = contact_energy_;
+  e.bond_elastic = bond_energy_;
+  return e;
+}
+
+State Simulation::snapshot() const {
+  State out = s_;
+  const Particles& p = s_.particles;
+  out.contacts.clear();
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k)
+      if (pairs_.touching[k]) out.contacts.push_back({p.id[i], p.id[pairs_.partner[k]], pairs_.history[k]});
+  out.wall_contacts.clear();
+  for (std::size_t k = 0; k < wall_contacts_.size(); ++k)
+    if (wall_contacts_.touching[k])
+      out.wall_contacts.push_back(
+          {wall_contacts_.wall[k], p.id[wall_contacts_.particle[k]], wall_contacts_.history[k]});
+  out.forces_valid = true;
+  return out;
+}
+
+}  // namespace gouge

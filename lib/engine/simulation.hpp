@@ -1,0 +1,78 @@
+// Advances a State in time: neighbour search, contact, wall, bond and body forces, and
+// velocity-Verlet integration of translation and rotation, with run-time guards.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "contact/contact_law.hpp"
+#include "engine/state.hpp"
+#include "neighbor/pair_list.hpp"
+#include "walls/walls.hpp"
+
+namespace gouge {
+
+struct EnergyBudget {
+  double kinetic_translational = 0, kinetic_rotational = 0;
+  double contact_elastic = 0, bond_elastic = 0, gravitational = 0;
+  double total() const {
+    return kinetic_translational + kinetic_rotational + contact_elastic + bond_elastic + gravitational;
+  }
+};
+
+struct StepDiagnostics {
+  double max_overlap_fraction = 0.0;  // largest overlap / smaller radius of the last step
+  std::int64_t neighbor_builds = 0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(State state);
+
+  // One velocity-Verlet step. Throws SimulationError (naming step and particle) when a guard
+  // trips; the state is then not to be written out.
+  void step();
+  void run(std::int64_t steps);
+
+  const State& state() const { return s_; }
+  // Mutable access for drives and controllers that set kinematic velocities or walls.
+  State& state() { return s_; }
+  // A copy of the state with the current contact history, ready to be written.
+  State snapshot() const;
+
+  double dt() const { return dt_; }
+  double critical_dt() const { return critical_dt_; }
+  EnergyBudget energy() const;
+  const PairList& pairs() const { return pairs_; }
+  const WallContacts& wall_contacts() const { return wall_contacts_; }
+  const StepDiagnostics& diagnostics() const { return diag_; }
+
+  // Recomputes forces at the current positions without advancing the tangential springs.
+  void refresh_forces();
+
+ private:
+  void validate_scene() const;
+  void choose_time_step();
+  void build_neighbors();
+  void restore_history();
+  void compute_forces(double spring_dt);
+  template <class Law> void pair_pass(const Law& law, double spring_dt);
+  template <class Law> void wall_pass(const Law& law, double spring_dt);
+  void gather_and_body_forces();
+  void check_overlap() const;
+  double max_wall_travel() const;
+
+  State s_;
+  ContactModel law_;
+  PairList pairs_;
+  WallContacts wall_contacts_;
+  std::vector<double> inv_mass_;      // 0 for kinematic particles
+  std::vector<std::uint8_t> damped_;  // background damping applies
+  std::vector<Vec3> wall_point_at_build_;
+  double dt_ = 0.0, critical_dt_ = 0.0;
+  double contact_energy_ = 0.0, bond_energy_ = 0.0;
+  double max_overlap_ = 0.0;
+  Index overlap_i_ = -1, overlap_j_ = -1;
+  StepDiagnostics diag_;
+};
+
+}  // namespace gouge

@@ -1,0 +1,43 @@
+// Reads and writes the complete simulation state as an H5MD file with the "gouge" module
+// extension (layout in docs/checkpoint-format.md). Writes go to a temporary name and are
+// renamed into place only when complete.
+#pragma once
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/state.hpp"
+#include "io/h5.hpp"
+#include "io/provenance.hpp"
+
+namespace gouge {
+
+inline constexpr const char* kSchemaVersion = "1";
+
+// A stateful object outside State (drive, servo, vibration) that saves itself alongside it.
+struct CheckpointPart {
+  virtual ~CheckpointPart() = default;
+  virtual void write(const h5::File& f) const = 0;
+  virtual void read(const h5::File& f) = 0;
+};
+
+struct LoadedCheckpoint {
+  State state;                                  // config left at defaults: apply `parameters`
+  std::map<std::string, std::string> parameters;  // /parameters attributes
+  Provenance provenance;
+};
+
+LoadedCheckpoint read_checkpoint(const std::string& path,
+                                 const std::vector<CheckpointPart*>& parts = {});
+
+// `parameters` are the persistent configuration values to record (SimConfig and scene keys).
+void write_checkpoint(const std::string& path, const State& state,
+                      const std::map<std::string, std::string>& parameters, const Provenance& provenance,
+                      const std::vector<const CheckpointPart*>& parts = {});
+
+// Runs write_body on a file created under a temporary name, then renames it to path; on any
+// failure the temporary file is removed and path is left as it was.
+void write_atomically(const std::string& path, const std::function<void(const h5::File&)>& write_body);
+
+}  // namespace gouge

@@ -1,0 +1,46 @@
+#include "neighbor/cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gouge {
+
+void CellGrid::bin(const Box& box, const std::vector<Vec3>& position,
+                   const std::vector<Index>& members, double min_cell_edge) {
+  for (int a = 0; a < 3; ++a) {
+    periodic_[a] = box.periodic[a];
+    dims_[a] = std::max(1, static_cast<int>(std::floor(box.edges[a] / min_cell_edge)));
+    dims_[a] = std::min(dims_[a], 1024);
+    inv_edge_[a] = dims_[a] / box.edges[a];
+    offsets_[a].clear();
+    // On a periodic axis with fewer than three cells the -1 and +1 neighbours coincide.
+    if (dims_[a] == 1)
+      offsets_[a] = {0};
+    else if (dims_[a] == 2 && periodic_[a])
+      offsets_[a] = {0, 1};
+    else
+      offsets_[a] = {-1, 0, 1};
+  }
+  const int ncell = cell_count();
+  cell_start_.assign(ncell + 1, 0);
+  std::vector<int> cell(members.size());
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    cell[k] = cell_of(position[members[k]]);
+    ++cell_start_[cell[k] + 1];
+  }
+  for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_members_.resize(members.size());
+  std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t k = 0; k < members.size(); ++k) cell_members_[fill[cell[k]]++] = members[k];
+}
+
+int CellGrid::cell_of(const Vec3& x) const {
+  int c[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = static_cast<int>(std::floor(x[a] * inv_edge_[a]));
+    c[a] = std::clamp(c[a], 0, dims_[a] - 1);
+  }
+  return c[0] + dims_[0] * (c[1] + dims_[1] * c[2]);
+}
+
+}  // namespace gouge

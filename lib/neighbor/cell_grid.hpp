@@ -1,0 +1,58 @@
+// Uniform cell grid over the box: bins particles so that all partners within one cell edge
+// are found in the 27 surrounding cells (fewer, de-duplicated, on short periodic axes).
+#pragma once
+#include <array>
+#include <vector>
+
+#include "core/box.hpp"
+#include "core/types.hpp"
+
+namespace gouge {
+
+class CellGrid {
+ public:
+  // Bins the listed particles into cells of edge >= min_cell_edge.
+  void bin(const Box& box, const std::vector<Vec3>& position, const std::vector<Index>& members,
+           double min_cell_edge);
+
+  // Calls visit(j) for every binned particle in the cells around cell c (each cell once).
+  template <class Visit>
+  void for_each_near(int cell, Visit&& visit) const;
+
+  int cell_of(const Vec3& x) const;
+  int cell_count() const { return dims_[0] * dims_[1] * dims_[2]; }
+  const std::array<int, 3>& dims() const { return dims_; }
+
+ private:
+  std::array<int, 3> dims_{1, 1, 1};
+  Vec3 inv_edge_ = Vec3::Ones();
+  std::array<std::vector<int>, 3> offsets_;  // distinct neighbour offsets per axis
+  std::array<bool, 3> periodic_{};
+  std::vector<Index> cell_start_, cell_members_;
+};
+
+template <class Visit>
+void CellGrid::for_each_near(int cell, Visit&& visit) const {
+  const int cx = cell % dims_[0];
+  const int cy = (cell / dims_[0]) % dims_[1];
+  const int cz = cell / (dims_[0] * dims_[1]);
+  for (int oz : offsets_[2]) {
+    int z = cz + oz;
+    if (periodic_[2]) z = (z + dims_[2]) % dims_[2];
+    else if (z < 0 || z >= dims_[2]) continue;
+    for (int oy : offsets_[1]) {
+      int y = cy + oy;
+      if (periodic_[1]) y = (y + dims_[1]) % dims_[1];
+      else if (y < 0 || y >= dims_[1]) continue;
+      for (int ox : offsets_[0]) {
+        int x = cx + ox;
+        if (periodic_[0]) x = (x + dims_[0]) % dims_[0];
+        else if (x < 0 || x >= dims_[0]) continue;
+        const int c = x + dims_[0] * (y + dims_[1] * z);
+        for (Index k = cell_start_[c]; k < cell_start_[c + 1]; ++k) visit(cell_members_[k]);
+      }
+    }
+  }
+}
+
+}  // namespace gouge

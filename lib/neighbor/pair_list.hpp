@@ -1,0 +1,46 @@
+// Verlet list of candidate contact pairs (i < j) with their tangential history stored
+// contiguously beside them; rebuilt only when some particle moved more than half the skin.
+#pragma once
+#include <functional>
+#include <vector>
+
+#include "contact/geometry.hpp"
+#include "core/box.hpp"
+#include "core/particles.hpp"
+#include "neighbor/cell_grid.hpp"
+
+namespace gouge {
+
+class PairList {
+ public:
+  // Pairs whose surfaces are closer than skin enter the list, except excluded ones.
+  using ExcludeFn = std::function<bool(Index, Index)>;
+
+  void build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded);
+
+  // True when the largest displacement since the last build, plus extra (moving walls),
+  // exceeds half the skin: only then can a pair have come into contact unseen.
+  bool needs_rebuild(const Particles& p, const Box& box, double skin, double extra = 0.0) const;
+
+  std::size_t pair_count() const { return partner.size(); }
+  Index first(Index i) const { return start[i]; }
+  Index last(Index i) const { return start[i + 1]; }
+
+  // Per-pair data, index-aligned: CSR rows by i, partners ascending within a row.
+  std::vector<Index> start, partner;
+  std::vector<TangentialHistory> history;
+  // Per-pair results of the last force pass.
+  std::vector<std::uint8_t> touching;
+  std::vector<Vec3> force_on_i, torque_on_i, torque_on_j;
+  std::vector<double> normal_force;
+  // Transposed rows: for particle j, the pairs (ascending) in which it is the partner.
+  std::vector<Index> reverse_start, reverse_pair;
+
+  int builds = 0;
+
+ private:
+  std::vector<Vec3> position_at_build_;
+  CellGrid grid_;
+};
+
+}  // namespace gouge

@@ -1,0 +1,30 @@
+#include "walls/walls.hpp"
+
+#include <map>
+
+namespace gouge {
+
+void WallContacts::build(const std::vector<PlaneWall>& walls, const Particles& p, double skin) {
+  std::map<std::pair<int, Index>, TangentialHistory> old;
+  for (std::size_t k = 0; k < size(); ++k)
+    if (history[k].spring.squaredNorm() > 0.0 || history[k].sliding)
+      old[{wall[k], particle[k]}] = history[k];
+  wall.clear();
+  particle.clear();
+  history.clear();
+  for (int w = 0; w < static_cast<int>(walls.size()); ++w) {
+    for (Index i = 0; i < static_cast<Index>(p.size()); ++i) {
+      if (p.flags[i] & (kBondOnly | kKinematic)) continue;
+      const double gap = (p.position[i] - walls[w].point).dot(walls[w].normal) - p.radius[i];
+      if (gap >= skin) continue;
+      wall.push_back(w);
+      particle.push_back(i);
+      auto it = old.find({w, i});
+      history.push_back(it == old.end() ? TangentialHistory{} : it->second);
+    }
+  }
+  normal_force.assign(size(), 0.0);
+  touching.assign(size(), 0);
+}
+
+}  // namespace gouge

@@ -1,0 +1,33 @@
+// Frictional plane walls, fixed or moving at a given velocity, touching particles through the
+// same contact law as particle pairs.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "contact/geometry.hpp"
+#include "core/particles.hpp"
+
+namespace gouge {
+
+struct PlaneWall {
+  std::string name;
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitY();  // unit, pointing into the region the particles occupy
+  Vec3 velocity = Vec3::Zero();
+  Vec3 force = Vec3::Zero();    // total force the particles exert on the wall (last pass)
+};
+
+// Candidate (wall, particle) contacts with their history, rebuilt with the pair list.
+struct WallContacts {
+  std::vector<int> wall;
+  std::vector<Index> particle;
+  std::vector<TangentialHistory> history;
+  std::vector<double> normal_force;
+  std::vector<std::uint8_t> touching;
+
+  std::size_t size() const { return wall.size(); }
+  // Particles closer than radius + skin to a wall become candidates; history carries over.
+  void build(const std::vector<PlaneWall>& walls, const Particles& p, double skin);
+};
+
+}  // namespace gouge

@@ -1,51 +1,115 @@
-// shear: continues a checkpoint in time and writes the end state.
+// shear: continues a checkpoint under constant normal stress and shear velocity (or, for a
+// scene without a driven group, integrates it as it is), writing the end state, a time
+// series and checkpoints.
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
+#include "analysis/layer_observables.hpp"
 #include "cli/frontend.hpp"
 #include "cli/progress.hpp"
+#include "cli/signals.hpp"
 #include "core/error.hpp"
+#include "drive/shear_drive.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "protocol/shear_protocol.hpp"
 
 using namespace gouge;
 
 int main(int argc, char** argv) {
   Frontend fe("shear",
-              "Reads a checkpoint (--in), integrates it for --duration (or --steps) and writes the\n"
-              "end state (--out). A scene without drive or servo is integrated as it is (free mode).");
+              "Reads a checkpoint (--in) and continues it for --duration: the servo holds\n"
+              "servo.normal_stress on the driven row while the drive moves it at drive.velocity in +X.\n"
+              "Writes the end state (--out), the time series (--series: time, displacement, stresses,\n"
+              "mu, thickness, packing fraction, gouge kinetic energy, coordination number, inertia\n"
+              "number), optional checkpoints (output.*) and prints the detected slip events.\n"
+              "Free mode: a scene without the drive group, or with drive.mode=off and\n"
+              "servo.enabled=false, is integrated as it is.");
   SimConfig config;
-  std::string in, out;
+  GougeSceneSettings scene;
+  DriveSettings drive;
+  SlipSettings slip;
+  ShearOutputSettings output;
+  std::string in, out, series_path;
   double duration = 0.0;
   long steps = 0;
   auto& s = fe.schema();
   config.register_keys(s);
+  scene.register_keys(s);
+  drive.register_keys(s);
+  slip.register_keys(s);
+  output.register_keys(s);
   s.add("in", &in, "input checkpoint (HDF5)", {}, false);
   s.add("out", &out, "output checkpoint (HDF5); written only on success", {}, false);
-  s.add("duration", &duration, "simulated time to integrate", Range::non_negative(), false);
-  s.add("steps", &steps, "number of steps (instead of --duration)", Range{0, 1e15}, false);
+  s.add("series", &series_path, "time-series output (HDF5, H5MD observables)", {}, false);
+  s.add("duration", &duration, "simulated time to run", Range::non_negative(), false);
+  s.add("steps", &steps, "free mode: number of steps (instead of --duration)", Range{0, 1e15}, false);
 
   return fe.main(argc, argv, [&](Invocation& inv) {
     if (in.empty()) throw UsageError("--in is required");
     if (out.empty()) throw UsageError("--out is required");
-    if (in == out) throw UsageError("--out must differ from --in (inputs are never overwritten)");
+    if (in == out || in == series_path) throw UsageError("outputs must differ from --in (inputs are never overwritten)");
     LoadedCheckpoint loaded = read_checkpoint(in);
     inv.apply_base(loaded.parameters, in);
     if (inv.stop_after_print_config()) return;
+    if (!inv.given("duration") && !inv.given("steps")) throw UsageError("give --duration (or --steps)");
     loaded.state.config = config;
-    Simulation sim(std::move(loaded.state));
-    const std::int64_t n = steps > 0 ? steps : static_cast<std::int64_t>(std::llround(duration / sim.dt()));
-    if (n == 0 && !inv.given("duration") && !inv.given("steps"))
-      throw UsageError("give --duration or --steps");
-    const std::int64_t first = sim.state().step;
-    Progress progress(!inv.quiet(), first, first + n);
-    for (std::int64_t k = 0; k < n; ++k) {
-      sim.step();
-      progress.update(sim.state().step, sim.state().time);
-    }
-    progress.finish();
+    const bool driven = loaded.state.particles.find_group(drive.group) >= 0 && (drive.mode != "off" || drive.servo);
+    Simulation sim = [&] {
+      try {
+        return Simulation(std::move(loaded.state));
+      } catch (const UsageError&) {
+        throw;
+      } catch (const Error& e) {
+        throw Error(in + ": " + e.what());  // the scene in the file is at fault: name it
+      }
+    }();
     Provenance prov = inv.provenance();
     prov.add_parent(in);
-    write_checkpoint(out, sim.snapshot(), s.persistent_values(), prov);
+
+    if (!driven) {
+      const std::int64_t n = steps > 0 ? steps : static_cast<std::int64_t>(std::llround(duration / sim.dt()));
+      const std::int64_t first = sim.state().step;
+      Progress progress(!inv.quiet(), first, first + n);
+      install_stop_handlers();
+      for (std::int64_t k = 0; k < n && !stop_requested(); ++k) {
+        sim.step();
+        progress.update(sim.state().step, sim.state().time);
+      }
+      progress.finish();
+      write_checkpoint(out, sim.snapshot(), s.persistent_values(), prov);
+      return;
+    }
+
+    ShearDrive shear_drive(drive, sim.state());
+    read_parts(in, {&shear_drive});
+    LayerProbe probe(sim.state(), scene);
+    const double run_time = steps > 0 ? steps * sim.dt() : duration;
+    ShearProtocol protocol(sim, shear_drive, {}, probe, slip, output, out, s.persistent_values(), prov);
+    const ShearRunResult result = protocol.run(run_time, !inv.quiet());
+    protocol.write_state(out);
+    if (!series_path.empty())
+      protocol.series().write(series_path, prov, [&](const h5::File& f) { write_slip_events(f, result.events); });
+
+    const auto& mu = protocol.series().column("mu");
+    const auto& inertia = protocol.series().column("inertia_number");
+    double mu_mean = 0, inertia_max = 0;
+    for (std::size_t k = 0; k < mu.size(); ++k) {
+      mu_mean += mu[k] / mu.size();
+      inertia_max = std::max(inertia_max, inertia[k]);
+    }
+    std::printf("stopped: %s at t = %g (step %lld, dt %g)\n", result.stop_reason.c_str(), sim.state().time,
+                static_cast<long long>(sim.state().step), sim.dt());
+    std::printf("mean mu: %.4f  max inertia number: %.3g\n", mu_mean, inertia_max);
+    std::printf("%-9s %-10s %-10s %-8s %-8s %-8s %-11s %s\n", "event", "t_start", "t_end", "mu0", "mu1", "drop",
+                "ke_peak", "recurrence");
+    int index = 0;
+    for (const auto& e : result.events)
+      if (e.large)
+        std::printf("%-9d %-10.4f %-10.4f %-8.4f %-8.4f %-8.4f %-11.4g %.4f\n", ++index, e.t_start, e.t_end,
+                    e.mu_start, e.mu_end, e.drop, e.ke_peak, e.recurrence);
+    std::printf("large slips: %d, microslips: %zu\n", index, result.events.size() - index);
+    for (const auto& w : result.written) std::printf("wrote %s\n", w.c_str());
   });
 }

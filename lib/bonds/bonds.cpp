@@ -37,30 +37,30 @@ bool BondTable::bonded(Index a, Index b) const {
 }
 
 double BondTable::accumulate(Particles& p, const Box& box) const {
+  // Energy of bond k, with d = x_b - x_a, s = |d| - |rest| and ref_c = q_c rest (the rest
+  // vector carried by particle c's orientation):
+  //   E = (kn - ks)/2 s^2 + ks/4 (|d - ref_a|^2 + |d - ref_b|^2).
+  // For small deformations this is kn along the bond and ks across it. Each term is unchanged
+  // by a rigid rotation of the pair, and forces and torques are its exact derivatives, so
+  // energy and angular momentum are conserved even when a and b turn differently.
   double energy = 0.0;
   for (std::size_t k = 0; k < size(); ++k) {
     const Index a = i[k], b = j[k];
     const Vec3 d = box.min_image(p.position[b] - p.position[a]);
-    Vec3 ref = rest[k];
-    if (p.rotates(a) || p.rotates(b)) {
-      Quat qa = p.orientation[a], qb = p.orientation[b];
-      if (qa.dot(qb) < 0.0) qb.coeffs() = -qb.coeffs();
-      Quat mean(qa.coeffs() + qb.coeffs());
-      mean.normalize();
-      ref = mean * ref;
-    }
     const double len = d.norm();
-    const Vec3 n = d / len;
-    const Vec3 u = d - ref;
-    const Vec3 un = n * n.dot(u);
-    const Vec3 ut = u - un;
-    const Vec3 f = kn[k] * un + ks[k] * ut;  // on a, toward b when stretched
+    const double stretch = len - rest[k].norm();
+    const double central = kn[k] - ks[k];
+    Vec3 f = (central * stretch / len) * d;  // on a, toward b when stretched
+    energy += 0.5 * central * stretch * stretch;
+    for (const Index c : {a, b}) {
+      const Vec3 ref = p.orientation[c] * rest[k];
+      const Vec3 u = d - ref;
+      f += 0.5 * ks[k] * u;
+      p.torque[c] += 0.5 * ks[k] * ref.cross(d);
+      energy += 0.25 * ks[k] * u.squaredNorm();
+    }
     p.force[a] += f;
     p.force[b] -= f;
-    const Vec3 t = 0.5 * d.cross(f);
-    p.torque[a] += t;
-    p.torque[b] += t;
-    energy += 0.5 * (kn[k] * un.squaredNorm() + ks[k] * ut.squaredNorm());
   }
   return energy;
 }

@@ -10,7 +10,7 @@ namespace gouge {
 
 struct BondTable {
   std::vector<Index> i, j;            // storage indices
-  std::vector<Vec3> rest;             // x_j - x_i at creation, in the frame of the pair
+  std::vector<Vec3> rest;             // x_j - x_i at creation, in the particles' body frames
   std::vector<double> kn, ks;
 
   std::size_t size() const { return i.size(); }
@@ -21,8 +21,9 @@ struct BondTable {
   bool bonded(Index a, Index b) const;
 
   // Adds bond forces and torques to p.force / p.torque; returns the elastic energy.
-  // The reference vector turns with the pair's mean orientation, so a rigidly rotating pair
-  // stores no energy; the shear force acts at the midpoint, conserving angular momentum.
+  // The rest vector is carried by each particle's orientation (half the shear spring each),
+  // so a rigidly rotating pair stores no energy; forces and torques derive from one energy,
+  // conserving energy and angular momentum (details in bonds.cpp).
   double accumulate(Particles& p, const Box& box) const;
 
   // After a permutation of particle storage: old index k now lives at new_of_old[k].

@@ -424,3 +424,10 @@ LoadedCheckpoint read_checkpoint(const std::string& path, const std::vector<Chec
 }
 
 }  // namespace gouge
+
+namespace gouge {
+void read_parts(const std::string& path, const std::vector<CheckpointPart*>& parts) {
+  h5::File f = h5::File::open_read(path);
+  for (auto* part : parts) part->read(f);
+}
+}  // namespace gouge

@@ -4,6 +4,7 @@
 #pragma once
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,12 @@ struct CheckpointPart {
   virtual ~CheckpointPart() = default;
   virtual void write(const h5::File& f) const = 0;
   virtual void read(const h5::File& f) = 0;
+  // A copy holding the current state, for snapshots written later.
+  virtual std::unique_ptr<CheckpointPart> clone() const = 0;
 };
+
+// Reads the saved state of each part from a checkpoint file.
+void read_parts(const std::string& path, const std::vector<CheckpointPart*>& parts);
 
 struct LoadedCheckpoint {
   State state;                                  // config left at defaults: apply `parameters`

@@ -1,0 +1,74 @@
+#include "analysis/layer_observables.hpp"
+
+#include <cmath>
+
+namespace gouge {
+
+LayerProbe::LayerProbe(const State& s, const GougeSceneSettings& scene)
+    : scene_(scene), gouge_(group_members(s.particles, groups::kGouge)) {
+  const Particles& p = s.particles;
+  is_gouge_.assign(p.size(), 0);
+  for (Index i : gouge_) {
+    is_gouge_[i] = 1;
+    const double r = p.radius[i];
+    gouge_volume_ += 4.0 / 3.0 * M_PI * r * r * r;
+    gouge_mass_ += p.mass[i];
+    mean_diameter_ += 2.0 * r;
+  }
+  mean_diameter_ /= gouge_.size();
+  particle_density_ = gouge_mass_ / gouge_volume_;
+}
+
+double LayerProbe::coordination(const Simulation& sim) const {
+  const PairList& pl = sim.pairs();
+  long ends = 0;
+  const Index n = static_cast<Index>(is_gouge_.size());
+  for (Index i = 0; i < n; ++i)
+    for (Index k = pl.first(i); k < pl.last(i); ++k)
+      if (pl.touching[k]) ends += is_gouge_[i] + is_gouge_[pl.partner[k]];
+  return static_cast<double>(ends) / gouge_.size();
+}
+
+LayerSample LayerProbe::sample(const Simulation& sim, const ShearDrive& drive, double shear_velocity) const {
+  const State& s = sim.state();
+  LayerSample out{};
+  out.displacement = drive.displacement();
+  out.shear_stress = drive.shear_stress();
+  out.normal_stress = drive.normal_stress();
+  out.mu = out.normal_stress != 0.0 ? out.shear_stress / out.normal_stress : 0.0;
+  out.thickness = measure_layer(s, scene_).thickness;
+  const double area = s.box.edges[0] * s.box.edges[2];
+  out.packing_fraction = gouge_volume_ / (area * out.thickness);
+  double ke = 0.0;
+  for (Index i : gouge_) ke += 0.5 * s.particles.mass[i] * s.particles.velocity[i].squaredNorm();
+  out.gouge_ke = ke;
+  out.coordination = coordination(sim);
+  // Inertia number I = (V / h) d sqrt(rho_s / sigma_n) (GDR MiDi, Eur. Phys. J. E 14 (2004) 341).
+  const double sigma = std::abs(out.normal_stress) > 0 ? std::abs(out.normal_stress) : 1.0;
+  out.inertia_number = shear_velocity / out.thickness * mean_diameter_ * std::sqrt(particle_density_ / sigma);
+  return out;
+}
+
+}  // namespace gouge
+
+namespace gouge {
+
+OverlapStats overlap_stats(const Simulation& sim) {
+  const Particles& p = sim.state().particles;
+  const PairList& pl = sim.pairs();
+  OverlapStats out;
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+    for (Index k = pl.first(i); k < pl.last(i); ++k) {
+      if (!pl.touching[k]) continue;
+      const Index j = pl.partner[k];
+      const double d = sim.state().box.min_image(p.position[j] - p.position[i]).norm();
+      const double frac = (p.radius[i] + p.radius[j] - d) / std::min(p.radius[i], p.radius[j]);
+      ++out.contacts;
+      out.mean_fraction += frac;
+      out.max_fraction = std::max(out.max_fraction, frac);
+    }
+  if (out.contacts) out.mean_fraction /= out.contacts;
+  return out;
+}
+
+}  // namespace gouge

@@ -1,0 +1,54 @@
+// Macroscopic state of the gouge layer at one instant: stresses on the driven row, friction,
+// thickness, packing fraction, kinetic energy, coordination number, inertia number.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "drive/shear_drive.hpp"
+#include "engine/simulation.hpp"
+#include "scene/gouge_scene.hpp"
+
+namespace gouge {
+
+struct LayerSample {
+  double displacement, shear_stress, normal_stress, mu, thickness, packing_fraction, gouge_ke,
+      coordination, inertia_number;
+  std::vector<double> values() const {
+    return {displacement, shear_stress, normal_stress, mu, thickness, packing_fraction, gouge_ke, coordination,
+            inertia_number};
+  }
+  static std::vector<std::string> names() {
+    return {"displacement", "shear_stress", "normal_stress", "mu", "thickness", "packing_fraction",
+            "gouge_kinetic_energy", "coordination_number", "inertia_number"};
+  }
+};
+
+class LayerProbe {
+ public:
+  LayerProbe(const State& s, const GougeSceneSettings& scene);
+  LayerSample sample(const Simulation& sim, const ShearDrive& drive, double shear_velocity) const;
+  // Contacts per gouge particle (each gouge end of a touching pair counts once).
+  double coordination(const Simulation& sim) const;
+  double gouge_volume() const { return gouge_volume_; }
+  double gouge_mass() const { return gouge_mass_; }
+  double mean_diameter() const { return mean_diameter_; }
+  double particle_density() const { return particle_density_; }
+
+ private:
+  GougeSceneSettings scene_;
+  std::vector<Index> gouge_;
+  std::vector<std::uint8_t> is_gouge_;
+  double gouge_volume_ = 0, gouge_mass_ = 0, mean_diameter_ = 0, particle_density_ = 0;
+};
+
+}  // namespace gouge
+
+namespace gouge {
+
+struct OverlapStats {
+  long contacts = 0;
+  double mean_fraction = 0, max_fraction = 0;  // overlap / smaller radius
+};
+OverlapStats overlap_stats(const Simulation& sim);
+
+}  // namespace gouge

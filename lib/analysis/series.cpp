@@ -1,0 +1,69 @@
+#include "analysis/series.hpp"
+
+#include "core/error.hpp"
+#include "io/checkpoint.hpp"
+
+namespace gouge {
+
+TimeSeries::TimeSeries(std::vector<std::string> column_names)
+    : names(std::move(column_names)), columns(names.size()) {}
+
+void TimeSeries::add(std::int64_t s, double t, const std::vector<double>& values) {
+  step.push_back(s);
+  time.push_back(t);
+  for (std::size_t c = 0; c < columns.size(); ++c) columns[c].push_back(values.at(c));
+}
+
+const std::vector<double>& TimeSeries::column(const std::string& name) const {
+  for (std::size_t c = 0; c < names.size(); ++c)
+    if (names[c] == name) return columns[c];
+  throw Error("time series has no column '" + name + "'");
+}
+
+void TimeSeries::truncate(std::size_t n) {
+  step.resize(n);
+  time.resize(n);
+  for (auto& c : columns) c.resize(n);
+}
+
+void TimeSeries::write(const std::string& path, const Provenance& provenance,
+                       const std::function<void(const h5::File&)>& extra) const {
+  write_atomically(path, [&](const h5::File& f) {
+    h5::create_group(f, "/h5md");
+    h5::set_attr(f, "/h5md", "version", std::vector<std::int32_t>{1, 1});
+    h5::create_group(f, "/h5md/creator");
+    h5::set_attr(f, "/h5md/creator", "name", std::string("gouge-dem ") + provenance.tool);
+    h5::set_attr(f, "/h5md/creator", "version", provenance.version);
+    h5::create_group(f, "/h5md/modules/gouge");
+    h5::set_attr(f, "/h5md/modules/gouge", "version", std::string(kSchemaVersion));
+    const hsize_t n = rows();
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      const std::string g = "/observables/" + names[c];
+      h5::write(f, g + "/step", step, {{n}});
+      h5::write(f, g + "/time", time, {{n}});
+      h5::write(f, g + "/value", columns[c], {{n}});
+    }
+    provenance.write(f);
+    if (extra) extra(f);
+  });
+}
+
+TimeSeries TimeSeries::read(const std::string& path) {
+  h5::File f = h5::File::open_read(path);
+  if (!h5::exists(f, "/observables")) throw Error(path + ": no /observables group (not a time series)");
+  TimeSeries ts(h5::member_names(f, "/observables"));
+  if (ts.names.empty()) throw Error(path + ": /observables is empty");
+  for (std::size_t c = 0; c < ts.names.size(); ++c) {
+    const std::string g = "/observables/" + ts.names[c];
+    ts.columns[c] = h5::read_doubles(f, g + "/value", {0});
+    if (c == 0) {
+      ts.time = h5::read_doubles(f, g + "/time", {ts.columns[0].size()});
+      ts.step = h5::read_ints(f, g + "/step", {ts.columns[0].size()});
+    } else if (ts.columns[c].size() != ts.time.size()) {
+      throw Error(path + ": observable " + ts.names[c] + " has a different length");
+    }
+  }
+  return ts;
+}
+
+}  // namespace gouge

@@ -1,0 +1,94 @@
+#include "analysis/slip_events.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace gouge {
+
+void SlipSettings::register_keys(ConfigSchema& s) {
+  s.add("slip.noise", &noise, "hysteresis band of the slip detector (mu units)", Range::positive());
+  s.add("slip.large_drop", &large_drop, "smallest mu drop counted as a large slip", Range::positive());
+}
+
+std::optional<SlipEvent> SlipDetector::feed(double t, double mu, double ke) {
+  if (!started_) {
+    started_ = true;
+    t_ext_ = t;
+    mu_ext_ = mu;
+    ke_max_ = ke;
+    return std::nullopt;
+  }
+  if (!falling_) {
+    if (mu >= mu_ext_) {
+      t_ext_ = t;
+      mu_ext_ = mu;
+    } else if (mu < mu_ext_ - s_.noise) {  // the maximum was a peak: a fall begins there
+      falling_ = true;
+      t_peak_ = t_ext_;
+      mu_peak_ = mu_ext_;
+      t_ext_ = t;
+      mu_ext_ = mu;
+      ke_max_ = ke;
+    }
+    return std::nullopt;
+  }
+  ke_max_ = std::max(ke_max_, ke);
+  if (mu <= mu_ext_) {
+    t_ext_ = t;
+    mu_ext_ = mu;
+    return std::nullopt;
+  }
+  if (mu <= mu_ext_ + s_.noise) return std::nullopt;
+  // The minimum was a trough: the event is complete.
+  SlipEvent e{t_peak_, t_ext_, mu_peak_, mu_ext_, mu_peak_ - mu_ext_, ke_max_, false, 0.0};
+  e.large = e.drop >= s_.large_drop;
+  if (e.large) {
+    e.recurrence = last_large_onset_ >= 0.0 ? e.t_start - last_large_onset_ : 0.0;
+    last_large_onset_ = e.t_start;
+  }
+  events_.push_back(e);
+  falling_ = false;
+  t_ext_ = t;
+  mu_ext_ = mu;
+  return e;
+}
+
+std::vector<SlipEvent> detect_slips(const std::vector<double>& t, const std::vector<double>& mu,
+                                    const std::vector<double>& ke, const SlipSettings& s) {
+  SlipDetector d(s);
+  for (std::size_t k = 0; k < t.size(); ++k) d.feed(t[k], mu[k], ke.empty() ? 0.0 : ke[k]);
+  return d.events();
+}
+
+}  // namespace gouge
+
+namespace gouge {
+
+void write_slip_events(const h5::File& f, const std::vector<SlipEvent>& events) {
+  const hsize_t n = events.size();
+  std::vector<double> cols[7];
+  std::vector<std::int8_t> large;
+  for (const auto& e : events) {
+    const double v[7] = {e.t_start, e.t_end, e.mu_start, e.mu_end, e.drop, e.ke_peak, e.recurrence};
+    for (int c = 0; c < 7; ++c) cols[c].push_back(v[c]);
+    large.push_back(e.large ? 1 : 0);
+  }
+  static const char* names[7] = {"t_start", "t_end", "mu_start", "mu_end", "drop", "ke_peak", "recurrence"};
+  for (int c = 0; c < 7; ++c) h5::write(f, std::string("/gouge/slip_events/") + names[c], cols[c], {{n}});
+  h5::write(f, "/gouge/slip_events/large", large, {{n}});
+}
+
+std::vector<SlipEvent> read_slip_events(const h5::File& f) {
+  const std::string g = "/gouge/slip_events/";
+  auto t0 = h5::read_doubles(f, g + "t_start", {0});
+  const hsize_t n = t0.size();
+  auto t1 = h5::read_doubles(f, g + "t_end", {n}), m0 = h5::read_doubles(f, g + "mu_start", {n}),
+       m1 = h5::read_doubles(f, g + "mu_end", {n}), drop = h5::read_doubles(f, g + "drop", {n}),
+       ke = h5::read_doubles(f, g + "ke_peak", {n}), rec = h5::read_doubles(f, g + "recurrence", {n});
+  auto large = h5::read_ints(f, g + "large", {n});
+  std::vector<SlipEvent> out;
+  for (hsize_t k = 0; k < n; ++k) out.push_back({t0[k], t1[k], m0[k], m1[k], drop[k], ke[k], large[k] != 0, rec[k]});
+  return out;
+}
+
+}  // namespace gouge

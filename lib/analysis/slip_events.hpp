@@ -1,0 +1,52 @@
+// Slip events in a friction series: alternating peaks and troughs that differ by more than a
+// noise band (hysteresis), each peak-to-trough fall an event; large if the drop exceeds a
+// threshold, a microslip otherwise. Used online by shear and offline by clock-advance.
+#pragma once
+#include <optional>
+#include <vector>
+
+#include "config/schema.hpp"
+#include "io/h5.hpp"
+
+namespace gouge {
+
+struct SlipSettings {
+  double noise = 0.004;       // falls and rises smaller than this are ignored as noise
+  double large_drop = 0.02;   // a fall of mu at least this large is a large slip
+  void register_keys(ConfigSchema& schema);
+};
+
+struct SlipEvent {
+  double t_start, t_end;    // time of the peak (onset) and of the trough (end)
+  double mu_start, mu_end;
+  double drop;              // mu_start - mu_end
+  double ke_peak;           // largest gouge kinetic energy between onset and end
+  bool large;
+  double recurrence;        // large events: time since the previous large onset (0 for the first)
+};
+
+class SlipDetector {
+ public:
+  explicit SlipDetector(SlipSettings s) : s_(s) {}
+  // Feeds one sample; returns an event once its trough is confirmed (mu rose by noise again).
+  std::optional<SlipEvent> feed(double t, double mu, double ke);
+  const std::vector<SlipEvent>& events() const { return events_; }
+
+ private:
+  SlipSettings s_;
+  bool started_ = false, falling_ = false;
+  double t_ext_ = 0, mu_ext_ = 0;      // current extreme candidate (max while rising, min while falling)
+  double t_peak_ = 0, mu_peak_ = 0;    // confirmed peak of the current fall
+  double ke_max_ = 0;
+  double last_large_onset_ = -1.0;
+  std::vector<SlipEvent> events_;
+};
+
+// Stores events as /gouge/slip_events/{t_start, t_end, mu_start, mu_end, drop, ke_peak, large, recurrence}.
+void write_slip_events(const h5::File& f, const std::vector<SlipEvent>& events);
+std::vector<SlipEvent> read_slip_events(const h5::File& f);
+
+std::vector<SlipEvent> detect_slips(const std::vector<double>& t, const std::vector<double>& mu,
+                                    const std::vector<double>& ke, const SlipSettings& s);
+
+}  // namespace gouge

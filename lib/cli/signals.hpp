@@ -1,0 +1,9 @@
+// SIGINT and SIGTERM ask a long run to stop at the next step, write its state and exit.
+#pragma once
+
+namespace gouge {
+
+void install_stop_handlers();
+bool stop_requested();
+
+}  // namespace gouge

@@ -1,0 +1,84 @@
+#include "drive/shear_drive.hpp"
+
+#include <algorithm>
+
+#include "core/error.hpp"
+
+namespace gouge {
+
+std::vector<Index> group_members(const Particles& p, const std::string& group) {
+  const int g = p.find_group(group);
+  if (g < 0) throw Error("the scene has no group '" + group + "'");
+  std::vector<Index> out;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.group[i] == g) out.push_back(static_cast<Index>(i));
+  if (out.empty()) throw Error("group '" + group + "' is empty");
+  return out;
+}
+
+void DriveSettings::register_keys(ConfigSchema& s) {
+  s.add("drive.mode", &mode, "shear drive of the driver's top row", {"kinematic", "spring", "off"});
+  s.add("drive.velocity", &velocity, "shear velocity in +X (L0/t0)", Range::non_negative());
+  s.add("drive.spring_stiffness", &spring_stiffness, "spring mode: drive spring stiffness", Range::positive());
+  s.add("drive.group", &group, "group of kinematic particles that is driven");
+  s.add("servo.enabled", &servo, "hold the normal stress with a velocity servo on the driven row");
+  s.add("servo.normal_stress", &normal_stress, "target normal stress", Range::positive());
+  s.add("servo.gain", &servo_gain, "servo gain: v_y = -gain (target - measured)", Range::positive());
+  s.add("servo.max_speed", &servo_max_speed, "servo speed limit", Range::positive());
+}
+
+ShearDrive::ShearDrive(const DriveSettings& settings, const State& state)
+    : settings_(settings), members_(group_members(state.particles, settings.group)) {
+  for (Index i : members_) {
+    if (!state.particles.is_kinematic(i))
+      throw Error("drive group '" + settings.group + "' holds particles that are not kinematic");
+    row_mass_ += state.particles.mass[i];
+  }
+  area_ = state.box.edges[0] * state.box.edges[2];
+  measure(state);
+}
+
+void ShearDrive::measure(const State& s) {
+  Vec3 f = Vec3::Zero();
+  for (Index i : members_) f += s.particles.force[i];
+  normal_stress_ = f[1] / area_;
+  shear_stress_ = -f[0] / area_;
+}
+
+void ShearDrive::before_step(Simulation& sim) {
+  State& s = sim.state();
+  measure(s);
+  const double dt = sim.dt();
+  double vx = 0.0, vy = 0.0;
+  if (settings_.mode == "kinematic") {
+    vx = settings_.velocity;
+  } else if (settings_.mode == "spring") {
+    // The row moves as one body in X: M a = k (x_load - x_row) + F_x (symplectic Euler).
+    const double fx = -shear_stress_ * area_;
+    load_point_ += settings_.velocity * dt;
+    row_velocity_x_ += dt * (settings_.spring_stiffness * (load_point_ - displacement_) + fx) / row_mass_;
+    vx = row_velocity_x_;
+  }
+  if (settings_.servo) {
+    vy = -settings_.servo_gain * (settings_.normal_stress - normal_stress_);
+    vy = std::clamp(vy, -settings_.servo_max_speed, settings_.servo_max_speed);
+  }
+  for (Index i : members_) s.particles.velocity[i] = Vec3(vx, vy, 0.0);
+  displacement_ += vx * dt;
+}
+
+void ShearDrive::write(const h5::File& f) const {
+  h5::create_group(f, "/gouge/drive");
+  h5::set_attr(f, "/gouge/drive", "displacement", displacement_);
+  h5::set_attr(f, "/gouge/drive", "load_point", load_point_);
+  h5::set_attr(f, "/gouge/drive", "row_velocity_x", row_velocity_x_);
+}
+
+void ShearDrive::read(const h5::File& f) {
+  if (!h5::exists(f, "/gouge/drive")) return;  // a scene never sheared starts from zero travel
+  displacement_ = std::stod(h5::attr_text(f, "/gouge/drive", "displacement"));
+  load_point_ = std::stod(h5::attr_text(f, "/gouge/drive", "load_point"));
+  row_velocity_x_ = std::stod(h5::attr_text(f, "/gouge/drive", "row_velocity_x"));
+}
+
+}  // namespace gouge

@@ -1,0 +1,176 @@
+#include "protocol/shear_protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "cli/progress.hpp"
+#include "cli/signals.hpp"
+#include "core/error.hpp"
+
+namespace gouge {
+
+void ShearOutputSettings::register_keys(ConfigSchema& s) {
+  s.add("output.series_every", &series_every, "time-series sampling interval", Range::positive(), false);
+  s.add("output.checkpoint_every", &checkpoint_every, "interval of the rolling restart file STEM.restart.h5 (0 = off)",
+        Range::non_negative(), false);
+  s.add("output.checkpoint_times", &checkpoint_times, "comma-separated times for checkpoints STEM.t<TIME>.h5", {},
+        false);
+  s.add("output.stick_fraction", &stick_fraction,
+        "write STEM.stickNN.h5 at this fraction of every stick phase (0 = off)", Range::unit(), false);
+  s.add("output.stick_snapshot_every", &stick_snapshot_every, "time resolution of stick-phase checkpoints",
+        Range::positive(), false);
+  s.add("output.stop_after_events", &stop_after_events, "stop after this many large slips (0 = never)",
+        Range{0, 1e9}, false);
+}
+
+ShearProtocol::ShearProtocol(Simulation& sim, ShearDrive& drive, std::vector<Controller*> extra_controllers,
+                             const LayerProbe& probe, const SlipSettings& slip, const ShearOutputSettings& out,
+                             std::string out_path, std::map<std::string, std::string> parameters,
+                             Provenance provenance)
+    : sim_(sim),
+      drive_(drive),
+      probe_(probe),
+      detector_(slip),
+      out_(out),
+      out_path_(std::move(out_path)),
+      parameters_(std::move(parameters)),
+      provenance_(std::move(provenance)),
+      series_(LayerSample::names()) {
+  controllers_.push_back(&drive_);
+  for (auto* c : extra_controllers) controllers_.push_back(c);
+  stem_ = out_path_;
+  if (stem_.size() > 3 && stem_.compare(stem_.size() - 3, 3, ".h5") == 0) stem_.resize(stem_.size() - 3);
+  shear_velocity_ = drive_.shear_velocity();
+}
+
+std::vector<const CheckpointPart*> ShearProtocol::parts() const {
+  return std::vector<const CheckpointPart*>(controllers_.begin(), controllers_.end());
+}
+
+void ShearProtocol::write_state(const std::string& path) const {
+  write_checkpoint(path, sim_.snapshot(), parameters_, provenance_, parts());
+}
+
+ShearProtocol::Snapshot ShearProtocol::take_snapshot() const {
+  Snapshot s{sim_.snapshot(), {}};
+  for (const auto* c : controllers_) s.parts.push_back(c->clone());
+  return s;
+}
+
+void ShearProtocol::write_snapshot(const Snapshot& snap, const std::string& path,
+                                   const std::map<std::string, std::string>& extra) const {
+  std::vector<const CheckpointPart*> ps;
+  for (const auto& p : snap.parts) ps.push_back(p.get());
+  // Stick metadata (when and where in the cycle) goes into /gouge/stick.
+  struct Meta : CheckpointPart {
+      std::map<std::string, std::string> values;
+      void write(const h5::File& f) const override {
+        h5::create_group(f, "/gouge/stick");
+        for (const auto& [k, v] : values) h5::set_attr(f, "/gouge/stick", k, v);
+      }
+      void read(const h5::File&) override {}
+      std::unique_ptr<CheckpointPart> clone() const override { return std::make_unique<Meta>(*this); }
+  } meta;
+  meta.values = extra;
+  if (!extra.empty()) ps.push_back(&meta);
+  write_checkpoint(path, snap.state, parameters_, provenance_, ps);
+}
+
+void ShearProtocol::on_large_slip(const SlipEvent& e, ShearRunResult& result) {
+  if (out_.stick_fraction > 0.0 && last_slip_end_ >= 0.0 && !stick_snapshots_.empty()) {
+    const double target = last_slip_end_ + out_.stick_fraction * (e.t_start - last_slip_end_);
+    const Snapshot* best = nullptr;
+    for (const auto& s : stick_snapshots_)
+      if (s.state.time <= e.t_start && (!best || std::abs(s.state.time - target) < std::abs(best->state.time - target)))
+        best = &s;
+    if (best) {
+      char name[32];
+      std::snprintf(name, sizeof name, ".stick%02d.h5", ++stick_count_);
+      const std::string path = stem_ + name;
+      const double fraction = (best->state.time - last_slip_end_) / (e.t_start - last_slip_end_);
+      write_snapshot(*best, path,
+                     {{"stick_start", format_double(last_slip_end_)},
+                      {"slip_onset", format_double(e.t_start)},
+                      {"slip_end", format_double(e.t_end)},
+                      {"mu_drop", format_double(e.drop)},
+                      {"recurrence", format_double(e.recurrence)},
+                      {"fraction", format_double(fraction)},
+                      {"time", format_double(best->state.time)}});
+      result.written.push_back(path);
+    }
+  }
+  last_slip_end_ = e.t_end;
+  stick_snapshots_.erase(std::remove_if(stick_snapshots_.begin(), stick_snapshots_.end(),
+                                        [&](const Snapshot& s) { return s.state.time <= e.t_end; }),
+                         stick_snapshots_.end());
+}
+
+ShearRunResult ShearProtocol::run(double duration, bool show_progress) {
+  ShearRunResult result;
+  result.stop_reason = "duration";
+  const double dt = sim_.dt();
+  auto steps_of = [&](double t) { return std::max<std::int64_t>(1, std::llround(t / dt)); };
+  const std::int64_t first = sim_.state().step;
+  const std::int64_t total = std::llround(duration / dt);
+  const std::int64_t sample_every = steps_of(out_.series_every);
+  const std::int64_t checkpoint_every = out_.checkpoint_every > 0 ? steps_of(out_.checkpoint_every) : 0;
+  const std::int64_t snapshot_every = steps_of(out_.stick_snapshot_every);
+  std::vector<std::int64_t> scheduled;
+  {
+    std::string list = out_.checkpoint_times;
+    std::replace(list.begin(), list.end(), ',', ' ');
+    std::istringstream in(list);
+    for (std::string word; in >> word;) {
+      char* end = nullptr;
+      const double t = std::strtod(word.c_str(), &end);
+      if (*end != '\0' || !std::isfinite(t)) throw UsageError("bad time '" + word + "' in output.checkpoint_times");
+      scheduled.push_back(std::llround((t - sim_.state().time) / dt));
+    }
+  }
+  install_stop_handlers();
+  Progress progress(show_progress, first, first + total);
+  double mu = 0.0;
+  int large_events = 0;
+  auto record = [&] {
+    const LayerSample s = probe_.sample(sim_, drive_, shear_velocity_);
+    series_.add(sim_.state().step, sim_.state().time, s.values());
+    mu = s.mu;
+    if (auto e = detector_.feed(sim_.state().time, s.mu, s.gouge_ke)) {
+      result.events.push_back(*e);
+      if (e->large) {
+        ++large_events;
+        on_large_slip(*e, result);
+      }
+    }
+  };
+  record();
+  for (std::int64_t k = 1; k <= total; ++k) {
+    if (stop_requested()) {
+      result.stop_reason = "signal";
+      break;
+    }
+    for (auto* c : controllers_) c->before_step(sim_);
+    sim_.step();
+    if (k % sample_every == 0) {
+      record();
+      if (out_.stop_after_events > 0 && large_events >= out_.stop_after_events) {
+        result.stop_reason = "events";
+        break;
+      }
+    }
+    if (out_.stick_fraction > 0.0 && k % snapshot_every == 0) stick_snapshots_.push_back(take_snapshot());
+    if (checkpoint_every && k % checkpoint_every == 0) write_state(stem_ + ".restart.h5");
+    for (std::int64_t s : scheduled)
+      if (s == k) {
+        const std::string path = stem_ + ".t" + format_double(sim_.state().time) + ".h5";
+        write_state(path);
+        result.written.push_back(path);
+      }
+    progress.update(sim_.state().step, sim_.state().time, "mu", mu);
+  }
+  progress.finish();
+  return result;
+}
+
+}  // namespace gouge

@@ -1,0 +1,70 @@
+// The shearing run shared by shear (and later perturb): steps the simulation under its
+// controllers, samples the layer into a time series, detects slips online, and writes
+// periodic, scheduled and stick-phase checkpoints; stops on a signal or after N large slips.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "analysis/layer_observables.hpp"
+#include "analysis/series.hpp"
+#include "analysis/slip_events.hpp"
+#include "config/schema.hpp"
+#include "drive/controller.hpp"
+
+namespace gouge {
+
+struct ShearOutputSettings {
+  double series_every = 0.002;       // sampling interval of the time series
+  double checkpoint_every = 0.0;     // rolling restart file STEM.restart.h5 (0 = none)
+  std::string checkpoint_times = ""; // comma-separated times: STEM.t<time>.h5
+  double stick_fraction = 0.0;       // >0: STEM.stickNN.h5 at this fraction of every stick phase
+  double stick_snapshot_every = 0.01;  // resolution of the stick-phase checkpoints (time)
+  long stop_after_events = 0;        // stop once this many large slips were seen (0 = never)
+  void register_keys(ConfigSchema& schema);
+};
+
+struct ShearRunResult {
+  std::string stop_reason;  // "duration", "events", "signal"
+  std::vector<SlipEvent> events;
+  std::vector<std::string> written;  // checkpoint files written besides --out
+};
+
+class ShearProtocol {
+ public:
+  ShearProtocol(Simulation& sim, ShearDrive& drive, std::vector<Controller*> extra_controllers,
+                const LayerProbe& probe, const SlipSettings& slip, const ShearOutputSettings& out,
+                std::string out_path, std::map<std::string, std::string> parameters, Provenance provenance);
+
+  ShearRunResult run(double duration, bool show_progress);
+  const TimeSeries& series() const { return series_; }
+  void write_state(const std::string& path) const;
+
+ private:
+  struct Snapshot {
+    State state;
+    std::vector<std::unique_ptr<CheckpointPart>> parts;
+  };
+  Snapshot take_snapshot() const;
+  void write_snapshot(const Snapshot& s, const std::string& path, const std::map<std::string, std::string>& extra) const;
+  void on_large_slip(const SlipEvent& e, ShearRunResult& result);
+  std::vector<const CheckpointPart*> parts() const;
+
+  Simulation& sim_;
+  ShearDrive& drive_;
+  std::vector<Controller*> controllers_;
+  const LayerProbe& probe_;
+  SlipDetector detector_;
+  ShearOutputSettings out_;
+  std::string out_path_, stem_;
+  std::map<std::string, std::string> parameters_;
+  Provenance provenance_;
+  TimeSeries series_;
+  double shear_velocity_;
+  std::vector<Snapshot> stick_snapshots_;
+  double last_slip_end_ = -1.0;
+  int stick_count_ = 0;
+};
+
+}  // namespace gouge

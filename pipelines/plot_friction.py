@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""Plots the friction coefficient mu(t) of a shear time series with its detected slip events.
+
+usage: plot_friction.py SERIES.h5 OUT.png [--title TEXT]
+"""
+import argparse
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("series")
+    parser.add_argument("out")
+    parser.add_argument("--title", default="")
+    args = parser.parse_args()
+    try:
+        f = h5py.File(args.series, "r")
+        t = f["observables/mu/time"][...]
+        mu = f["observables/mu/value"][...]
+        ke = f["observables/gouge_kinetic_energy/value"][...]
+        events = f["gouge/slip_events"] if "gouge/slip_events" in f else None
+    except (OSError, KeyError) as err:
+        sys.exit(f"plot_friction.py: {args.series}: {err}")
+
+    fig, (ax, ax_ke) = plt.subplots(2, 1, sharex=True, figsize=(9, 5.5), height_ratios=[3, 1])
+    ax.plot(t, mu, lw=0.8, color="k", label="reference")
+    n_large = 0
+    if events is not None and len(events["t_start"]) > 0:
+        large = events["large"][...].astype(bool)
+        t0, t1 = events["t_start"][...], events["t_end"][...]
+        m0, m1 = events["mu_start"][...], events["mu_end"][...]
+        n_large = int(large.sum())
+        ax.plot(t0[large], m0[large], "v", color="tab:red", ms=6, label=f"large slip onset ({n_large})")
+        ax.plot(t1[large], m1[large], "^", color="tab:blue", ms=5, label="large slip end")
+        if (~large).any():
+            ax.plot(t0[~large], m0[~large], ".", color="tab:orange", ms=3, label=f"microslip ({int((~large).sum())})")
+    ax.set_ylabel(r"friction coefficient $\mu$")
+    ax.legend(loc="lower right", fontsize=8)
+    if args.title:
+        ax.set_title(args.title)
+    ax_ke.semilogy(t, ke, lw=0.7, color="tab:gray")
+    ax_ke.set_ylabel("gouge KE")
+    ax_ke.set_xlabel(r"time [$t_0$]")
+    fig.text(0.01, 0.01, f"source: {args.series}", fontsize=6, color="gray")
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=130)
+    print(f"wrote {args.out} ({len(t)} samples, {n_large} large slips)")
+
+
+if __name__ == "__main__":
+    main()

@@ -3,14 +3,14 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := all
 
 CXX      ?= g++
-OPT      ?= -O3 -march=x86-64-v2
+OPT      ?= -O3 -march=native
 SAN      ?=
 VERSION  := $(shell git describe --always --dirty --tags 2>/dev/null || echo unknown)
 HDF5_INC := /usr/include/hdf5/serial
 HDF5_LIB := /usr/lib/x86_64-linux-gnu/hdf5/serial
 BUILD    := build$(if $(SAN),-san)
-CXXFLAGS := -std=c++17 $(OPT) -g -fopenmp -Wall -Wextra -Wno-unknown-pragmas -Ilib -I/usr/include/eigen3 \
-            -I$(HDF5_INC) -DGOUGE_VERSION='"$(VERSION)"' -MMD -MP $(if $(SAN),-fsanitize=$(SAN) -fno-omit-frame-pointer)
+CXXFLAGS := -std=c++17 $(OPT) -g -fopenmp -Wall -Wextra -Wno-unknown-pragmas -Ilib -isystem /usr/include/eigen3 \
+            -isystem $(HDF5_INC) -DGOUGE_VERSION='"$(VERSION)"' -MMD -MP $(if $(SAN),-fsanitize=$(SAN) -fno-omit-frame-pointer)
 LDFLAGS  := -fopenmp -L$(HDF5_LIB) $(if $(SAN),-fsanitize=$(SAN))
 LDLIBS   := -lhdf5 -lboost_program_options
 
@@ -23,6 +23,7 @@ TEST_OBJ := $(TEST_SRC:%.cpp=$(BUILD)/%.o)
 PYTHON   := /usr/bin/python3
 
 include mk/deps.mk
+include pipelines/quick.mk
 
 .PHONY: all test help clean deps
 all: deps $(BINS)
@@ -30,9 +31,17 @@ all: deps $(BINS)
 help:
 	@echo "make            build bin/ (installs missing Debian packages when run as root)"
 	@echo "make test       build and run the test suite (SAN=address,undefined for sanitizers)"
+	@echo "make demo       shear the prepared quick scene for DEMO_TIME (4) t0 and plot mu(t) to runs/demo/mu.png"
+	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
 	@echo "make clean      remove build products"
 
-$(BUILD)/%.o: %.cpp | deps
+# Objects depend on the compiler flags too: mixing Eigen code built for different vector
+# widths breaks alignment assumptions.
+FLAGS_STAMP := $(BUILD)/.flags-$(shell echo '$(CXX) $(CXXFLAGS)' | md5sum | cut -c1-12)
+$(FLAGS_STAMP):
+	@mkdir -p $(BUILD) && rm -f $(BUILD)/.flags-* && touch $@
+
+$(BUILD)/%.o: %.cpp $(FLAGS_STAMP) | deps
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS) -c $< -o $@
 

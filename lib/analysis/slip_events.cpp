@@ -8,6 +8,21 @@ namespace gouge {
 void SlipSettings::register_keys(ConfigSchema& s) {
   s.add("slip.noise", &noise, "hysteresis band of the slip detector (mu units)", Range::positive());
   s.add("slip.large_drop", &large_drop, "smallest mu drop counted as a large slip", Range::positive());
+  s.add("slip.merge_time", &merge_time,
+        "a fall that begins within this time after the previous one ended continues it", Range::non_negative());
+}
+
+std::optional<SlipEvent> SlipDetector::emit() {
+  SlipEvent e = *pending_;
+  pending_.reset();
+  e.drop = e.mu_start - e.mu_end;
+  e.large = e.drop >= s_.large_drop;
+  if (e.large) {
+    e.recurrence = last_large_onset_ >= 0.0 ? e.t_start - last_large_onset_ : 0.0;
+    last_large_onset_ = e.t_start;
+  }
+  events_.push_back(e);
+  return e;
 }
 
 std::optional<SlipEvent> SlipDetector::feed(double t, double mu, double ke) {
@@ -18,6 +33,11 @@ std::optional<SlipEvent> SlipDetector::feed(double t, double mu, double ke) {
     ke_max_ = ke;
     return std::nullopt;
   }
+  // A pending event is final once no new fall began within merge_time of its end.
+  std::optional<SlipEvent> out;
+  if (pending_ && t > pending_->t_end + s_.merge_time && !(falling_ && t_peak_ <= pending_->t_end + s_.merge_time))
+    out = emit();
+
   if (!falling_) {
     if (mu >= mu_ext_) {
       t_ext_ = t;
@@ -30,33 +50,41 @@ std::optional<SlipEvent> SlipDetector::feed(double t, double mu, double ke) {
       mu_ext_ = mu;
       ke_max_ = ke;
     }
-    return std::nullopt;
+    return out;
   }
   ke_max_ = std::max(ke_max_, ke);
   if (mu <= mu_ext_) {
     t_ext_ = t;
     mu_ext_ = mu;
-    return std::nullopt;
+    return out;
   }
-  if (mu <= mu_ext_ + s_.noise) return std::nullopt;
-  // The minimum was a trough: the event is complete.
-  SlipEvent e{t_peak_, t_ext_, mu_peak_, mu_ext_, mu_peak_ - mu_ext_, ke_max_, false, 0.0};
-  e.large = e.drop >= s_.large_drop;
-  if (e.large) {
-    e.recurrence = last_large_onset_ >= 0.0 ? e.t_start - last_large_onset_ : 0.0;
-    last_large_onset_ = e.t_start;
+  if (mu <= mu_ext_ + s_.noise) return out;
+  // The minimum was a trough: this fall is complete; it continues a pending event if it began
+  // within merge_time of that event's end.
+  if (pending_ && t_peak_ <= pending_->t_end + s_.merge_time) {
+    pending_->t_end = t_ext_;
+    pending_->mu_end = std::min(pending_->mu_end, mu_ext_);
+    pending_->ke_peak = std::max(pending_->ke_peak, ke_max_);
+  } else {
+    if (pending_) out = emit();
+    pending_ = SlipEvent{t_peak_, t_ext_, mu_peak_, mu_ext_, 0.0, ke_max_, false, 0.0};
   }
-  events_.push_back(e);
   falling_ = false;
   t_ext_ = t;
   mu_ext_ = mu;
-  return e;
+  return out;
+}
+
+std::optional<SlipEvent> SlipDetector::flush() {
+  if (!pending_) return std::nullopt;
+  return emit();
 }
 
 std::vector<SlipEvent> detect_slips(const std::vector<double>& t, const std::vector<double>& mu,
                                     const std::vector<double>& ke, const SlipSettings& s) {
   SlipDetector d(s);
   for (std::size_t k = 0; k < t.size(); ++k) d.feed(t[k], mu[k], ke.empty() ? 0.0 : ke[k]);
+  d.flush();
   return d.events();
 }
 

@@ -1,6 +1,6 @@
 // Slip events in a friction series: alternating peaks and troughs that differ by more than a
-// noise band (hysteresis), each peak-to-trough fall an event; large if the drop exceeds a
-// threshold, a microslip otherwise. Used online by shear and offline by clock-advance.
+// noise band (hysteresis), each peak-to-trough fall an event (falls that follow each other
+// within merge_time form one); large if the drop exceeds a threshold, a microslip otherwise. Used online by shear and offline by clock-advance.
 #pragma once
 #include <optional>
 #include <vector>
@@ -13,6 +13,7 @@ namespace gouge {
 struct SlipSettings {
   double noise = 0.004;       // falls and rises smaller than this are ignored as noise
   double large_drop = 0.02;   // a fall of mu at least this large is a large slip
+  double merge_time = 0.05;   // falls separated by less than this form one event
   void register_keys(ConfigSchema& schema);
 };
 
@@ -28,8 +29,11 @@ struct SlipEvent {
 class SlipDetector {
  public:
   explicit SlipDetector(SlipSettings s) : s_(s) {}
-  // Feeds one sample; returns an event once its trough is confirmed (mu rose by noise again).
+  // Feeds one sample; returns an event once it is final: its trough confirmed (mu rose by
+  // noise again) and no further fall began within merge_time.
   std::optional<SlipEvent> feed(double t, double mu, double ke);
+  // Ends the series: returns the pending event, if any.
+  std::optional<SlipEvent> flush();
   const std::vector<SlipEvent>& events() const { return events_; }
 
  private:
@@ -39,6 +43,8 @@ class SlipDetector {
   double t_peak_ = 0, mu_peak_ = 0;    // confirmed peak of the current fall
   double ke_max_ = 0;
   double last_large_onset_ = -1.0;
+  std::optional<SlipEvent> pending_;
+  std::optional<SlipEvent> emit();
   std::vector<SlipEvent> events_;
 };
 

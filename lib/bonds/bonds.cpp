@@ -44,7 +44,9 @@ double BondTable::accumulate(Particles& p, const Box& box) const {
   // by a rigid rotation of the pair, and forces and torques are its exact derivatives, so
   // energy and angular momentum are conserved even when a and b turn differently.
   double energy = 0.0;
-  for (std::size_t k = 0; k < size(); ++k) {
+  const std::size_t n = all_active_ ? size() : active_.size();
+  for (std::size_t n_k = 0; n_k < n; ++n_k) {
+    const std::size_t k = all_active_ ? n_k : active_[n_k];
     const Index a = i[k], b = j[k];
     const Vec3 d = box.min_image(p.position[b] - p.position[a]);
     const double len = d.norm();
@@ -53,7 +55,8 @@ double BondTable::accumulate(Particles& p, const Box& box) const {
     Vec3 f = (central * stretch / len) * d;  // on a, toward b when stretched
     energy += 0.5 * central * stretch * stretch;
     for (const Index c : {a, b}) {
-      const Vec3 ref = p.orientation[c] * rest[k];
+      const Quat& q = p.orientation[c];
+      const Vec3 ref = q.w() == 1.0 ? rest[k] : Vec3(q * rest[k]);  // block spheres never turn
       const Vec3 u = d - ref;
       f += 0.5 * ks[k] * u;
       p.torque[c] += 0.5 * ks[k] * ref.cross(d);
@@ -63,6 +66,13 @@ double BondTable::accumulate(Particles& p, const Box& box) const {
     p.force[b] -= f;
   }
   return energy;
+}
+
+void BondTable::select_active(const Particles& p) {
+  active_.clear();
+  for (std::size_t k = 0; k < size(); ++k)
+    if (!(p.is_kinematic(i[k]) && p.is_kinematic(j[k]))) active_.push_back(static_cast<std::uint32_t>(k));
+  all_active_ = false;
 }
 
 void BondTable::remap(const std::vector<Index>& new_of_old) {

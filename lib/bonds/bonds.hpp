@@ -26,11 +26,17 @@ struct BondTable {
   // conserving energy and angular momentum (details in bonds.cpp).
   double accumulate(Particles& p, const Box& box) const;
 
+  // Skips bonds whose ends are both kinematic: their forces move nothing, and they cancel in
+  // any sum over a rigidly moved group. Call again when flags change.
+  void select_active(const Particles& p);
+
   // After a permutation of particle storage: old index k now lives at new_of_old[k].
   void remap(const std::vector<Index>& new_of_old);
 
  private:
   std::vector<Index> partner_start_, partners_;
+  std::vector<std::uint32_t> active_;
+  bool all_active_ = true;
 };
 
 }  // namespace gouge

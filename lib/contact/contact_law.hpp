@@ -19,7 +19,7 @@ struct ContactLaw {
   // Only the tangential part carries per-contact state in the laws shipped so far.
   using History = typename Tangential::History;
 
-  ContactForce evaluate(const ContactGeometry& g, History& h) const {
+  [[gnu::always_inline]] ContactForce evaluate(const ContactGeometry& g, History& h) const {
     const NormalResponse nr = normal.evaluate(g);
     const double fn =
         nr.force - damping.coefficient(nr.tangent_stiffness, g.effective_mass) * g.normal_velocity;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contact/geometry.hpp"
+#include "core/small_angle.hpp"
 
 namespace gouge {
 
@@ -44,7 +45,7 @@ struct TangentialSpring {
   };
 
   // normal_force is the (non-negative) normal force that sets the Coulomb limit.
-  Response evaluate(const ContactGeometry& g, double normal_force, History& h) const {
+  [[gnu::always_inline]] Response evaluate(const ContactGeometry& g, double normal_force, History& h) const {
     const Vec3& n = g.normal;
     Vec3 s = h.spring;
     // Keep the spring in the current tangent plane as the contact rotates: remove the normal
@@ -56,7 +57,8 @@ struct TangentialSpring {
       const double proj2 = s.squaredNorm();
       if (proj2 > 0.0) s *= std::sqrt(len2 / proj2);
       if (g.twist_angle != 0.0) {
-        const double c = std::cos(g.twist_angle), sn = std::sin(g.twist_angle);
+        double sn, c;
+        sin_cos(g.twist_angle, sn, c);
         s = s * c + n.cross(s) * sn;
       }
     }

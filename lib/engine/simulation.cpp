@@ -11,6 +11,7 @@
 #endif
 
 #include "core/error.hpp"
+#include "core/small_angle.hpp"
 
 namespace gouge {
 
@@ -20,9 +21,12 @@ std::string id_text(const Particles& p, Index i) { return "particle id " + std::
 
 // Rotates q by the spin w over dt: q <- exp(w dt / 2) q (w in the lab frame).
 void rotate_orientation(Quat& q, const Vec3& w, double dt) {
-  const double angle = w.norm() * dt;
-  if (angle == 0.0) return;
-  q = Quat(Eigen::AngleAxisd(angle, w / w.norm())) * q;
+  const double rate = w.norm();
+  if (rate == 0.0) return;
+  double s, c;
+  sin_cos(0.5 * rate * dt, s, c);
+  const Vec3 axis = (s / rate) * w;
+  q = Quat(c, axis[0], axis[1], axis[2]) * q;
   q.normalize();
 }
 
@@ -55,6 +59,7 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
                    (groups.empty() || std::find(groups.begin(), groups.end(), p.group[i]) != groups.end());
   }
   s_.bonds.index_partners(n);
+  s_.bonds.select_active(p);
   choose_time_step();
   build_neighbors();
   restore_history();

@@ -132,17 +132,19 @@ ShearRunResult ShearProtocol::run(double duration, bool show_progress) {
   Progress progress(show_progress, first, first + total);
   double mu = 0.0;
   int large_events = 0;
+  auto handle = [&](const std::optional<SlipEvent>& e) {
+    if (!e) return;
+    result.events.push_back(*e);
+    if (e->large) {
+      ++large_events;
+      on_large_slip(*e, result);
+    }
+  };
   auto record = [&] {
     const LayerSample s = probe_.sample(sim_, drive_, shear_velocity_);
     series_.add(sim_.state().step, sim_.state().time, s.values());
     mu = s.mu;
-    if (auto e = detector_.feed(sim_.state().time, s.mu, s.gouge_ke)) {
-      result.events.push_back(*e);
-      if (e->large) {
-        ++large_events;
-        on_large_slip(*e, result);
-      }
-    }
+    handle(detector_.feed(sim_.state().time, s.mu, s.gouge_ke));
   };
   record();
   for (std::int64_t k = 1; k <= total; ++k) {
@@ -170,6 +172,7 @@ ShearRunResult ShearProtocol::run(double duration, bool show_progress) {
     progress.update(sim_.state().step, sim_.state().time, "mu", mu);
   }
   progress.finish();
+  handle(detector_.flush());  // an event still waiting for its merge window
   return result;
 }
 

@@ -1,0 +1,24 @@
+#!/bin/bash
+# Engine throughput on the dense confined shear scene of bench/peers (about 10,000 spheres,
+# linear law with tangential history, friction 0.5, top wall moving in X, periodic X and Z):
+# median particle-steps/s of 5 runs for each thread count.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=/usr/bin/python3
+STEPS=${STEPS:-2000}
+work=runs/bench && mkdir -p $work
+[ -f bench/peers/scene.csv ] || (cd bench/peers && $PY make_scene.py)
+$PY bench/csv_to_scene.py bench/peers/scene.csv bench/peers/scene.json $work/dense.h5 >/dev/null
+n=$($PY -c "import h5py;print(len(h5py.File('$work/dense.h5')['particles/all/radius']))")
+for threads in ${THREADS:-1 2}; do
+  rates=()
+  for rep in 1 2 3 4 5; do
+    start=$(date +%s.%N)
+    bin/shear --in $work/dense.h5 --out $work/dense-end.h5 --steps $STEPS --run.threads $threads -q
+    end=$(date +%s.%N)
+    rates+=($(echo "$n * $STEPS / ($end - $start)" | bc -l))
+  done
+  median=$(printf '%s\n' "${rates[@]}" | sort -g | sed -n 3p)
+  printf 'gouge-dem threads=%d particles=%d steps=%d median_particle_steps_per_s=%.4g (runs: %s)\n' \
+    "$threads" "$n" "$STEPS" "$median" "$(printf '%.3g ' "${rates[@]}")"
+done

@@ -1,0 +1,27 @@
+# The quick preset: prepared states (make prepare) and the demo (make demo).
+QUICK_INI  := data/scenes/quick.ini
+PREPARED   := data/prepared/quick-sheared.h5
+PREP_RUN   := runs/prepare
+DEMO_RUN   := runs/demo
+DEMO_TIME  ?= 4
+SHEAR      := bin/shear
+
+.PHONY: prepare demo
+# Compact (pack), run in fast (V = 0.4 to 11 % strain, as CALIBRATION-NOTES.md found
+# essential), then shear at the preset's velocity into steady stick-slip.
+prepare: bin/pack bin/shear
+	@mkdir -p $(PREP_RUN) data/prepared
+	bin/pack --config $(QUICK_INI) --seed 1 --out $(PREP_RUN)/packed.h5
+	$(SHEAR) --in $(PREP_RUN)/packed.h5 --out $(PREP_RUN)/runin.h5 --duration 1.5 --drive.velocity 0.4
+	$(SHEAR) --in $(PREP_RUN)/runin.h5 --out $(PREP_RUN)/sheared.h5 --duration 4 \
+	  --drive.velocity $$(sed -n 's/^velocity *= *//p' $(QUICK_INI)) --series $(PREP_RUN)/sheared-series.h5
+	cp $(PREP_RUN)/sheared.h5 $(PREPARED)
+
+# From the prepared state: several stick-slip cycles, slip events, mu(t) plot.
+demo: $(DEMO_RUN)/mu.png
+$(DEMO_RUN)/series.h5: $(PREPARED) bin/shear
+	@mkdir -p $(DEMO_RUN)
+	$(SHEAR) --in $(PREPARED) --out $(DEMO_RUN)/end.h5 --duration $(DEMO_TIME) --series $@ \
+	  --output.stick_fraction 0.7
+$(DEMO_RUN)/mu.png: $(DEMO_RUN)/series.h5 pipelines/plot_friction.py
+	$(PYTHON) pipelines/plot_friction.py $< $@ --title "quick preset: reference stick-slip"

@@ -166,4 +166,24 @@ LayerGeometry measure_layer(const State& s, const GougeSceneSettings& settings) 
   return g;
 }
 
+LayerGeometry measure_faces(const State& s, const GougeSceneSettings& settings) {
+  const Particles& p = s.particles;
+  const int g_sub = p.find_group(groups::kSubstrate), g_drv = p.find_group(groups::kDriver);
+  double sub = 0, drv = 0;
+  long nsub = 0, ndrv = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    // Face-row lattice spheres: in contact search, exactly the lattice radius (bumps are drawn
+    // from the gouge distribution, never exactly it).
+    if ((p.flags[i] & kBondOnly) || p.radius[i] != settings.block_radius) continue;
+    if (p.group[i] == g_sub) sub += p.position[i][1], ++nsub;
+    if (p.group[i] == g_drv) drv += p.position[i][1], ++ndrv;
+  }
+  if (!nsub || !ndrv) throw Error("cannot find the block face rows");
+  LayerGeometry g;
+  g.substrate_face_y = sub / nsub;
+  g.driver_face_y = drv / ndrv;
+  g.thickness = g.driver_face_y - g.substrate_face_y - 2.0 * settings.block_radius;
+  return g;
+}
+
 }  // namespace gouge

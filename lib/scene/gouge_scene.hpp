@@ -46,5 +46,8 @@ struct LayerGeometry {
   double thickness;  // gap between the face rows' sphere surfaces (bumps poke into it)
 };
 LayerGeometry measure_layer(const State& s, const GougeSceneSettings& settings);
+// The same from the dynamic face rows themselves (excludes the blocks' elastic shortening);
+// for strain probes.
+LayerGeometry measure_faces(const State& s, const GougeSceneSettings& settings);
 
 }  // namespace gouge

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   std::string out;
   long seed = 1;
   double pack_damping = 50.0, max_duration = 20.0, stress_tolerance = 0.01, speed_tolerance = 2e-3,
-         approach_speed = 5.0, check_every = 0.01;
+         approach_speed = 5.0, check_every = 0.01, pack_friction = -1.0;
   auto& s = fe.schema();
   config.register_keys(s);
   scene.register_keys(s);
@@ -37,12 +37,16 @@ int main(int argc, char** argv) {
   slip.register_keys(s);
   s.add("out", &out, "output checkpoint (HDF5)", {}, false);
   s.add("seed", &seed, "random seed of the scene", Range{0, 9.2e18}, false);
-  s.add("pack.damping", &pack_damping, "background damping of the gouge while compacting", Range::non_negative(), false);
+  s.add("pack.damping", &pack_damping, "background damping of all moving particles while compacting", Range::non_negative(), false);
   s.add("pack.max_duration", &max_duration, "give up compacting after this time", Range::positive(), false);
   s.add("pack.stress_tolerance", &stress_tolerance, "at rest: relative normal-stress error below this",
         Range::positive(), false);
   s.add("pack.speed_tolerance", &speed_tolerance, "at rest: rms gouge speed below this", Range::positive(), false);
-  s.add("pack.approach_speed", &approach_speed, "servo speed limit while compacting", Range::positive(), false);
+  s.add("pack.approach_speed", &approach_speed, "speed of the driving block until it meets the gouge",
+        Range::positive(), false);
+  s.add("pack.friction", &pack_friction,
+        "friction coefficient while compacting (denser packings with less); < 0 keeps contact.mu_*", Range{-1.0, 10.0},
+        false);
   s.add("pack.check_every", &check_every, "interval of the at-rest test", Range::positive(), false);
 
   return fe.main(argc, argv, [&](Invocation& inv) {
@@ -51,13 +55,17 @@ int main(int argc, char** argv) {
     BuiltScene built = build_gouge_scene(scene, static_cast<std::uint64_t>(seed));
     built.state.config = config;
     built.state.config.damping.viscous = pack_damping;
-    built.state.config.damping.groups = groups::kGouge;
+    built.state.config.damping.groups = "";  // every moving particle: blocks ring otherwise
+    if (pack_friction >= 0.0) {
+      built.state.config.contact.mu_static = pack_friction;
+      built.state.config.contact.mu_dynamic = pack_friction;
+    }
     Simulation sim(std::move(built.state));
 
     DriveSettings packing = drive;
     packing.mode = "off";
     packing.servo = true;
-    packing.servo_max_speed = approach_speed;
+    packing.approach_speed = approach_speed;
     ShearDrive servo(packing, sim.state());
     LayerProbe probe(sim.state(), scene);
     const std::vector<Index> gouge_members = group_members(sim.state().particles, groups::kGouge);

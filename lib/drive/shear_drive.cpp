@@ -24,6 +24,8 @@ void DriveSettings::register_keys(ConfigSchema& s) {
   s.add("servo.enabled", &servo, "hold the normal stress with a velocity servo on the driven row");
   s.add("servo.normal_stress", &normal_stress, "target normal stress", Range::positive());
   s.add("servo.gain", &servo_gain, "servo gain: v_y = -gain (target - measured)", Range::positive());
+  s.add("servo.integral_time", &integral_time, "servo integral time (0 = proportional only)",
+        Range::non_negative());
   s.add("servo.max_speed", &servo_max_speed, "servo speed limit", Range::positive());
 }
 
@@ -60,8 +62,19 @@ void ShearDrive::before_step(Simulation& sim) {
     vx = row_velocity_x_;
   }
   if (settings_.servo) {
-    vy = -settings_.servo_gain * (settings_.normal_stress - normal_stress_);
+    const double error = settings_.normal_stress - normal_stress_;
+    const bool approaching = settings_.approach_speed > 0.0 && normal_stress_ < 0.1 * settings_.normal_stress;
+    double integral_part = 0.0;
+    if (settings_.integral_time > 0.0 && !approaching) {
+      error_integral_ += error * dt;
+      // Anti-windup: the integral alone never asks for more than the speed limit.
+      const double limit = settings_.servo_max_speed * settings_.integral_time / settings_.servo_gain;
+      error_integral_ = std::clamp(error_integral_, -limit, limit);
+      integral_part = error_integral_ / settings_.integral_time;
+    }
+    vy = -settings_.servo_gain * (error + integral_part);
     vy = std::clamp(vy, -settings_.servo_max_speed, settings_.servo_max_speed);
+    if (approaching) vy = -settings_.approach_speed;
   }
   for (Index i : members_) s.particles.velocity[i] = Vec3(vx, vy, 0.0);
   displacement_ += vx * dt;
@@ -72,6 +85,7 @@ void ShearDrive::write(const h5::File& f) const {
   h5::set_attr(f, "/gouge/drive", "displacement", displacement_);
   h5::set_attr(f, "/gouge/drive", "load_point", load_point_);
   h5::set_attr(f, "/gouge/drive", "row_velocity_x", row_velocity_x_);
+  h5::set_attr(f, "/gouge/drive", "error_integral", error_integral_);
 }
 
 void ShearDrive::read(const h5::File& f) {
@@ -79,6 +93,8 @@ void ShearDrive::read(const h5::File& f) {
   displacement_ = std::stod(h5::attr_text(f, "/gouge/drive", "displacement"));
   load_point_ = std::stod(h5::attr_text(f, "/gouge/drive", "load_point"));
   row_velocity_x_ = std::stod(h5::attr_text(f, "/gouge/drive", "row_velocity_x"));
+  if (h5::has_attr(f, "/gouge/drive", "error_integral"))
+    error_integral_ = std::stod(h5::attr_text(f, "/gouge/drive", "error_integral"));
 }
 
 }  // namespace gouge

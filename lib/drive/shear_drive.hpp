@@ -15,10 +15,17 @@ struct DriveSettings {
   double spring_stiffness = 1e6;   // spring mode: stiffness between the load point and the row
   bool servo = true;
   double normal_stress = 6000.0;   // target (40 MPa)
-  // Servo: v_y = -gain (sigma_target - sigma_measured), clipped to +-max_speed. The default
-  // gives a time constant h / (gain K) of about 0.01 t0 for a layer of h ~ 5, K ~ 3e6.
+  // Servo (proportional-integral): v_y = -gain (e + I / integral_time), e = sigma_target -
+  // sigma_measured, I = integral of e dt, clipped to +-max_speed. The gain gives a time
+  // constant h / (gain K) of about 0.013 t0 for h ~ 6, K ~ 2.3e6, four times the layer's
+  // elastic transit time h / c; the integral term removes the offset a steadily dilating or
+  // compacting layer would otherwise need (integral_time = 0 switches it off).
   double servo_gain = 2e-4;
+  double integral_time = 0.05;
   double servo_max_speed = 0.5;
+  // While the measured stress is below a tenth of the target (nothing touches yet), close in
+  // at this speed instead (0 = off); pack uses it to reach the loose gouge quickly.
+  double approach_speed = 0.0;
   std::string group = "driver_top";
 
   void register_keys(ConfigSchema& schema);
@@ -52,6 +59,7 @@ class ShearDrive : public Controller {
   double displacement_ = 0.0;   // X travel of the row since the drive began
   double load_point_ = 0.0;     // spring mode: X travel of the load point
   double row_velocity_x_ = 0.0; // spring mode: X velocity of the row
+  double error_integral_ = 0.0; // servo: integral of the stress error
 };
 
 }  // namespace gouge

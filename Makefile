@@ -56,10 +56,10 @@ $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libgouge.a
 	$(CXX) $(LDFLAGS) $^ -o $@ $(LDLIBS) -lgtest -lgtest_main -pthread
 
 test: deps $(BINS) $(BUILD)/unit_tests
-	@start=$$(date +%s.%N); \
+	@start=$$(date +%s); \
 	$(BUILD)/unit_tests --gtest_brief=1 && \
 	BIN=bin $(SHELL) tests/cli/run_all.sh && \
-	end=$$(date +%s.%N); echo "make test: all passed in $$(echo "$$end - $$start" | bc) s"
+	echo "make test: all passed in $$(( $$(date +%s) - start )) s"
 
 clean:
 	rm -rf build build-san bin

@@ -29,6 +29,21 @@ double LayerProbe::coordination(const Simulation& sim) const {
   return static_cast<double>(ends) / gouge_.size();
 }
 
+double LayerProbe::core_packing_fraction(const State& s, const LayerGeometry& g) const {
+  const double margin = 2.0 * scene_.radius_max;
+  const double lo = g.substrate_face_y + scene_.block_radius + margin;
+  const double hi = g.driver_face_y - scene_.block_radius - margin;
+  if (hi <= lo) return 0.0;
+  double solid = 0.0;
+  for (Index i : gouge_) {
+    const double r = s.particles.radius[i], y = s.particles.position[i][1];
+    // Volume of the sphere between the planes: integral of pi (r^2 - (z - y)^2) dz.
+    const double a = std::max(lo, y - r) - y, b = std::min(hi, y + r) - y;
+    if (b > a) solid += M_PI * (r * r * (b - a) - (b * b * b - a * a * a) / 3.0);
+  }
+  return solid / (s.box.edges[0] * s.box.edges[2] * (hi - lo));
+}
+
 LayerSample LayerProbe::sample(const Simulation& sim, const ShearDrive& drive, double shear_velocity) const {
   const State& s = sim.state();
   LayerSample out{};
@@ -36,9 +51,11 @@ LayerSample LayerProbe::sample(const Simulation& sim, const ShearDrive& drive, d
   out.shear_stress = drive.shear_stress();
   out.normal_stress = drive.normal_stress();
   out.mu = out.normal_stress != 0.0 ? out.shear_stress / out.normal_stress : 0.0;
-  out.thickness = measure_layer(s, scene_).thickness;
+  const LayerGeometry geometry = measure_layer(s, scene_);
+  out.thickness = geometry.thickness;
   const double area = s.box.edges[0] * s.box.edges[2];
   out.packing_fraction = gouge_volume_ / (area * out.thickness);
+  out.core_packing_fraction = core_packing_fraction(s, geometry);
   double ke = 0.0;
   for (Index i : gouge_) ke += 0.5 * s.particles.mass[i] * s.particles.velocity[i].squaredNorm();
   out.gouge_ke = ke;

@@ -11,15 +11,15 @@
 namespace gouge {
 
 struct LayerSample {
-  double displacement, shear_stress, normal_stress, mu, thickness, packing_fraction, gouge_ke,
-      coordination, inertia_number;
+  double displacement, shear_stress, normal_stress, mu, thickness, packing_fraction, core_packing_fraction,
+      gouge_ke, coordination, inertia_number;
   std::vector<double> values() const {
-    return {displacement, shear_stress, normal_stress, mu, thickness, packing_fraction, gouge_ke, coordination,
-            inertia_number};
+    return {displacement, shear_stress,   normal_stress, mu,           thickness, packing_fraction,
+            core_packing_fraction, gouge_ke, coordination, inertia_number};
   }
   static std::vector<std::string> names() {
     return {"displacement", "shear_stress", "normal_stress", "mu", "thickness", "packing_fraction",
-            "gouge_kinetic_energy", "coordination_number", "inertia_number"};
+            "core_packing_fraction", "gouge_kinetic_energy", "coordination_number", "inertia_number"};
   }
 };
 
@@ -27,6 +27,9 @@ class LayerProbe {
  public:
   LayerProbe(const State& s, const GougeSceneSettings& scene);
   LayerSample sample(const Simulation& sim, const ShearDrive& drive, double shear_velocity) const;
+  // Solid fraction of the gouge in a slab one largest grain diameter away from both faces
+  // (the boundary roughness does not enter).
+  double core_packing_fraction(const State& s, const LayerGeometry& g) const;
   // Contacts per gouge particle (each gouge end of a touching pair counts once).
   double coordination(const Simulation& sim) const;
   double gouge_volume() const { return gouge_volume_; }

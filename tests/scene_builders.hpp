@@ -1,0 +1,183 @@
+// Helpers shared by the physics and neighbour-list tests: small scenes built directly in C++,
+// packings, brute-force contact search and a least-squares line.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "engine/state.hpp"
+
+namespace gouge::test {
+
+// Linear law with absolute stiffness (no radius scaling), no damping, no friction.
+inline SimConfig linear_config(double kn, double kt = 0.0, double mu = 0.0, double restitution = 1.0) {
+  SimConfig c;
+  c.contact.model = "linear";
+  c.contact.kn = kn;
+  c.contact.kt = kt;
+  c.contact.scale_by_radius = false;
+  c.contact.mu_static = mu;
+  c.contact.mu_dynamic = mu;
+  c.contact.restitution = restitution;
+  return c;
+}
+
+// A large non-periodic box with the given edges.
+inline Box open_box(const Vec3& edges) {
+  Box b;
+  b.edges = edges;
+  b.periodic = {false, false, false};
+  return b;
+}
+
+inline Box periodic_box(const Vec3& edges) {
+  Box b;
+  b.edges = edges;
+  b.periodic = {true, true, true};
+  return b;
+}
+
+// Adds a solid sphere of density 1 (mass 4/3 pi r^3, inertia 2/5 m r^2); returns its index.
+inline Index add_sphere(State& s, ParticleId id, double r, const Vec3& x, const Vec3& v = Vec3::Zero(),
+                        double density = 1.0) {
+  if (s.particles.group_names.empty()) s.particles.group_index("all");
+  const Index i = s.particles.add(id, 0, r, sphere_mass(density, r), x);
+  s.particles.velocity[i] = v;
+  return i;
+}
+
+struct SphereSpec {
+  ParticleId id;
+  double radius;
+  Vec3 position, velocity, spin;
+  double mass = 0.0;  // 0: solid sphere of density 1
+};
+
+// Polydisperse spheres on an FCC lattice of n x n x n cubic cells with nearest-neighbour
+// distance a (cubic cell edge a sqrt 2), radii uniform in [rmin, rmax], random velocities of
+// rms speed ~vscale (zero total momentum) and random spins of scale wscale. Deterministic in seed.
+inline std::vector<SphereSpec> fcc_specs(const Vec3i& cells, double a, double rmin, double rmax,
+                                         double vscale, double wscale, unsigned seed,
+                                         const Vec3& origin = Vec3::Zero()) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ur(rmin, rmax);
+  std::normal_distribution<double> nv(0.0, 1.0);
+  const double c = a * std::sqrt(2.0);
+  const Vec3 basis[4] = {Vec3(0.25, 0.25, 0.25), Vec3(0.75, 0.75, 0.25), Vec3(0.75, 0.25, 0.75),
+                         Vec3(0.25, 0.75, 0.75)};
+  std::vector<SphereSpec> out;
+  ParticleId id = 1;
+  for (int ix = 0; ix < cells.x(); ++ix)
+    for (int iy = 0; iy < cells.y(); ++iy)
+      for (int iz = 0; iz < cells.z(); ++iz)
+        for (const Vec3& b : basis) {
+          SphereSpec sp;
+          sp.id = id++;
+          sp.radius = ur(rng);
+          sp.position = origin + c * (Vec3(ix, iy, iz) + b);
+          sp.velocity = vscale * Vec3(nv(rng), nv(rng), nv(rng));
+          sp.spin = wscale * Vec3(nv(rng), nv(rng), nv(rng));
+          out.push_back(sp);
+        }
+  // Remove the mean velocity (momentum weighted, density 1 so mass ~ r^3).
+  Vec3 p = Vec3::Zero();
+  double m = 0.0;
+  for (const auto& sp : out) {
+    const double mi = sphere_mass(1.0, sp.radius);
+    p += mi * sp.velocity;
+    m += mi;
+  }
+  for (auto& sp : out) sp.velocity -= p / m;
+  return out;
+}
+
+inline std::vector<SphereSpec> fcc_specs(int n, double a, double rmin, double rmax, double vscale,
+                                         double wscale, unsigned seed, const Vec3& origin = Vec3::Zero()) {
+  return fcc_specs(Vec3i(n, n, n), a, rmin, rmax, vscale, wscale, seed, origin);
+}
+
+inline void add_specs(State& s, const std::vector<SphereSpec>& specs, const std::vector<std::size_t>& order) {
+  for (std::size_t k : order) {
+    const SphereSpec& sp = specs[k];
+    if (s.particles.group_names.empty()) s.particles.group_index("all");
+    const double m = sp.mass > 0.0 ? sp.mass : sphere_mass(1.0, sp.radius);
+    const Index i = s.particles.add(sp.id, 0, sp.radius, m, sp.position);
+    s.particles.velocity[i] = sp.velocity;
+    s.particles.angular_velocity[i] = sp.spin;
+  }
+}
+
+inline std::vector<std::size_t> identity_order(std::size_t n) {
+  std::vector<std::size_t> o(n);
+  for (std::size_t k = 0; k < n; ++k) o[k] = k;
+  return o;
+}
+
+// Minimum image computed independently of Box::min_image (nearest-integer shift).
+inline Vec3 brute_min_image(const Box& box, Vec3 d) {
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic[a]) d[a] -= box.edges[a] * std::nearbyint(d[a] / box.edges[a]);
+  return d;
+}
+
+// All touching pairs (by id, smaller first) by an O(N^2) search.
+inline std::set<std::pair<ParticleId, ParticleId>> brute_touching(const Particles& p, const Box& box) {
+  std::set<std::pair<ParticleId, ParticleId>> out;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Vec3 d = brute_min_image(box, p.position[j] - p.position[i]);
+      const double rs = p.radius[i] + p.radius[j];
+      if (d.squaredNorm() < rs * rs) out.insert({std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j])});
+    }
+  return out;
+}
+
+// Touching pairs as the engine sees them (pair list touching flags of the last force pass).
+inline std::multiset<std::pair<ParticleId, ParticleId>> engine_touching(const Simulation& sim) {
+  std::multiset<std::pair<ParticleId, ParticleId>> out;
+  const Particles& p = sim.state().particles;
+  const PairList& pl = sim.pairs();
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+    for (Index k = pl.first(i); k < pl.last(i); ++k)
+      if (pl.touching[k]) {
+        const ParticleId a = p.id[i], b = p.id[pl.partner[k]];
+        out.insert({std::min(a, b), std::max(a, b)});
+      }
+  return out;
+}
+
+// Least-squares line y = a + b t; returns {a, b, rms residual}.
+struct LineFit {
+  double intercept, slope, rms_residual;
+};
+inline LineFit fit_line(const std::vector<double>& t, const std::vector<double>& y) {
+  const std::size_t n = t.size();
+  double mt = 0, my = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    mt += t[k];
+    my += y[k];
+  }
+  mt /= n;
+  my /= n;
+  double stt = 0, sty = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    stt += (t[k] - mt) * (t[k] - mt);
+    sty += (t[k] - mt) * (y[k] - my);
+  }
+  const double b = sty / stt, a = my - b * mt;
+  double r2 = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = y[k] - (a + b * t[k]);
+    r2 += r * r;
+  }
+  return {a, b, std::sqrt(r2 / n)};
+}
+
+}  // namespace gouge::test

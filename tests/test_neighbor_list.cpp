@@ -1,0 +1,138 @@
+// Neighbour search: the touching pairs the engine finds through its cell grid and Verlet list
+// must be exactly those of a brute-force O(N^2) search with the minimum-image convention, at
+// every step of a run with many list rebuilds, for polydisperse radii and mixed periodicity.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <string>
+
+#include "scene_builders.hpp"
+
+using namespace gouge;
+using namespace gouge::test;
+
+namespace {
+
+struct NeighborCase {
+  std::string name;
+  double rmin, rmax;
+  Vec3i cells;                    // FCC cubic cells per axis
+  std::array<bool, 3> periodic;
+  double skin;
+};
+
+// Spheres on an FCC lattice with nearest-neighbour distance 2 rmax + 0.02 (no initial overlap),
+// radii uniform in [rmin, rmax], all of mass 1 (the search does not care about mass; equal
+// masses keep the time step large compared with the motion, so the list is rebuilt often),
+// random velocities plus a drift of 1 along periodic axes. Periodic axes span whole lattice cells; a non-periodic axis is closed by
+// two plane walls rmax + 0.02 beyond the outermost centres.
+void run_case(const NeighborCase& c, int steps) {
+  const double a = 2 * c.rmax + 0.02, cube = a * std::sqrt(2.0);
+  const double margin = c.rmax + 0.02;
+  State s;
+  Vec3 origin, edges;
+  for (int ax = 0; ax < 3; ++ax) {
+    if (c.periodic[ax]) {
+      origin[ax] = 0.0;
+      edges[ax] = c.cells[ax] * cube;
+    } else {
+      origin[ax] = margin - 0.25 * cube;
+      edges[ax] = (c.cells[ax] - 0.5) * cube + 2 * margin;
+    }
+  }
+  s.box.edges = edges;
+  s.box.periodic = c.periodic;
+  for (int ax = 0; ax < 3; ++ax) {
+    if (c.periodic[ax]) continue;
+    Vec3 nrm = Vec3::Zero();
+    nrm[ax] = 1.0;
+    s.walls.push_back(PlaneWall{"low" + std::to_string(ax), Vec3::Zero(), nrm, Vec3::Zero()});
+    Vec3 top = Vec3::Zero();
+    top[ax] = edges[ax];
+    s.walls.push_back(PlaneWall{"high" + std::to_string(ax), top, -nrm, Vec3::Zero()});
+  }
+  // Friction and damping on, so that the history carry-over is exercised too (it does not
+  // change which pairs touch, but a mistake there would show up as a crash or a guard).
+  s.config = linear_config(1e5, 5e4, 0.5, 0.8);
+  s.config.neighbor.skin = c.skin;
+  s.config.guard.max_overlap = 0.5;
+  s.config.time.dt_fraction = 0.2;
+  auto specs = fcc_specs(c.cells, a, c.rmin, c.rmax, 2.0, 1.0, 1234, origin);
+  for (auto& sp : specs) {
+    sp.mass = 1.0;
+    for (int ax = 0; ax < 3; ++ax)
+      if (c.periodic[ax]) sp.velocity[ax] += 1.0;  // a net drift, so that many spheres wrap
+  }
+  add_specs(s, specs, identity_order(specs.size()));
+  Simulation sim(std::move(s));
+
+  std::int64_t touching_seen = 0, wall_touching_seen = 0, mismatches = 0, crossings = 0, duplicates = 0, wall_mismatches = 0;
+  std::set<std::pair<ParticleId, ParticleId>> distinct;
+  std::vector<Vec3i> last_image;
+  for (int k = 0; k <= steps; ++k) {
+    if (k > 0) sim.step();
+    const auto& p = sim.state().particles;
+    const auto brute = brute_touching(p, sim.state().box);
+    const auto engine = engine_touching(sim);
+    const std::set<std::pair<ParticleId, ParticleId>> engine_set(engine.begin(), engine.end());
+    if (engine.size() != engine_set.size() && ++duplicates <= 3)
+      ADD_FAILURE() << c.name << " step " << k << ": a touching pair is listed twice";
+    if (brute != engine_set) {
+      ++mismatches;
+      if (mismatches <= 3) {
+        for (const auto& pr : brute)
+          if (!engine_set.count(pr)) ADD_FAILURE() << c.name << " step " << k << ": missed pair " << pr.first << "-" << pr.second;
+        for (const auto& pr : engine_set)
+          if (!brute.count(pr)) ADD_FAILURE() << c.name << " step " << k << ": spurious pair " << pr.first << "-" << pr.second;
+      }
+    }
+    touching_seen += brute.size();
+    distinct.insert(brute.begin(), brute.end());
+    // Wall contacts: a particle touches a wall when its centre is closer than its radius.
+    const WallContacts& wc = sim.wall_contacts();
+    std::set<std::pair<int, ParticleId>> wall_engine, wall_brute;
+    for (std::size_t q = 0; q < wc.size(); ++q)
+      if (wc.touching[q]) wall_engine.insert({wc.wall[q], p.id[wc.particle[q]]});
+    for (int w = 0; w < static_cast<int>(sim.state().walls.size()); ++w) {
+      const PlaneWall& pw = sim.state().walls[w];
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if ((p.position[i] - pw.point).dot(pw.normal) < p.radius[i]) wall_brute.insert({w, p.id[i]});
+    }
+    if (wall_engine != wall_brute && ++wall_mismatches <= 3) ADD_FAILURE() << c.name << " step " << k << ": wall contacts differ";
+    wall_touching_seen += wall_brute.size();
+    if (k > 0)
+      for (std::size_t i = 0; i < p.size(); ++i) crossings += (p.image[i] - last_image[i]).cwiseAbs().sum();
+    last_image = p.image;
+  }
+  const auto& dims_edges = sim.state().box.edges;
+  std::cout << "[neighbor] " << c.name << ": " << sim.state().particles.size() << " spheres, box "
+            << dims_edges.transpose() << ", " << sim.diagnostics().neighbor_builds << " list builds in " << steps
+            << " steps, " << touching_seen << " touching pair-steps (" << distinct.size() << " distinct pairs), "
+            << wall_touching_seen << " wall contact-steps, " << crossings << " periodic crossings, "
+            << mismatches << " mismatching steps\n";
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(duplicates, 0);
+  EXPECT_EQ(wall_mismatches, 0);
+  EXPECT_GT(sim.diagnostics().neighbor_builds, 30) << "the test needs many rebuilds";
+  EXPECT_GT(distinct.size(), 50u) << "the test needs many contacts";
+  bool any_periodic = c.periodic[0] || c.periodic[1] || c.periodic[2];
+  if (any_periodic) {
+    EXPECT_GT(crossings, 10) << "the test needs particles crossing periodic boundaries";
+  }
+}
+
+}  // namespace
+
+// Box edges are chosen so that the cell grid (cell edge >= 2 rmax + skin) has 2 cells on some
+// periodic axis (the -1 and +1 neighbour cells coincide and must be visited once), 3..5 on
+// others, and that the cut-off (2 rmax + skin) is close to half a periodic edge.
+TEST(NeighborList, TouchingPairsMatchBruteForce) {
+  const NeighborCase cases[] = {
+      {"radii 0.1..1.0, periodic xyz", 0.1, 1.0, Vec3i(2, 3, 4), {true, true, true}, 0.05},
+      {"radii 0.1..1.0, walls on all faces", 0.1, 1.0, Vec3i(3, 3, 3), {false, false, false}, 0.05},
+      {"radii 0.1..1.0, periodic x z, walls y", 0.1, 1.0, Vec3i(3, 2, 2), {true, false, true}, 0.1},
+      {"radii 0.35..0.5, periodic xyz", 0.35, 0.5, Vec3i(2, 4, 5), {true, true, true}, 0.05},
+      {"radii 0.35..0.5, periodic x, walls y z", 0.35, 0.5, Vec3i(5, 3, 3), {true, false, false}, 0.05},
+  };
+  for (const auto& c : cases) run_case(c, 3000);
+}

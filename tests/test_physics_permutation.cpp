@@ -1,0 +1,166 @@
+// Permutation invariance: the physics must not depend on the order in which particles are
+// stored. The same dense frictional packing built with the particles added in a shuffled order
+// (same ids) must follow the same trajectory, matched by id, to round-off.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <map>
+#include <random>
+
+#include "scene_builders.hpp"
+
+using namespace gouge;
+using namespace gouge::test;
+
+namespace {
+
+State frictional_packing(const std::vector<SphereSpec>& specs, const std::vector<std::size_t>& order, double L) {
+  State s;
+  s.box = periodic_box(Vec3(L, L, L));
+  s.config = linear_config(1e5, 5e4, 0.5, 0.5);  // friction and damping (e = 0.5)
+  s.config.contact.mu_dynamic = 0.4;
+  s.config.guard.max_overlap = 0.4;
+  add_specs(s, specs, order);
+  return s;
+}
+
+struct Deviation {
+  double position = 0, velocity = 0, spin = 0;              // rms difference / rms value
+  double max_position = 0, max_velocity = 0, max_spin = 0;  // largest difference / rms value
+  double force = 0;                                         // rms force difference / rms force
+};
+
+// Differences between the two runs, matched by id, relative to the rms displacement since the
+// start, the rms velocity, the rms spin and the rms force of run a.
+Deviation compare(const Simulation& a, const Simulation& b, const std::map<ParticleId, Vec3>& start) {
+  const Particles& pa = a.state().particles;
+  const Particles& pb = b.state().particles;
+  const Vec3 L = a.state().box.edges;
+  std::map<ParticleId, Index> in_b;
+  for (Index i = 0; i < static_cast<Index>(pb.size()); ++i) in_b[pb.id[i]] = i;
+  double disp2 = 0, v2 = 0, w2 = 0, f2 = 0, dx2 = 0, dv2 = 0, dw2 = 0, df2 = 0;
+  Deviation d;
+  for (Index i = 0; i < static_cast<Index>(pa.size()); ++i) {
+    const Index j = in_b.at(pa.id[i]);
+    const Vec3 xa = pa.position[i] + pa.image[i].cast<double>().cwiseProduct(L);
+    const Vec3 xb = pb.position[j] + pb.image[j].cast<double>().cwiseProduct(L);
+    disp2 += (xa - start.at(pa.id[i])).squaredNorm();
+    v2 += pa.velocity[i].squaredNorm();
+    w2 += pa.angular_velocity[i].squaredNorm();
+    f2 += pa.force[i].squaredNorm();
+    const double ex = (xa - xb).norm(), ev = (pa.velocity[i] - pb.velocity[j]).norm();
+    const double ew = (pa.angular_velocity[i] - pb.angular_velocity[j]).norm();
+    dx2 += ex * ex;
+    dv2 += ev * ev;
+    dw2 += ew * ew;
+    df2 += (pa.force[i] - pb.force[j]).squaredNorm();
+    d.max_position = std::max(d.max_position, ex);
+    d.max_velocity = std::max(d.max_velocity, ev);
+    d.max_spin = std::max(d.max_spin, ew);
+  }
+  const double x_rms = std::sqrt(disp2), v_rms = std::sqrt(v2), w_rms = std::sqrt(w2);
+  const double n = std::sqrt(static_cast<double>(pa.size()));
+  d.position = std::sqrt(dx2) / x_rms;
+  d.velocity = std::sqrt(dv2) / v_rms;
+  d.spin = std::sqrt(dw2) / w_rms;
+  d.force = f2 > 0 ? std::sqrt(df2 / f2) : 0.0;
+  d.max_position *= n / x_rms;
+  d.max_velocity *= n / v_rms;
+  d.max_spin *= n / w_rms;
+  return d;
+}
+
+}  // namespace
+
+// 864 spheres (6^3 FCC cells, nearest-neighbour distance 0.92, radii 0.35..0.5, ~15 % of the
+// lattice neighbours overlapping), random velocities and spins, mu_s 0.5 / mu_d 0.4, e = 0.5,
+// periodic box, 1000 steps at the default dt_fraction 0.1 (~630 touching contacts of which
+// ~400 sliding per step, two dozen list rebuilds). The two runs differ only in the order of the
+// floating-point sums over a particle's contacts, so the forces of the first step agree to
+// ~1e-16, and later differences are that round-off amplified by the dynamics. Measured while
+// writing the test, the amplification is exponential, ~x2 per 100 steps (a dense frictional
+// packing is chaotic; it is the same with mu_d = mu_s, so it is not the static/dynamic switch):
+// from ~1e-13 at step 100 to ~1e-10 (rms) / ~1e-9 (worst particle) at step 1000. A genuine
+// order dependence (a history attached to the wrong pair or with the wrong sign, a pair counted
+// twice or missed) gives differences of order the contact forces themselves, i.e. >~ 1e-3.
+// Tolerances: 1e-9 on the rms deviation, 1e-8 on the worst particle, 1e-13 on the first forces.
+TEST(PhysicsPermutation, ShuffledStorageOrderGivesSameTrajectory) {
+  const int n = 6;
+  const double a = 0.92, L = n * a * std::sqrt(2.0);
+  const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.5, 1.0, 99);
+  std::vector<std::size_t> shuffled = identity_order(specs.size());
+  std::mt19937_64 rng(2024);
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  Simulation sa(frictional_packing(specs, identity_order(specs.size()), L));
+  Simulation sb(frictional_packing(specs, shuffled, L));
+  std::map<ParticleId, Vec3> start;
+  for (const auto& sp : specs) start[sp.id] = sp.position;
+  Deviation worst;
+  std::int64_t sliding = 0, touching = 0;
+  for (int k = 1; k <= 1000; ++k) {
+    sa.step();
+    sb.step();
+    if (k == 1) {
+      const double df = compare(sa, sb, start).force;
+      std::cout << "[permutation] step 1: rms force deviation " << df << " of the rms force\n";
+      EXPECT_LT(df, 1e-13);
+    }
+    if (k % 100 == 0) {
+      const Deviation d = compare(sa, sb, start);
+      worst.position = std::max(worst.position, d.position);
+      worst.velocity = std::max(worst.velocity, d.velocity);
+      worst.spin = std::max(worst.spin, d.spin);
+      worst.max_position = std::max(worst.max_position, d.max_position);
+      worst.max_velocity = std::max(worst.max_velocity, d.max_velocity);
+      worst.max_spin = std::max(worst.max_spin, d.max_spin);
+      std::cout << "[permutation] step " << k << ": rel deviation rms (worst particle) position " << d.position
+                << " (" << d.max_position << "), velocity " << d.velocity << " (" << d.max_velocity << "), spin "
+                << d.spin << " (" << d.max_spin << ")\n";
+    }
+    for (std::size_t c = 0; c < sa.pairs().touching.size(); ++c) {
+      touching += sa.pairs().touching[c];
+      sliding += sa.pairs().touching[c] && sa.pairs().history[c].sliding;
+    }
+  }
+  std::cout << "[permutation] " << specs.size() << " spheres, " << touching / 1000.0 << " touching and "
+            << sliding / 1000.0 << " sliding contacts per step on average, "
+            << sa.diagnostics().neighbor_builds << " list builds\n";
+  EXPECT_GT(sliding, 1000) << "friction must be active";
+  EXPECT_LT(worst.position, 1e-9);
+  EXPECT_LT(worst.velocity, 1e-9);
+  EXPECT_LT(worst.spin, 1e-9);
+  EXPECT_LT(worst.max_position, 1e-8);
+  EXPECT_LT(worst.max_velocity, 1e-8);
+  EXPECT_LT(worst.max_spin, 1e-8);
+  RecordProperty("permutation_rms_rel_deviation",
+                 std::to_string(std::max({worst.position, worst.velocity, worst.spin})));
+}
+
+// The OpenMP split must not matter either: every pair is evaluated by one thread and every
+// particle gathers its pair forces in a fixed order, so one and two threads give bit-identical
+// trajectories. (The runs are sequential: run.threads is applied process-wide when a
+// Simulation is constructed.) Only 50 steps: on a machine whose cores are busy with other
+// work, libgomp's default spinning barriers make each 2-thread step cost milliseconds
+// (OMP_WAIT_POLICY=passive avoids that), and bit-identity does not need a long run.
+TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectory) {
+  const int n = 4;
+  const double a = 0.92, L = n * a * std::sqrt(2.0);
+  const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.5, 1.0, 5);
+  auto run = [&](long threads) {
+    State s = frictional_packing(specs, identity_order(specs.size()), L);
+    s.config.threads = threads;
+    Simulation sim(std::move(s));
+    sim.run(50);
+    return sim.state().particles;
+  };
+  const Particles one = run(1), two = run(2);
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < one.size(); ++i)
+    if (one.position[i] != two.position[i] || one.velocity[i] != two.velocity[i] ||
+        one.angular_velocity[i] != two.angular_velocity[i])
+      ++differing;
+  std::cout << "[threads] " << one.size() << " spheres, 50 steps: " << differing
+            << " particles differ between 1 and 2 threads\n";
+  EXPECT_EQ(differing, 0u);
+}

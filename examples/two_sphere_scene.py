@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Writes a two-sphere head-on collision scene with h5py, in the layout of
-docs/checkpoint-format.md. Run it through the engine with
-    bin/shear --in two_spheres.h5 --out after.h5 --duration 0.01
+docs/checkpoint-format.md. The spheres approach each other at --speed (each) with their
+surfaces 0.2 apart, so they touch at t = 0.1 / speed (t = 1 by default) and separate a few
+milliseconds later. Run it through the engine with
+    bin/shear --in two_spheres.h5 --out after.h5 --duration 1.5
 """
 import argparse
 

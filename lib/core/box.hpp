@@ -39,6 +39,17 @@ struct Box {
     }
   }
 
+  // Like wrap, for positions any number of box lengths outside (scenes as users give them).
+  void wrap_fully(Vec3& x, Vec3i& image) const {
+    for (int a = 0; a < 3; ++a) {
+      if (!periodic[a] || !std::isfinite(x[a])) continue;
+      const double shift = std::floor(x[a] / edges[a]);
+      x[a] -= shift * edges[a];
+      if (x[a] >= edges[a]) x[a] -= edges[a];  // round-off at the upper edge
+      image[a] += static_cast<int>(shift);
+    }
+  }
+
   // True if x lies inside the box on every non-periodic axis; false for NaN or Inf.
   bool contains(const Vec3& x) const {
     for (int a = 0; a < 3; ++a) {

@@ -40,7 +40,7 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   validate_scene();
   Particles& p = s_.particles;
   const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) s_.box.wrap(p.position[i], p.image[i]);
+  for (std::size_t i = 0; i < n; ++i) s_.box.wrap_fully(p.position[i], p.image[i]);
   inv_mass_.resize(n);
   for (std::size_t i = 0; i < n; ++i) inv_mass_[i] = p.is_kinematic(i) ? 0.0 : 1.0 / p.mass[i];
 

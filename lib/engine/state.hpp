@@ -12,7 +12,8 @@
 
 namespace gouge {
 
-// Tangential history of one touching pair, keyed by persistent ids (a < b).
+// Tangential history of one touching pair, keyed by persistent ids; the spring is the
+// displacement of b relative to a (either order is accepted on reading).
 struct ContactRecord {
   ParticleId a, b;
   TangentialHistory history;

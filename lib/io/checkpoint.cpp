@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "io/xdmf.hpp"
 
 namespace gouge {
 
@@ -410,6 +411,7 @@ void write_checkpoint(const std::string& path, const State& state,
     write_state(f, state, parameters, provenance);
     for (const auto* part : parts) part->write(f);
   });
+  write_xdmf_sidecar(path, state);
 }
 
 LoadedCheckpoint read_checkpoint(const std::string& path, const std::vector<CheckpointPart*>& parts) {

@@ -1,0 +1,164 @@
+#!/bin/bash
+# bin/shear on bad input: every problem with the input file exits 1 with exactly one line on
+# stderr naming the file and the problem; usage errors exit 2; nothing is ever written to
+# --out by a failed run, and an existing --out file is left exactly as it was.
+set -uo pipefail
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+"$PYTHON" "$EXAMPLES/two_sphere_scene.py" --out good.h5 >/dev/null || { echo "cannot build the scene"; exit 1; }
+# An engine-written checkpoint (H5MD time-dependent elements, contact and bond tables).
+"$BIN/shear" -q --in good.h5 --out checkpoint.h5 --duration 0.1 || { echo "cannot run the good scene"; exit 1; }
+
+# edit SOURCE TARGET PYTHON-STATEMENTS: copies SOURCE to TARGET and runs the statements with
+# the file open as f (h5py, mode r+) and numpy as np.
+edit() {
+  cp "$1" "$2"
+  "$PYTHON" -c "
+import h5py, numpy as np
+with h5py.File('$2', 'r+') as f:
+$(printf '%s\n' "$3" | sed 's/^/    /')
+" || { echo "cannot prepare $2"; exit 1; }
+}
+
+printf 'precious output\n' >precious.ref
+
+# run_case NAME STATUS INPUT PATTERN [ARGS...]: runs shear on INPUT (copied into a fresh
+# directory) twice, once without and once with an existing --out file, and checks the exit
+# status, that stderr is one line matching PATTERN (extended regex, case-insensitive) and,
+# for status 1, naming INPUT (unless NAMES_INPUT=no), and that no output (or temporary
+# output) appears. DURATION (default 0.01) is the --duration given.
+run_case() {
+  local name=$1 want=$2 input=$3 pattern=$4
+  shift 4
+  for existing in no yes; do
+    local dir="case-$name-$existing"
+    mkdir "$dir"
+    [ -e "$input" ] && cp "$input" "$dir/"
+    [ "$existing" = yes ] && cp precious.ref "$dir/out.h5"
+    local before
+    before=$(cd "$dir" && ls -A | sort)
+    (cd "$dir" && "$BIN/shear" --in "$input" --out out.h5 --duration "${DURATION:-0.01}" "$@" >"../$dir.stdout" 2>"../$dir.stderr")
+    local status=$?
+    local err="$dir.stderr"
+    [ "$status" = "$want" ] || fail "$name: exit status $status, expected $want ($(head -c 300 "$err"))"
+    local lines
+    lines=$(awk 'END { print NR }' "$err")
+    [ "$lines" = 1 ] || fail "$name: $lines lines on stderr, expected 1: $(head -c 600 "$err")"
+    grep -Eiq -- "$pattern" "$err" || fail "$name: stderr does not match /$pattern/: $(cat "$err")"
+    if [ "$want" = 1 ] && [ "${NAMES_INPUT:-yes}" = yes ]; then
+      grep -Fq -- "$input" "$err" || fail "$name: stderr does not name the file $input: $(cat "$err")"
+    fi
+    local after
+    after=$(cd "$dir" && ls -A | sort)
+    [ "$after" = "$before" ] || fail "$name: files changed in the run directory: [$before] -> [$after]"
+    if [ "$existing" = yes ]; then
+      cmp -s precious.ref "$dir/out.h5" || fail "$name: the existing --out file was overwritten"
+    fi
+    if [ -e "$input" ]; then
+      cmp -s "$input" "$dir/$(basename "$input")" || fail "$name: the input file was modified"
+    fi
+  done
+}
+
+# --- Problems with the input file: exit status 1.
+run_case missing-file 1 no_such_scene.h5 'missing|cannot open|no such|not found'
+
+printf 'particles:\n  - {x: 1, y: 2, z: 3}\n' >notes.h5
+run_case not-hdf5 1 notes.h5 'not an hdf5|hdf5'
+
+size=$(stat -c %s checkpoint.h5)
+head -c $((size / 2)) checkpoint.h5 >truncated.h5
+run_case truncated 1 truncated.h5 'truncated|damaged|corrupt'
+
+edit good.h5 no_radius.h5 "del f['particles/all/radius']"
+run_case missing-dataset 1 no_radius.h5 'missing.*/particles/all/radius'
+
+edit good.h5 negative_radius.h5 "f['particles/all/radius'][1] = -0.5"
+run_case negative-radius 1 negative_radius.h5 'radius.*-0\.5|-0\.5.*radius'
+
+edit good.h5 nan_plain.h5 "f['particles/all/position'][0, 1] = np.nan"
+run_case nan-position 1 nan_plain.h5 'position.*(nan|non-finite)'
+edit checkpoint.h5 nan_element.h5 "f['particles/all/position/value'][-1, 1, 2] = np.nan"
+run_case nan-position-element 1 nan_element.h5 'position.*(nan|non-finite)'
+
+edit good.h5 version99.h5 "f['h5md/modules/gouge'].attrs['version'] = '99'"
+run_case schema-version 1 version99.h5 'version.*99|99.*version'
+
+edit good.h5 duplicate_id.h5 "f['particles/all/id'][1] = f['particles/all/id'][0]"
+run_case duplicate-id 1 duplicate_id.h5 'id 1\b.*(twice|duplicate|repeat)|(twice|duplicate|repeat).*id 1\b'
+
+edit good.h5 dangling_bond.h5 "
+f['connectivity/bonds'] = np.array([[1, 77]], dtype=np.int64)
+f['gouge/bonds/rest_vector'] = np.array([[1.2, 0.0, 0.0]])
+f['gouge/bonds/normal_stiffness'] = np.array([1e4])
+f['gouge/bonds/shear_stiffness'] = np.array([1e4])"
+run_case bond-to-missing-particle 1 dangling_bond.h5 'bond.*\b77\b'
+
+# The two spheres start 0.2 apart: a tangential spring between them is impossible.
+edit good.h5 phantom_contact.h5 "
+f['gouge/contacts/ids'] = np.array([[1, 2]], dtype=np.int64)
+f['gouge/contacts/spring'] = np.array([[0.0, 1e-3, 0.0]])
+f['gouge/contacts/sliding'] = np.array([0], dtype=np.int8)"
+run_case contact-not-touching 1 phantom_contact.h5 'contact.*\b1\b.*\b2\b'
+
+edit good.h5 unknown_key.h5 "f['parameters'].attrs['contact.bogus'] = '1'"
+run_case unknown-parameter 1 unknown_key.h5 'contact\.bogus'
+
+# A stored value that does not parse is a bad file (1), not bad usage (2).
+edit good.h5 bad_value.h5 "f['parameters'].attrs['contact.kn'] = 'abc'"
+run_case bad-stored-value 1 bad_value.h5 'contact\.kn.*abc|abc.*contact\.kn'
+
+edit good.h5 wrong_shape.h5 "
+del f['particles/all/velocity']
+f['particles/all/velocity'] = np.zeros((2, 2))"
+run_case wrong-shape 1 wrong_shape.h5 'velocity.*shape'
+
+# A run that fails part-way (a sphere leaves the closed box after some 14 steps) writes
+# nothing either.
+edit good.h5 escaping.h5 "f['particles/all/velocity'][1] = [1000.0, 0.0, 0.0]"
+NAMES_INPUT=no DURATION=0.1 run_case run-time-failure 1 escaping.h5 'left the box|outside'
+
+# --- Usage errors: exit status 2.
+run_case unknown-option 2 good.h5 'contact\.bogus' --contact.bogus 1
+run_case non-numeric-value 2 good.h5 'contact\.kn.*abc|abc.*contact\.kn' --contact.kn abc
+
+mkdir case-missing-in
+(cd case-missing-in && "$BIN/shear" --out out.h5 --duration 0.01 >../missing-in.stdout 2>../missing-in.stderr)
+status=$?
+[ "$status" = 2 ] || fail "missing --in: exit status $status, expected 2"
+[ "$(awk 'END { print NR }' missing-in.stderr)" = 1 ] || fail "missing --in: stderr is not one line: $(cat missing-in.stderr)"
+grep -q -- '--in' missing-in.stderr || fail "missing --in: stderr does not mention --in: $(cat missing-in.stderr)"
+[ -z "$(ls -A case-missing-in)" ] || fail "missing --in: files appeared: $(ls -A case-missing-in)"
+
+# --- --help and --version succeed, print to stdout only, and write nothing.
+for option in --help --version; do
+  mkdir "case$option"
+  (cd "case$option" && "$BIN/shear" $option --out out.h5 >../info.stdout 2>../info.stderr)
+  status=$?
+  [ "$status" = 0 ] || fail "$option: exit status $status, expected 0"
+  [ -s info.stdout ] || fail "$option: nothing on stdout"
+  [ ! -s info.stderr ] || fail "$option: unexpected stderr: $(cat info.stderr)"
+  [ -z "$(ls -A "case$option")" ] || fail "$option: files appeared: $(ls -A "case$option")"
+done
+grep -q 'shear' <<<"$("$BIN/shear" --version)" || fail "--version does not name the tool"
+grep -q -- '--in ' <<<"$("$BIN/shear" --help)" || fail "--help does not list --in"
+
+# --out naming the input: a usage error, and the input is not touched.
+mkdir case-out-is-in && cp good.h5 case-out-is-in/
+(cd case-out-is-in && "$BIN/shear" --in good.h5 --out good.h5 --duration 0.01 >../out-is-in.stdout 2>../out-is-in.stderr)
+status=$?
+[ "$status" = 2 ] || fail "--out = --in: exit status $status, expected 2"
+[ "$(awk 'END { print NR }' out-is-in.stderr)" = 1 ] || fail "--out = --in: stderr is not one line: $(cat out-is-in.stderr)"
+cmp -s good.h5 case-out-is-in/good.h5 || fail "--out = --in: the input was modified"
+[ "$(ls -A case-out-is-in)" = good.h5 ] || fail "--out = --in: files appeared: $(ls -A case-out-is-in)"
+
+# The good scene still runs (the failures above are not an artefact of the harness).
+run_ok_dir=case-good
+mkdir "$run_ok_dir" && cp good.h5 "$run_ok_dir/"
+(cd "$run_ok_dir" && "$BIN/shear" -q --in good.h5 --out out.h5 --duration 0.01) || fail "the good scene fails"
+[ -s "$run_ok_dir/out.h5" ] || fail "the good scene wrote no output"
+ls "$run_ok_dir" | grep -q 'part-' && fail "a temporary file was left behind by a successful run"
+
+echo "bad-input checks: $failures failed"
+[ "$failures" = 0 ]

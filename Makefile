@@ -3,14 +3,14 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := all
 
 CXX      ?= g++
-OPT      ?= -O3 -march=native
+OPT      ?= -O3 -march=native -ffp-contract=off
 SAN      ?=
 VERSION  := $(shell git describe --always --dirty --tags 2>/dev/null || echo unknown)
 HDF5_INC := /usr/include/hdf5/serial
 HDF5_LIB := /usr/lib/x86_64-linux-gnu/hdf5/serial
 BUILD    := build$(if $(SAN),-san)
 CXXFLAGS := -std=c++17 $(OPT) -g -fopenmp -Wall -Wextra -Wno-unknown-pragmas -Ilib -isystem /usr/include/eigen3 \
-            -isystem $(HDF5_INC) -DGOUGE_VERSION='"$(VERSION)"' -MMD -MP $(if $(SAN),-fsanitize=$(SAN) -fno-omit-frame-pointer)
+            -isystem $(HDF5_INC) -MMD -MP $(if $(SAN),-fsanitize=$(SAN) -fno-omit-frame-pointer)
 LDFLAGS  := -fopenmp -L$(HDF5_LIB) $(if $(SAN),-fsanitize=$(SAN))
 LDLIBS   := -lhdf5 -lboost_program_options
 
@@ -44,6 +44,14 @@ $(FLAGS_STAMP):
 $(BUILD)/%.o: %.cpp $(FLAGS_STAMP) | deps
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS) -c $< -o $@
+
+# The version (git describe) reaches only provenance.o, through a stamp that changes with it,
+# so a commit does not rebuild everything.
+VERSION_STAMP := $(BUILD)/.version-$(shell echo '$(VERSION)' | md5sum | cut -c1-12)
+$(VERSION_STAMP):
+	@mkdir -p $(BUILD) && rm -f $(BUILD)/.version-* && touch $@
+$(BUILD)/lib/io/provenance.o: $(VERSION_STAMP)
+$(BUILD)/lib/io/provenance.o: CXXFLAGS += -DGOUGE_VERSION='"$(VERSION)"'
 
 $(BUILD)/libgouge.a: $(LIB_OBJ)
 	ar rcs $@ $^

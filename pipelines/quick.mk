@@ -7,12 +7,12 @@ DEMO_TIME  ?= 4
 SHEAR      := bin/shear
 
 .PHONY: prepare demo
-# Compact (pack), run in fast (V = 0.4 to 11 % strain, as CALIBRATION-NOTES.md found
+# Compact (pack), run in fast (V = 0.4 to 22 % strain; CALIBRATION-NOTES.md found a run-in
 # essential), then shear at the preset's velocity into steady stick-slip.
 prepare: bin/pack bin/shear
 	@mkdir -p $(PREP_RUN) data/prepared
 	bin/pack --config $(QUICK_INI) --seed 1 --out $(PREP_RUN)/packed.h5
-	$(SHEAR) --in $(PREP_RUN)/packed.h5 --out $(PREP_RUN)/runin.h5 --duration 1.5 --drive.velocity 0.4
+	$(SHEAR) --in $(PREP_RUN)/packed.h5 --out $(PREP_RUN)/runin.h5 --duration 3 --drive.velocity 0.4
 	$(SHEAR) --in $(PREP_RUN)/runin.h5 --out $(PREP_RUN)/sheared.h5 --duration 4 \
 	  --drive.velocity $$(sed -n 's/^velocity *= *//p' $(QUICK_INI)) --series $(PREP_RUN)/sheared-series.h5
 	cp $(PREP_RUN)/sheared.h5 $(PREPARED)
@@ -25,3 +25,15 @@ $(DEMO_RUN)/series.h5: $(PREPARED) bin/shear
 	  --output.stick_fraction 0.7
 $(DEMO_RUN)/mu.png: $(DEMO_RUN)/series.h5 pipelines/plot_friction.py
 	$(PYTHON) pipelines/plot_friction.py $< $@ --title "quick preset: reference stick-slip"
+
+# The paper preset (about 8,600 spheres, V = 0.004): compact, run in, shear until two large
+# slips have been seen; states stay in runs/paper (not shipped: one cycle takes minutes).
+PAPER_INI := data/scenes/paper.ini
+PAPER_RUN := runs/paper
+.PHONY: prepare-paper
+prepare-paper: bin/pack bin/shear
+	@mkdir -p $(PAPER_RUN)
+	bin/pack --config $(PAPER_INI) --seed 1 --out $(PAPER_RUN)/packed.h5
+	$(SHEAR) --in $(PAPER_RUN)/packed.h5 --out $(PAPER_RUN)/runin.h5 --duration 1.5 --drive.velocity 0.4
+	$(SHEAR) --in $(PAPER_RUN)/runin.h5 --out $(PAPER_RUN)/sheared.h5 --duration 40 --drive.velocity 0.004 \
+	  --output.stop_after_events 3 --output.checkpoint_every 1 --series $(PAPER_RUN)/sheared-series.h5

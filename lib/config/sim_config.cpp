@@ -32,6 +32,7 @@ void SimConfig::register_keys(ConfigSchema& s) {
   s.add("time.allow_unstable", &time.allow_unstable,
         "accept a dt above the safety fraction (for stress tests)");
   s.add("neighbor.skin", &neighbor.skin, "Verlet list skin distance", Range::positive());
+  s.add("neighbor.sort", &neighbor.sort, "reorder particles in cell order when a run starts at step 0");
   s.add("damping.viscous", &damping.viscous, "background viscous damping rate nu (1/t0)",
         Range::non_negative());
   s.add("damping.groups", &damping.groups,

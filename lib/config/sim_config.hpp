@@ -28,6 +28,7 @@ struct TimeSettings {
 
 struct NeighborSettings {
   double skin = 0.1;  // Verlet skin (length); rebuild when a particle moved skin/2
+  bool sort = true;   // store particles in cell order when a run starts at step 0
 };
 
 struct DampingSettings {

@@ -34,13 +34,17 @@ void rotate_orientation(Quat& q, const Vec3& w, double dt) {
 
 Simulation::Simulation(State state) : s_(std::move(state)) {
   law_ = make_contact_model(s_.config.contact);
+  threads_ = static_cast<int>(s_.config.threads);
 #ifdef _OPENMP
-  omp_set_num_threads(static_cast<int>(s_.config.threads));
+  omp_set_num_threads(threads_);
+#else
+  threads_ = 1;
 #endif
   validate_scene();
   Particles& p = s_.particles;
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) s_.box.wrap_fully(p.position[i], p.image[i]);
+  if (s_.step == 0 && s_.config.neighbor.sort) sort_spatially();
   inv_mass_.resize(n);
   for (std::size_t i = 0; i < n; ++i) inv_mass_[i] = p.is_kinematic(i) ? 0.0 : 1.0 / p.mass[i];
 
@@ -65,6 +69,34 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   restore_history();
   if (!s_.forces_valid) refresh_forces();
   s_.forces_valid = true;
+}
+
+void Simulation::sort_spatially() {
+  Particles& p = s_.particles;
+  const std::size_t n = p.size();
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, p.radius[i]);
+  const double cell = 2.0 * rmax + s_.config.neighbor.skin;
+  Vec3i dims;
+  for (int a = 0; a < 3; ++a) dims[a] = std::max(1, static_cast<int>(s_.box.edges[a] / cell));
+  std::vector<std::int64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.position[i][a] / s_.box.edges[a] * dims[a]), 0,
+                                      dims[a] - 1);
+    key[i] = c[0] + dims[0] * (c[1] + static_cast<std::int64_t>(dims[1]) * c[2]);
+  }
+  std::vector<Index> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<Index>(i);
+  // Ties broken by id, so the order does not depend on how the input was stored.
+  std::sort(order.begin(), order.end(), [&](Index a, Index b) {
+    return key[a] != key[b] ? key[a] < key[b] : p.id[a] < p.id[b];
+  });
+  std::vector<Index> new_of_old(n);
+  for (std::size_t k = 0; k < n; ++k) new_of_old[order[k]] = static_cast<Index>(k);
+  p.permute(order);
+  s_.bonds.remap(new_of_old);
 }
 
 void Simulation::validate_scene() const {
@@ -169,6 +201,7 @@ void Simulation::restore_history() {
       if (s_.box.min_image(p.position[j] - p.position[i]).squaredNorm() >= rs * rs) continue;
       const ContactRecord& r = s_.contacts[it->second];
       pairs_.history[k] = r.history;
+      pairs_.touching[k] = 1;
       if (r.a != a) pairs_.history[k].spring = -r.history.spring;  // stored with i and j swapped
       used[it->second] = 1;
     }
@@ -199,13 +232,22 @@ void Simulation::restore_history() {
 
 template <class Law>
 void Simulation::pair_pass(const Law& law, double spring_dt) {
-  const Particles& p = s_.particles;
+  Particles& p = s_.particles;
+  // One thread adds each pair's force straight into both particles; several threads write
+  // per-pair buffers that gather_forces() sums. Both add a particle's contributions in the
+  // same order (pairs where it is the partner, then its own row), so results are identical
+  // bit for bit whatever the thread count.
+  const bool scatter = threads_ == 1;
+  if (scatter) {
+    std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
+    std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
+  }
   const Box& box = s_.box;
   const Index n = static_cast<Index>(p.size());
   double energy = 0.0;
   double best = 0.0;
   Index best_pair = -1;
-#pragma omp parallel
+#pragma omp parallel if (!scatter)
   {
     double local_best = 0.0;
     Index local_pair = -1;
@@ -219,9 +261,11 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
         const double rj = p.radius[j], rs = ri + rj;
         const double dist2 = d.squaredNorm();
         if (dist2 >= rs * rs) {
-          pairs_.touching[k] = 0;
-          pairs_.history[k] = TangentialHistory{};
-          pairs_.normal_force[k] = 0.0;
+          if (pairs_.touching[k]) {  // just separated: the contact forgets its spring
+            pairs_.touching[k] = 0;
+            pairs_.history[k] = TangentialHistory{};
+            pairs_.normal_force[k] = 0.0;
+          }
           continue;
         }
         const double dist = std::sqrt(dist2);
@@ -244,9 +288,16 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
         const Vec3 arm_cross_f = g.normal.cross(cf.force_on_i);
         pairs_.touching[k] = 1;
         pairs_.force_on_i[k] = cf.force_on_i;
-        pairs_.torque_on_i[k] = ai * arm_cross_f;
-        pairs_.torque_on_j[k] = aj * arm_cross_f;
         pairs_.normal_force[k] = cf.normal_force;
+        if (scatter) {
+          p.force[i] += cf.force_on_i;
+          p.torque[i] += ai * arm_cross_f;
+          p.force[j] -= cf.force_on_i;
+          p.torque[j] += aj * arm_cross_f;
+        } else {
+          pairs_.torque_on_i[k] = ai * arm_cross_f;
+          pairs_.torque_on_j[k] = aj * arm_cross_f;
+        }
         energy += cf.energy;
         const double frac = g.overlap / std::min(ri, rj);
         if (frac > local_best) {
@@ -315,21 +366,22 @@ void Simulation::wall_pass(const Law& law, double spring_dt) {
 }
 
 void Simulation::gather_and_body_forces() {
+  if (threads_ == 1) return;  // the pair pass scattered already
   Particles& p = s_.particles;
   const Index n = static_cast<Index>(p.size());
 #pragma omp parallel for schedule(static)
   for (Index i = 0; i < n; ++i) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-      if (!pairs_.touching[k]) continue;
-      f += pairs_.force_on_i[k];
-      t += pairs_.torque_on_i[k];
-    }
     for (Index r = pairs_.reverse_start[i]; r < pairs_.reverse_start[i + 1]; ++r) {
       const Index k = pairs_.reverse_pair[r];
       if (!pairs_.touching[k]) continue;
       f -= pairs_.force_on_i[k];
       t += pairs_.torque_on_j[k];
+    }
+    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+      if (!pairs_.touching[k]) continue;
+      f += pairs_.force_on_i[k];
+      t += pairs_.torque_on_i[k];
     }
     p.force[i] = f;
     p.torque[i] = t;
@@ -381,7 +433,10 @@ void Simulation::step() {
   const Index n = static_cast<Index>(p.size());
   const double dt = dt_, half = 0.5 * dt_;
   Index escaped = -1;
-#pragma omp parallel for schedule(static) reduction(max : escaped)
+  double moved2 = 0.0;  // largest squared displacement since the last neighbour build
+  const std::vector<Vec3>& reference = pairs_.reference_positions();
+  const bool have_reference = reference.size() == p.size();
+#pragma omp parallel for schedule(static) reduction(max : escaped, moved2) if (threads_ > 1)
   for (Index i = 0; i < n; ++i) {
     if (!p.is_kinematic(i)) {
       p.velocity[i] += (half * inv_mass_[i]) * p.force[i];
@@ -391,6 +446,7 @@ void Simulation::step() {
     if (!(p.flags[i] & kFixedOrientation)) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
     s_.box.wrap(p.position[i], p.image[i]);
     if (!s_.box.contains(p.position[i])) escaped = std::max(escaped, i);
+    if (have_reference) moved2 = std::max(moved2, s_.box.min_image(p.position[i] - reference[i]).squaredNorm());
   }
   ++s_.step;
   s_.time += dt;
@@ -401,11 +457,12 @@ void Simulation::step() {
   }
   for (auto& w : s_.walls) w.point += dt * w.velocity;
 
-  if (pairs_.needs_rebuild(p, s_.box, s_.config.neighbor.skin, max_wall_travel())) build_neighbors();
+  // Rebuild only when some particle may have closed the skin unseen (DESIGN: half the skin).
+  if (!have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin) build_neighbors();
   compute_forces(dt);
   check_overlap();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (threads_ > 1)
   for (Index i = 0; i < n; ++i) {
     if (p.is_kinematic(i)) continue;
     p.velocity[i] += (half * inv_mass_[i]) * p.force[i];

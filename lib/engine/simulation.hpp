@@ -51,6 +51,9 @@ class Simulation {
 
  private:
   void validate_scene() const;
+  // Storage in cell order (at step 0 only, so a restarted run keeps the order it had), so that
+  // neighbours sit close in memory.
+  void sort_spatially();
   void choose_time_step();
   void build_neighbors();
   void restore_history();
@@ -68,6 +71,7 @@ class Simulation {
   std::vector<double> inv_mass_;      // 0 for kinematic particles
   std::vector<std::uint8_t> damped_;  // background damping applies
   std::vector<Vec3> wall_point_at_build_;
+  int threads_ = 1;
   double dt_ = 0.0, critical_dt_ = 0.0;
   double contact_energy_ = 0.0, bond_energy_ = 0.0;
   double max_overlap_ = 0.0;

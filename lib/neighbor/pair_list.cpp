@@ -40,23 +40,30 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   new_start[n] = static_cast<Index>(new_partner.size());
 
   // Carry the history of pairs present in both lists (rows are sorted: merge per row).
+  // The touching flag travels with it: a carried contact that separates must still be reset.
   std::vector<TangentialHistory> new_history(new_partner.size());
+  std::vector<std::uint8_t> new_touching(new_partner.size(), 0);
   if (start.size() == static_cast<std::size_t>(n) + 1) {
     for (Index i = 0; i < n; ++i) {
       Index a = start[i], b = new_start[i];
       while (a < start[i + 1] && b < new_start[i + 1]) {
-        if (partner[a] < new_partner[b]) ++a;
-        else if (partner[a] > new_partner[b]) ++b;
-        else new_history[b++] = history[a++];
+        if (partner[a] < new_partner[b]) {
+          ++a;
+        } else if (partner[a] > new_partner[b]) {
+          ++b;
+        } else {
+          new_touching[b] = touching[a];
+          new_history[b++] = history[a++];
+        }
       }
     }
   }
   start.swap(new_start);
   partner.swap(new_partner);
   history.swap(new_history);
+  touching.swap(new_touching);
 
   const std::size_t m = partner.size();
-  touching.assign(m, 0);
   force_on_i.assign(m, Vec3::Zero());
   torque_on_i.assign(m, Vec3::Zero());
   torque_on_j.assign(m, Vec3::Zero());

@@ -22,6 +22,9 @@ class PairList {
   // exceeds half the skin: only then can a pair have come into contact unseen.
   bool needs_rebuild(const Particles& p, const Box& box, double skin, double extra = 0.0) const;
 
+  // Positions at the last build, for the caller's own displacement test.
+  const std::vector<Vec3>& reference_positions() const { return position_at_build_; }
+
   std::size_t pair_count() const { return partner.size(); }
   Index first(Index i) const { return start[i]; }
   Index last(Index i) const { return start[i + 1]; }

@@ -1,6 +1,7 @@
 // shear: continues a checkpoint under constant normal stress and shear velocity (or, for a
 // scene without a driven group, integrates it as it is), writing the end state, a time
 // series and checkpoints.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -73,11 +74,17 @@ int main(int argc, char** argv) {
       const std::int64_t first = sim.state().step;
       Progress progress(!inv.quiet(), first, first + n);
       install_stop_handlers();
+      const auto start = std::chrono::steady_clock::now();
       for (std::int64_t k = 0; k < n && !stop_requested(); ++k) {
         sim.step();
         progress.update(sim.state().step, sim.state().time);
       }
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       progress.finish();
+      std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (dt %g, %lld neighbour builds)\n",
+                  static_cast<long long>(sim.state().step - first), sim.state().particles.size(), seconds,
+                  (sim.state().step - first) * double(sim.state().particles.size()) / seconds, sim.dt(),
+                  static_cast<long long>(sim.diagnostics().neighbor_builds));
       write_checkpoint(out, sim.snapshot(), s.persistent_values(), prov);
       return;
     }

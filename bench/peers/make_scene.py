@@ -16,7 +16,7 @@ Pipeline (all deterministic for a given --seed):
 
 With --no-compact, scene.csv is just the (loose) lattice with H = H0.
 
-Usage: /usr/bin/python3 make_scene.py [--seed 1] [--n 10000] [--phi 0.60]
+Usage: /usr/bin/python3 make_scene.py [--seed 1] [--n 10000] [--phi 0.62]
 """
 import argparse
 import csv

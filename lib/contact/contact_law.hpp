@@ -22,9 +22,15 @@ struct ContactLaw {
   [[gnu::always_inline]] ContactForce evaluate(const ContactGeometry& g, History& h) const {
     const NormalResponse nr = normal.evaluate(g);
     const double fn =
-        nr.force - damping.coefficient(nr.tangent_stiffness, g.effective_mass) * g.normal_velocity;
+        nr.force - damping.coefficient(nr.tangent_stiffness, g.inverse_mass_sum) * g.normal_velocity;
     const auto tr = tangential.evaluate(g, std::max(fn, 0.0), h);
     return {tr.force_on_i - fn * g.normal, fn, nr.energy + tr.energy};
+  }
+
+  // Elastic energy held by a contact in this geometry with this history (normal spring plus
+  // tangential spring, 1/2 kt |s|^2, which equals 1/2 |F_t|^2 / kt after the Coulomb cap).
+  double stored_energy(const ContactGeometry& g, const History& h) const {
+    return normal.evaluate(g).energy + 0.5 * tangential.stiffness(g) * h.spring.squaredNorm();
   }
 
   // Largest stiffness (normal or tangential) a pair of these radii can present, for the

@@ -18,8 +18,10 @@ struct RestitutionDamping {
     const double l = std::log(e);
     return -l / std::sqrt(M_PI * M_PI + l * l);
   }
-  double coefficient(double tangent_stiffness, double effective_mass) const {
-    return factor * beta * std::sqrt(tangent_stiffness * effective_mass);
+  // inverse_mass_sum = 1/m_i + 1/m_j = 1/m*
+  double coefficient(double tangent_stiffness, double inverse_mass_sum) const {
+    if (beta == 0.0) return 0.0;
+    return factor * beta * std::sqrt(tangent_stiffness / inverse_mass_sum);
   }
 };
 

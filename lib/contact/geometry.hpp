@@ -9,7 +9,7 @@ struct ContactGeometry {
   double overlap;           // r_i + r_j - distance, > 0 while touching
   double radius_i, radius_j;   // for a wall contact radius_j = radius_i (same-material image)
   double effective_radius;     // R* = r_i r_j / (r_i + r_j); r_i for a wall
-  double effective_mass;       // m* = m_i m_j / (m_i + m_j); m_i for a wall or a kinematic partner
+  double inverse_mass_sum;     // 1/m* = 1/m_i + 1/m_j; 1/m_i for a wall or a kinematic partner
   double normal_velocity;      // (v_j - v_i) . n at the contact point; negative while approaching
   Vec3 tangential_velocity;    // tangential part of that relative velocity
   double twist_angle;          // rotation of the contact frame about n during this step (rad)

@@ -244,14 +244,13 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
   }
   const Box& box = s_.box;
   const Index n = static_cast<Index>(p.size());
-  double energy = 0.0;
   double best = 0.0;
   Index best_pair = -1;
 #pragma omp parallel if (!scatter)
   {
     double local_best = 0.0;
     Index local_pair = -1;
-#pragma omp for schedule(static) reduction(+ : energy)
+#pragma omp for schedule(static)
     for (Index i = 0; i < n; ++i) {
       const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
       const double ri = p.radius[i], inv_i = inv_mass_[i];
@@ -270,7 +269,7 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
         }
         const double dist = std::sqrt(dist2);
         ContactGeometry g;
-        g.normal = d / dist;
+        g.normal = d * (1.0 / dist);
         g.overlap = rs - dist;
         // Contact point in the middle of the overlap, so the arms add up to the distance.
         const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
@@ -281,7 +280,7 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
         g.radius_i = ri;
         g.radius_j = rj;
         g.effective_radius = ri * rj / rs;
-        g.effective_mass = 1.0 / (inv_i + inv_mass_[j]);
+        g.inverse_mass_sum = inv_i + inv_mass_[j];
         g.twist_angle = 0.5 * (wi + wj).dot(g.normal) * spring_dt;
         g.dt = spring_dt;
         const ContactForce cf = law.evaluate(g, pairs_.history[k]);
@@ -298,7 +297,6 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
           pairs_.torque_on_i[k] = ai * arm_cross_f;
           pairs_.torque_on_j[k] = aj * arm_cross_f;
         }
-        energy += cf.energy;
         const double frac = g.overlap / std::min(ri, rj);
         if (frac > local_best) {
           local_best = frac;
@@ -312,7 +310,6 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
       best_pair = local_pair;
     }
   }
-  contact_energy_ = energy;
   max_overlap_ = best;
   overlap_i_ = overlap_j_ = -1;
   if (best_pair >= 0) {
@@ -347,7 +344,7 @@ void Simulation::wall_pass(const Law& law, double spring_dt) {
     g.tangential_velocity = vrel - g.normal_velocity * g.normal;
     g.radius_i = g.radius_j = ri;
     g.effective_radius = ri;
-    g.effective_mass = p.mass[i];
+    g.inverse_mass_sum = inv_mass_[i];
     g.twist_angle = 0.0;  // the wall does not turn
     g.dt = spring_dt;
     const ContactForce cf = law.evaluate(g, wall_contacts_.history[k]);
@@ -355,7 +352,6 @@ void Simulation::wall_pass(const Law& law, double spring_dt) {
     p.torque[i] += arm * g.normal.cross(cf.force_on_i);
     w.force -= cf.force_on_i;
     wall_contacts_.normal_force[k] = cf.normal_force;
-    contact_energy_ += cf.energy;
     const double frac = g.overlap / ri;
     if (frac > max_overlap_) {
       max_overlap_ = frac;
@@ -485,7 +481,35 @@ EnergyBudget Simulation::energy() const {
     const Vec3 unwrapped = p.position[i] + p.image[i].cast<double>().cwiseProduct(s_.box.edges);
     e.gravitational -= p.mass[i] * s_.config.gravity.dot(unwrapped);
   }
-  e.contact_elastic = contact_energy_;
+  // Contact energy from the current overlaps and springs (kept out of the force loop).
+  std::visit(
+      [&](const auto& law) {
+        const Box& box = s_.box;
+        for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+          for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+            if (!pairs_.touching[k]) continue;
+            const Index j = pairs_.partner[k];
+            const double dist = box.min_image(p.position[j] - p.position[i]).norm();
+            ContactGeometry g{};
+            g.overlap = p.radius[i] + p.radius[j] - dist;
+            if (g.overlap <= 0.0) continue;
+            g.radius_i = p.radius[i];
+            g.radius_j = p.radius[j];
+            g.effective_radius = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+            e.contact_elastic += law.stored_energy(g, pairs_.history[k]);
+          }
+        for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+          if (!wall_contacts_.touching[k]) continue;
+          const Index i = wall_contacts_.particle[k];
+          const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
+          ContactGeometry g{};
+          g.overlap = p.radius[i] - (p.position[i] - w.point).dot(w.normal);
+          if (g.overlap <= 0.0) continue;
+          g.radius_i = g.radius_j = g.effective_radius = p.radius[i];
+          e.contact_elastic += law.stored_energy(g, wall_contacts_.history[k]);
+        }
+      },
+      law_);
   e.bond_elastic = bond_energy_;
   return e;
 }

@@ -13,10 +13,9 @@ n=$($PY -c "import h5py;print(len(h5py.File('$work/dense.h5')['particles/all/rad
 for threads in ${THREADS:-1 2}; do
   rates=()
   for rep in 1 2 3 4 5; do
-    start=$(date +%s.%N)
-    bin/shear --in $work/dense.h5 --out $work/dense-end.h5 --steps $STEPS --run.threads $threads -q
-    end=$(date +%s.%N)
-    rates+=($(echo "$n * $STEPS / ($end - $start)" | bc -l))
+    # The loop's own rate (as LAMMPS' "Loop time"): no start-up or file I/O.
+    rates+=($(bin/shear --in $work/dense.h5 --out $work/dense-end.h5 --steps $STEPS --run.threads $threads -q |
+              sed -n 's/.*s: \([0-9.e+]*\) particle-steps\/s.*/\1/p'))
   done
   median=$(printf '%s\n' "${rates[@]}" | sort -g | sed -n 3p)
   printf 'gouge-dem threads=%d particles=%d steps=%d median_particle_steps_per_s=%.4g (runs: %s)\n' \

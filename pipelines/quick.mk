@@ -34,6 +34,6 @@ PAPER_RUN := runs/paper
 prepare-paper: bin/pack bin/shear
 	@mkdir -p $(PAPER_RUN)
 	bin/pack --config $(PAPER_INI) --seed 1 --out $(PAPER_RUN)/packed.h5
-	$(SHEAR) --in $(PAPER_RUN)/packed.h5 --out $(PAPER_RUN)/runin.h5 --duration 1.5 --drive.velocity 0.4
+	$(SHEAR) --in $(PAPER_RUN)/packed.h5 --out $(PAPER_RUN)/runin.h5 --duration 3 --drive.velocity 0.4
 	$(SHEAR) --in $(PAPER_RUN)/runin.h5 --out $(PAPER_RUN)/sheared.h5 --duration 40 --drive.velocity 0.004 \
-	  --output.stop_after_events 3 --output.checkpoint_every 1 --series $(PAPER_RUN)/sheared-series.h5
+	  --output.stop_after_events 2 --output.checkpoint_every 1 --series $(PAPER_RUN)/sheared-series.h5

@@ -86,6 +86,7 @@ void ShearDrive::write(const h5::File& f) const {
   h5::set_attr(f, "/gouge/drive", "load_point", load_point_);
   h5::set_attr(f, "/gouge/drive", "row_velocity_x", row_velocity_x_);
   h5::set_attr(f, "/gouge/drive", "error_integral", error_integral_);
+  h5::set_attr(f, "/gouge/drive", "mode", settings_.mode);
 }
 
 void ShearDrive::read(const h5::File& f) {
@@ -95,6 +96,12 @@ void ShearDrive::read(const h5::File& f) {
   row_velocity_x_ = std::stod(h5::attr_text(f, "/gouge/drive", "row_velocity_x"));
   if (h5::has_attr(f, "/gouge/drive", "error_integral"))
     error_integral_ = std::stod(h5::attr_text(f, "/gouge/drive", "error_integral"));
+  const std::string stored_mode = h5::has_attr(f, "/gouge/drive", "mode") ? h5::attr_text(f, "/gouge/drive", "mode") : "";
+  if (settings_.mode == "spring" && stored_mode != "spring") {
+    // Switching to the spring: pre-stretch it to carry the present shear force, moving at V.
+    load_point_ = displacement_ + shear_stress_ * area_ / settings_.spring_stiffness;
+    row_velocity_x_ = settings_.velocity;
+  }
 }
 
 }  // namespace gouge

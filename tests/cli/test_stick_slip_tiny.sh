@@ -33,3 +33,25 @@ assert "tool: pack" in nested and "--seed 3" in nested, nested
 assert s["gouge/provenance"].attrs["tool"].decode() == "shear"
 print("ok")
 PY
+
+# Drive through a spring: in quasi-static shearing the spring force k (V t - x_row) carries
+# the shear stress, tau A, up to the row's inertia and the layer's noise.
+"$BIN/shear" --in end.h5 --out spring.h5 --duration 0.5 --drive.mode spring --drive.spring_stiffness 2e5 \
+  --drive.velocity 0.04 --series spring_series.h5 -q > spring.txt
+$PYTHON - <<'PY'
+import h5py, numpy as np
+s = h5py.File("spring_series.h5", "r")
+t = s["observables/displacement/time"][...]
+x = s["observables/displacement/value"][...]
+tau = s["observables/shear_stress/value"][...]
+end = h5py.File("spring.h5", "r")
+t_end = end["gouge/state"].attrs["time"]
+load = end["gouge/drive"].attrs["load_point"] - 0.04 * (t_end - t)  # the load point moves at V
+area = 5.0 * 5.0
+spring_force = 2e5 * (load - x)
+late = t > t[0] + 0.25
+ratio = spring_force[late].mean() / (tau[late].mean() * area)
+print(f"spring force / (tau A) = {ratio:.4f}, row travel {x[-1] - x[0]:.5f}, load travel {load[-1] - load[0]:.5f}")
+assert abs(ratio - 1.0) < 0.05, ratio
+assert x[-1] > x[0], "the row must move forward"
+PY

@@ -25,7 +25,10 @@ PYTHON   := /usr/bin/python3
 include mk/deps.mk
 include pipelines/quick.mk
 
-.PHONY: all test help clean deps
+.PHONY: all test help clean deps bench
+bench: all
+	bash bench/run_all.sh
+
 all: deps $(BINS)
 
 help:
@@ -33,6 +36,7 @@ help:
 	@echo "make test       build and run the test suite (SAN=address,undefined for sanitizers)"
 	@echo "make demo       shear the prepared quick scene for DEMO_TIME (4) t0 and plot mu(t) to runs/demo/mu.png"
 	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
+	@echo "make bench      throughput vs LAMMPS and LIGGGHTS (installs them), 1 and 2 threads"
 	@echo "make clean      remove build products"
 
 # Objects depend on the compiler flags too: mixing Eigen code built for different vector

@@ -21,3 +21,8 @@ for threads in ${THREADS:-1 2}; do
   printf 'gouge-dem threads=%d particles=%d steps=%d median_particle_steps_per_s=%.4g (runs: %s)\n' \
     "$threads" "$n" "$STEPS" "$median" "$(printf '%.3g ' "${rates[@]}")"
 done
+# Peak memory of one run, per particle (includes the program's fixed ~15 MB).
+if [ -x /usr/bin/time ]; then
+  kb=$( { /usr/bin/time -f '%M' bin/shear --in $work/dense.h5 --out $work/dense-end.h5 --steps 200 -q >/dev/null; } 2>&1 | tail -1)
+  printf 'gouge-dem memory: max_rss_mb=%.1f bytes_per_particle=%.0f\n' "$(echo "$kb / 1024" | bc -l)" "$(echo "$kb * 1024 / $n" | bc -l)"
+fi

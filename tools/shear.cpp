@@ -94,7 +94,10 @@ int main(int argc, char** argv) {
     LayerProbe probe(sim.state(), scene);
     const double run_time = steps > 0 ? steps * sim.dt() : duration;
     ShearProtocol protocol(sim, shear_drive, {}, probe, slip, output, out, s.persistent_values(), prov);
+    const std::int64_t first_step = sim.state().step;
+    const auto start = std::chrono::steady_clock::now();
     const ShearRunResult result = protocol.run(run_time, !inv.quiet());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     protocol.write_state(out);
     if (!series_path.empty())
       protocol.series().write(series_path, prov, [&](const h5::File& f) { write_slip_events(f, result.events); });
@@ -109,6 +112,9 @@ int main(int argc, char** argv) {
     std::printf("stopped: %s at t = %g (step %lld, dt %g)\n", result.stop_reason.c_str(), sim.state().time,
                 static_cast<long long>(sim.state().step), sim.dt());
     std::printf("mean mu: %.4f  max inertia number: %.3g\n", mu_mean, inertia_max);
+    std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (with sampling and checkpoints)\n",
+                static_cast<long long>(sim.state().step - first_step), sim.state().particles.size(), seconds,
+                (sim.state().step - first_step) * double(sim.state().particles.size()) / seconds);
     std::printf("%-9s %-10s %-10s %-8s %-8s %-8s %-11s %s\n", "event", "t_start", "t_end", "mu0", "mu1", "drop",
                 "ke_peak", "recurrence");
     int index = 0;

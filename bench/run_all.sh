@@ -1,0 +1,38 @@
+#!/bin/bash
+# make bench: engine throughput (median of 5 runs each) on the quick preset while shearing and
+# on the dense confined shear scene of bench/peers, at 1 and 2 threads, beside LAMMPS and
+# LIGGGHTS on the same particles; prints the ratios and writes runs/bench/results.txt.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=runs/bench && mkdir -p $out
+results=$out/results.txt
+{
+  echo "# $(date -u +%FT%TZ) host: nproc=$(nproc --all) cpu=\"$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')\""
+  echo "# gouge-dem $(git describe --always --dirty 2>/dev/null)"
+  for threads in 1 2; do
+    rates=()
+    for rep in 1 2 3 4 5; do
+      rates+=($(bin/shear --in data/prepared/quick-sheared.h5 --out $out/quick-end.h5 --duration 0.2 \
+                  --run.threads $threads -q | sed -n 's/.*s: \([0-9.e+]*\) particle-steps\/s.*/\1/p'))
+    done
+    printf 'quick-shearing threads=%d median_particle_steps_per_s=%.4g\n' $threads \
+      "$(printf '%s\n' "${rates[@]}" | sort -g | sed -n 3p)"
+  done
+  bash bench/engine_throughput.sh
+  bash bench/peers/run_peers.sh 2>/dev/null | grep -E "^(lammps|liggghts) "
+} | tee $results
+/usr/bin/python3 - "$results" <<'PY'
+import re, sys
+rate = {}
+for line in open(sys.argv[1]):
+    m = re.match(r"(\S+) threads=(\d).*median_particle_steps_per_s=([0-9.e+]+)", line)
+    if m:
+        rate[(m.group(1), int(m.group(2)))] = float(m.group(3))
+for t in (1, 2):
+    ours = rate.get(("gouge-dem", t))
+    for peer in ("lammps", "liggghts"):
+        if ours and rate.get((peer, t)):
+            print(f"ratio gouge-dem/{peer} threads={t}: {ours / rate[(peer, t)]:.2f}")
+if rate.get(("gouge-dem", 1)) and rate.get(("gouge-dem", 2)):
+    print(f"gouge-dem speed-up 1 -> 2 threads: {rate[('gouge-dem', 2)] / rate[('gouge-dem', 1)]:.2f}")
+PY

@@ -1,0 +1,40 @@
+#!/bin/bash
+# Crash safety: shear is killed with SIGKILL at 20 random moments while it writes a rolling
+# restart checkpoint every few steps. After every kill, each .h5 file in place loads (no
+# truncated or half-valid file is ever left under a real name), and the newest restart file
+# continues. SIGTERM and SIGINT end a run cleanly with its --out written.
+set -euo pipefail
+scenes="$EXAMPLES/../data/scenes"
+"$BIN/pack" --config "$scenes/tiny.ini" --seed 5 --out packed.h5 -q >/dev/null
+RANDOM=42
+for k in $(seq 1 20); do
+  "$BIN/shear" --in packed.h5 --out run.h5 --duration 5 --output.checkpoint_every 0.0005 -q >/dev/null 2>&1 &
+  pid=$!
+  sleep "0.$(( RANDOM % 9 + 1 ))$(( RANDOM % 10 ))"
+  kill -9 $pid 2>/dev/null || true
+  wait $pid 2>/dev/null || true
+  for f in *.h5; do
+    "$BIN/shear" --in "$f" --out check.h5 --steps 1 --drive.mode off --servo.enabled false -q >/dev/null \
+      || { echo "kill $k: $f does not load"; exit 1; }
+    rm -f check.h5 check.xdmf
+  done
+done
+[ -f run.restart.h5 ] || { echo "no restart file was ever completed"; exit 1; }
+# The newest complete checkpoint resumes the run.
+"$BIN/shear" --in run.restart.h5 --out resumed.h5 --duration 0.01 -q > /dev/null
+leftovers=$(ls *.part-* 2>/dev/null | wc -l)
+[ "$leftovers" -le 1 ] || { echo "$leftovers stale .part files: a new run should have removed them"; exit 1; }
+echo "20 kills: every .h5 in place loaded; $leftovers temporary .part file(s) left (each new run removes those of dead runs)"
+
+for sig in TERM INT; do
+  rm -f sig.h5
+  "$BIN/shear" --in packed.h5 --out sig.h5 --duration 50 -q > sig.txt 2>&1 &
+  pid=$!
+  sleep 1
+  kill -$sig $pid
+  status=0; wait $pid || status=$?
+  [ "$status" = 0 ] || { echo "SIG$sig: exit status $status"; cat sig.txt; exit 1; }
+  grep -q "stopped: signal" sig.txt || { echo "SIG$sig: no clean stop"; cat sig.txt; exit 1; }
+  "$BIN/shear" --in sig.h5 --out check.h5 --steps 1 -q >/dev/null
+  echo "SIG$sig: stopped cleanly, final checkpoint written and loadable"
+done

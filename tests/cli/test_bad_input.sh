@@ -120,6 +120,43 @@ edit good.h5 escaping.h5 "f['particles/all/velocity'][1] = [1000.0, 0.0, 0.0]"
 NAMES_INPUT=no DURATION=0.1 run_case run-time-failure 1 escaping.h5 'left the box|outside'
 
 # --- Usage errors: exit status 2.
+# More hostile files: values, types, shapes and cross references.
+edit good.h5 zero_radius.h5 "f['particles/all/radius'][0] = 0.0"
+run_case zero-radius 1 zero_radius.h5 'radius'
+edit good.h5 zero_mass.h5 "f['particles/all/mass'][0] = 0.0"
+run_case zero-mass 1 zero_mass.h5 'mass'
+edit good.h5 negative_mass.h5 "f['particles/all/mass'][1] = -2.0"
+run_case negative-mass 1 negative_mass.h5 'mass'
+edit good.h5 inf_velocity.h5 "f['particles/all/velocity'][0, 0] = np.inf"
+run_case inf-velocity 1 inf_velocity.h5 'velocity.*(inf|non-finite)'
+edit good.h5 string_mass.h5 "del f['particles/all/mass']; f['particles/all/mass'] = np.array([b'a', b'b'])"
+run_case string-mass 1 string_mass.h5 'mass.*type'
+edit good.h5 group_range.h5 "f['particles/all/group'] = np.array([0, 5], dtype=np.int32); f['particles/all/group'].attrs['names'] = np.array([b'all'])"
+run_case group-out-of-range 1 group_range.h5 'group'
+edit good.h5 bad_quat.h5 "f['particles/all/orientation'] = np.array([[2.0, 0, 0, 0], [1.0, 0, 0, 0]])"
+run_case non-unit-quaternion 1 bad_quat.h5 'quaternion'
+edit good.h5 negative_box.h5 "f['particles/all/box/edges'][1] = -10.0"
+run_case negative-box 1 negative_box.h5 'box'
+edit good.h5 bad_boundary.h5 "f['particles/all/box'].attrs['boundary'] = np.array([b'none', b'sticky', b'none'])"
+run_case bad-boundary 1 bad_boundary.h5 'sticky'
+edit good.h5 empty.h5 "del f['particles/all/position']; f['particles/all/position'] = np.zeros((0, 3)); del f['particles/all/velocity']; f['particles/all/velocity'] = np.zeros((0, 3)); del f['particles/all/radius']; f['particles/all/radius'] = np.zeros(0); del f['particles/all/mass']; f['particles/all/mass'] = np.zeros(0); del f['particles/all/id']"
+run_case no-particles 1 empty.h5 'no particles'
+edit good.h5 self_bond.h5 "f['connectivity/bonds'] = np.array([[1, 1]], dtype=np.int64); f['gouge/bonds/rest_vector'] = np.zeros((1, 3)); f['gouge/bonds/normal_stiffness'] = np.ones(1); f['gouge/bonds/shear_stiffness'] = np.ones(1)"
+run_case self-bond 1 self_bond.h5 'itself'
+edit good.h5 neg_bond.h5 "f['connectivity/bonds'] = np.array([[1, 2]], dtype=np.int64); f['gouge/bonds/rest_vector'] = np.array([[1.2, 0, 0]]); f['gouge/bonds/normal_stiffness'] = -np.ones(1); f['gouge/bonds/shear_stiffness'] = np.ones(1)"
+run_case negative-bond-stiffness 1 neg_bond.h5 'stiffness'
+edit good.h5 zero_wall.h5 "f['gouge/walls/point'] = np.zeros((1, 3)); f['gouge/walls/normal'] = np.zeros((1, 3)); f['gouge/walls/velocity'] = np.zeros((1, 3))"
+run_case zero-wall-normal 1 zero_wall.h5 'normal'
+edit good.h5 short_box.h5 "f['particles/all/box'].attrs['boundary'] = np.array([b'periodic', b'none', b'none']); f['particles/all/box/edges'][0] = 2.0; f['particles/all/position'][:, 0] = [0.5, 1.5]"
+run_case periodic-box-too-short 1 short_box.h5 'periodic.*cutoff|cutoff'
+edit good.h5 nan_parameter.h5 "f['parameters'].attrs['contact.kn'] = 'nan'"
+run_case nan-parameter 1 nan_parameter.h5 'contact\.kn'
+# Absurd configuration values on the command line: usage errors.
+run_case negative-dt 2 good.h5 'time\.dt' --time.dt -1
+run_case unstable-dt 2 good.h5 'critical|safety' --time.dt 1
+run_case nan-option 2 good.h5 'contact\.kn.*nan|finite' --contact.kn nan
+run_case restitution-zero 2 good.h5 'restitution' --contact.restitution 0
+run_case mu-dynamic-above-static 2 good.h5 'mu_dynamic' --contact.mu_dynamic 0.9 --contact.mu_static 0.5
 run_case unknown-option 2 good.h5 'contact\.bogus' --contact.bogus 1
 run_case non-numeric-value 2 good.h5 'contact\.kn.*abc|abc.*contact\.kn' --contact.kn abc
 

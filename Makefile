@@ -25,9 +25,11 @@ PYTHON   := /usr/bin/python3
 include mk/deps.mk
 include pipelines/quick.mk
 
-.PHONY: all test help clean deps bench
+.PHONY: all test help clean deps bench stress
 bench: all
 	bash bench/run_all.sh
+stress: all
+	bash bench/stress.sh
 
 all: deps $(BINS)
 
@@ -37,6 +39,7 @@ help:
 	@echo "make demo       shear the prepared quick scene for DEMO_TIME (4) t0 and plot mu(t) to runs/demo/mu.png"
 	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
 	@echo "make bench      throughput vs LAMMPS and LIGGGHTS (installs them), 1 and 2 threads"
+	@echo "make stress     stability stress test (dt, stiffness, overlaps, shock, tiny radii); table as in docs/stability.md"
 	@echo "make clean      remove build products"
 
 # Objects depend on the compiler flags too: mixing Eigen code built for different vector

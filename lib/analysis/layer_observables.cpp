@@ -63,6 +63,9 @@ LayerSample LayerProbe::sample(const Simulation& sim, const ShearDrive& drive, d
   // Inertia number I = (V / h) d sqrt(rho_s / sigma_n) (GDR MiDi, Eur. Phys. J. E 14 (2004) 341).
   const double sigma = std::abs(out.normal_stress) > 0 ? std::abs(out.normal_stress) : 1.0;
   out.inertia_number = shear_velocity / out.thickness * mean_diameter_ * std::sqrt(particle_density_ / sigma);
+  // Kinetic plus elastic (contacts, bonds) energy of all moving particles: it can only grow by
+  // the work of the drive, so a numerical instability shows up here first.
+  out.total_energy = sim.energy().total();
   return out;
 }
 

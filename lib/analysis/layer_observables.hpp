@@ -12,14 +12,15 @@ namespace gouge {
 
 struct LayerSample {
   double displacement, shear_stress, normal_stress, mu, thickness, packing_fraction, core_packing_fraction,
-      gouge_ke, coordination, inertia_number;
+      gouge_ke, coordination, inertia_number, total_energy;
   std::vector<double> values() const {
     return {displacement, shear_stress,   normal_stress, mu,           thickness, packing_fraction,
-            core_packing_fraction, gouge_ke, coordination, inertia_number};
+            core_packing_fraction, gouge_ke, coordination, inertia_number, total_energy};
   }
   static std::vector<std::string> names() {
     return {"displacement", "shear_stress", "normal_stress", "mu", "thickness", "packing_fraction",
-            "core_packing_fraction", "gouge_kinetic_energy", "coordination_number", "inertia_number"};
+            "core_packing_fraction", "gouge_kinetic_energy", "coordination_number", "inertia_number",
+            "total_energy"};
   }
 };
 

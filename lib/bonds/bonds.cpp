@@ -68,6 +68,17 @@ double BondTable::accumulate(Particles& p, const Box& box) const {
   return energy;
 }
 
+double BondTable::energy(const Particles& p, const Box& box) const {
+  double e = 0.0;
+  for (std::size_t k = 0; k < size(); ++k) {
+    const Vec3 d = box.min_image(p.position[j[k]] - p.position[i[k]]);
+    const double stretch = d.norm() - rest[k].norm();
+    e += 0.5 * (kn[k] - ks[k]) * stretch * stretch;
+    for (const Index c : {i[k], j[k]}) e += 0.25 * ks[k] * (d - p.orientation[c] * rest[k]).squaredNorm();
+  }
+  return e;
+}
+
 void BondTable::select_active(const Particles& p) {
   active_.clear();
   for (std::size_t k = 0; k < size(); ++k)

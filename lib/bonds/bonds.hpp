@@ -25,6 +25,8 @@ struct BondTable {
   // so a rigidly rotating pair stores no energy; forces and torques derive from one energy,
   // conserving energy and angular momentum (details in bonds.cpp).
   double accumulate(Particles& p, const Box& box) const;
+  // The same energy without touching forces (all bonds, for diagnostics).
+  double energy(const Particles& p, const Box& box) const;
 
   // Skips bonds whose ends are both kinematic: their forces move nothing, and they cancel in
   // any sum over a rigidly moved group. Call again when flags change.

@@ -510,7 +510,7 @@ EnergyBudget Simulation::energy() const {
         }
       },
       law_);
-  e.bond_elastic = bond_energy_;
+  e.bond_elastic = s_.bonds.energy(p, s_.box);
   return e;
 }
 

@@ -17,7 +17,8 @@ LDLIBS   := -lhdf5 -lboost_program_options
 LIB_SRC  := $(shell find lib -name '*.cpp' | sort)
 LIB_OBJ  := $(LIB_SRC:%.cpp=$(BUILD)/%.o)
 TOOLS    := $(patsubst tools/%.cpp,%,$(wildcard tools/*.cpp))
-BINS     := $(TOOLS:%=bin/%)
+BINDIR   := bin$(if $(SAN),-san)
+BINS     := $(TOOLS:%=$(BINDIR)/%)
 TEST_SRC := $(wildcard tests/*.cpp)
 TEST_OBJ := $(TEST_SRC:%.cpp=$(BUILD)/%.o)
 PYTHON   := /usr/bin/python3
@@ -63,8 +64,8 @@ $(BUILD)/lib/io/provenance.o: CXXFLAGS += -DGOUGE_VERSION='"$(VERSION)"'
 $(BUILD)/libgouge.a: $(LIB_OBJ)
 	ar rcs $@ $^
 
-bin/%: $(BUILD)/tools/%.o $(BUILD)/libgouge.a
-	@mkdir -p bin
+$(BINDIR)/%: $(BUILD)/tools/%.o $(BUILD)/libgouge.a
+	@mkdir -p $(BINDIR)
 	$(CXX) $(LDFLAGS) $^ -o $@ $(LDLIBS)
 
 $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libgouge.a
@@ -73,11 +74,11 @@ $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libgouge.a
 test: deps $(BINS) $(BUILD)/unit_tests
 	@start=$$(date +%s); \
 	$(BUILD)/unit_tests --gtest_brief=1 && \
-	BIN=bin $(SHELL) tests/cli/run_all.sh && \
+	BIN=$(BINDIR) $(SHELL) tests/cli/run_all.sh && \
 	echo "make test: all passed in $$(( $$(date +%s) - start )) s"
 
 clean:
-	rm -rf build build-san bin
+	rm -rf build build-san bin bin-san
 
 -include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(TOOLS:%=$(BUILD)/tools/%.d)
 .SECONDARY:

@@ -36,36 +36,59 @@ bool BondTable::bonded(Index a, Index b) const {
                             partners_.begin() + partner_start_[a + 1], b);
 }
 
-double BondTable::accumulate(Particles& p, const Box& box) const {
+void BondTable::accumulate(Particles& p, const Box& box, bool parallel) const {
   // Energy of bond k, with d = x_b - x_a, s = |d| - |rest| and ref_c = q_c rest (the rest
   // vector carried by particle c's orientation):
   //   E = (kn - ks)/2 s^2 + ks/4 (|d - ref_a|^2 + |d - ref_b|^2).
   // For small deformations this is kn along the bond and ks across it. Each term is unchanged
   // by a rigid rotation of the pair, and forces and torques are its exact derivatives, so
   // energy and angular momentum are conserved even when a and b turn differently.
-  double energy = 0.0;
-  const std::size_t n = all_active_ ? size() : active_.size();
+  // Serially each bond adds into its two particles; in parallel the bonds fill buffers that
+  // each particle then sums over its bonds in the same (ascending) order: identical results.
+  const std::size_t n = active_.size();
+  const Index np = static_cast<Index>(particle_bond_start_.size()) - 1;
+#pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t n_k = 0; n_k < n; ++n_k) {
-    const std::size_t k = all_active_ ? n_k : active_[n_k];
+    const std::size_t k = active_[n_k];
     const Index a = i[k], b = j[k];
     const Vec3 d = box.min_image(p.position[b] - p.position[a]);
     const double len = d.norm();
     const double stretch = len - rest[k].norm();
     const double central = kn[k] - ks[k];
     Vec3 f = (central * stretch / len) * d;  // on a, toward b when stretched
-    energy += 0.5 * central * stretch * stretch;
+    Vec3 torque[2];
+    int end = 0;
     for (const Index c : {a, b}) {
       const Quat& q = p.orientation[c];
       const Vec3 ref = q.w() == 1.0 ? rest[k] : Vec3(q * rest[k]);  // block spheres never turn
-      const Vec3 u = d - ref;
-      f += 0.5 * ks[k] * u;
-      p.torque[c] += 0.5 * ks[k] * ref.cross(d);
-      energy += 0.25 * ks[k] * u.squaredNorm();
+      f += 0.5 * ks[k] * (d - ref);
+      torque[end++] = 0.5 * ks[k] * ref.cross(d);
     }
-    p.force[a] += f;
-    p.force[b] -= f;
+    if (parallel) {
+      force_buffer_[n_k] = f;
+      torque_buffer_[2 * n_k] = torque[0];
+      torque_buffer_[2 * n_k + 1] = torque[1];
+    } else {
+      p.torque[a] += torque[0];
+      p.torque[b] += torque[1];
+      p.force[a] += f;
+      p.force[b] -= f;
+    }
   }
-  return energy;
+  if (!parallel) return;
+#pragma omp parallel for schedule(static)
+  for (Index x = 0; x < np; ++x) {
+    for (Index r = particle_bond_start_[x]; r < particle_bond_start_[x + 1]; ++r) {
+      const std::uint32_t n_k = particle_bonds_[r];
+      if (i[active_[n_k]] == x) {
+        p.torque[x] += torque_buffer_[2 * n_k];
+        p.force[x] += force_buffer_[n_k];
+      } else {
+        p.torque[x] += torque_buffer_[2 * n_k + 1];
+        p.force[x] -= force_buffer_[n_k];
+      }
+    }
+  }
 }
 
 double BondTable::energy(const Particles& p, const Box& box) const {
@@ -83,7 +106,21 @@ void BondTable::select_active(const Particles& p) {
   active_.clear();
   for (std::size_t k = 0; k < size(); ++k)
     if (!(p.is_kinematic(i[k]) && p.is_kinematic(j[k]))) active_.push_back(static_cast<std::uint32_t>(k));
-  all_active_ = false;
+  // Per particle, its active bonds in ascending order (the serial order of additions).
+  particle_bond_start_.assign(p.size() + 1, 0);
+  for (std::uint32_t k : active_) {
+    ++particle_bond_start_[i[k] + 1];
+    ++particle_bond_start_[j[k] + 1];
+  }
+  for (std::size_t x = 0; x < p.size(); ++x) particle_bond_start_[x + 1] += particle_bond_start_[x];
+  particle_bonds_.resize(2 * active_.size());
+  std::vector<Index> fill(particle_bond_start_.begin(), particle_bond_start_.end() - 1);
+  for (std::uint32_t n_k = 0; n_k < active_.size(); ++n_k) {
+    particle_bonds_[fill[i[active_[n_k]]]++] = n_k;
+    particle_bonds_[fill[j[active_[n_k]]]++] = n_k;
+  }
+  force_buffer_.resize(active_.size());
+  torque_buffer_.resize(2 * active_.size());
 }
 
 void BondTable::remap(const std::vector<Index>& new_of_old) {

@@ -20,11 +20,12 @@ struct BondTable {
   void index_partners(std::size_t particle_count);
   bool bonded(Index a, Index b) const;
 
-  // Adds bond forces and torques to p.force / p.torque; returns the elastic energy.
+  // Adds bond forces and torques to p.force / p.torque.
   // The rest vector is carried by each particle's orientation (half the shear spring each),
   // so a rigidly rotating pair stores no energy; forces and torques derive from one energy,
   // conserving energy and angular momentum (details in bonds.cpp).
-  double accumulate(Particles& p, const Box& box) const;
+  // select_active must have been called for the current particle order.
+  void accumulate(Particles& p, const Box& box, bool parallel) const;
   // The same energy without touching forces (all bonds, for diagnostics).
   double energy(const Particles& p, const Box& box) const;
 
@@ -38,7 +39,9 @@ struct BondTable {
  private:
   std::vector<Index> partner_start_, partners_;
   std::vector<std::uint32_t> active_;
-  bool all_active_ = true;
+  std::vector<Index> particle_bond_start_;
+  std::vector<std::uint32_t> particle_bonds_;
+  mutable std::vector<Vec3> force_buffer_, torque_buffer_;
 };
 
 }  // namespace gouge

@@ -393,7 +393,7 @@ void Simulation::compute_forces(double spring_dt) {
       },
       law_);
   Particles& p = s_.particles;
-  bond_energy_ = s_.bonds.accumulate(p, s_.box);
+  s_.bonds.accumulate(p, s_.box, threads_ > 1);
   const Vec3 g = s_.config.gravity;
   const double nu = s_.config.damping.viscous;
   const bool has_gravity = g.squaredNorm() > 0.0;

@@ -73,7 +73,6 @@ class Simulation {
   std::vector<Vec3> wall_point_at_build_;
   int threads_ = 1;
   double dt_ = 0.0, critical_dt_ = 0.0;
-  double bond_energy_ = 0.0;
   double max_overlap_ = 0.0;
   Index overlap_i_ = -1, overlap_j_ = -1;
   StepDiagnostics diag_;

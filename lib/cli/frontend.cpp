@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "cli/signals.hpp"
 #include "core/error.hpp"
 
 namespace po = boost::program_options;
@@ -63,6 +64,8 @@ Provenance Invocation::provenance() const {
 Frontend::Frontend(std::string tool, std::string summary) : tool_(std::move(tool)), summary_(std::move(summary)) {}
 
 int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>& body) {
+  // From the start, so that SIGINT/SIGTERM during set-up also end in a clean stop.
+  install_stop_handlers();
   try {
     po::options_description generic("General options");
     generic.add_options()("help,h", "show this help and exit")("version", "show the version and exit")(

@@ -22,7 +22,7 @@ done
 [ -f run.restart.h5 ] || { echo "no restart file was ever completed"; exit 1; }
 # The newest complete checkpoint resumes the run.
 "$BIN/shear" --in run.restart.h5 --out resumed.h5 --duration 0.01 -q > /dev/null
-leftovers=$(ls *.part-* 2>/dev/null | wc -l)
+leftovers=$(find . -maxdepth 1 -name '*.part-*' | wc -l)
 [ "$leftovers" -le 1 ] || { echo "$leftovers stale .part files: a new run should have removed them"; exit 1; }
 echo "20 kills: every .h5 in place loaded; $leftovers temporary .part file(s) left (each new run removes those of dead runs)"
 

@@ -47,7 +47,6 @@ class ShearDrive : public Controller {
   double area() const { return area_; }
   const std::vector<Index>& members() const { return members_; }
   double shear_velocity() const { return settings_.mode == "off" ? 0.0 : settings_.velocity; }
-  bool active() const { return settings_.mode != "off" || settings_.servo; }
 
  private:
   void measure(const State& s);

@@ -234,7 +234,7 @@ template <class Law>
 void Simulation::pair_pass(const Law& law, double spring_dt) {
   Particles& p = s_.particles;
   // One thread adds each pair's force straight into both particles; several threads write
-  // per-pair buffers that gather_forces() sums. Both add a particle's contributions in the
+  // per-pair buffers that gather_pair_forces() sums. Both add a particle's contributions in the
   // same order (pairs where it is the partner, then its own row), so results are identical
   // bit for bit whatever the thread count.
   const bool scatter = threads_ == 1;
@@ -361,7 +361,7 @@ void Simulation::wall_pass(const Law& law, double spring_dt) {
   }
 }
 
-void Simulation::gather_and_body_forces() {
+void Simulation::gather_pair_forces() {
   if (threads_ == 1) return;  // the pair pass scattered already
   Particles& p = s_.particles;
   const Index n = static_cast<Index>(p.size());
@@ -388,7 +388,7 @@ void Simulation::compute_forces(double spring_dt) {
   std::visit(
       [&](const auto& law) {
         pair_pass(law, spring_dt);
-        gather_and_body_forces();
+        gather_pair_forces();
         wall_pass(law, spring_dt);
       },
       law_);

@@ -60,7 +60,7 @@ class Simulation {
   void compute_forces(double spring_dt);
   template <class Law> void pair_pass(const Law& law, double spring_dt);
   template <class Law> void wall_pass(const Law& law, double spring_dt);
-  void gather_and_body_forces();
+  void gather_pair_forces();
   void check_overlap() const;
   double max_wall_travel() const;
 

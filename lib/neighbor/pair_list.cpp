@@ -78,15 +78,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
     for (Index k = start[i]; k < start[i + 1]; ++k) reverse_pair[fill[partner[k]]++] = k;
 
   position_at_build_ = p.position;
-  ++builds;
 }
 
-bool PairList::needs_rebuild(const Particles& p, const Box& box, double skin, double extra) const {
-  if (position_at_build_.size() != p.size()) return true;
-  double max2 = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    max2 = std::max(max2, box.min_image(p.position[i] - position_at_build_[i]).squaredNorm());
-  return std::sqrt(max2) + extra > 0.5 * skin;
-}
 
 }  // namespace gouge

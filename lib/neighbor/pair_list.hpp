@@ -18,11 +18,8 @@ class PairList {
 
   void build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded);
 
-  // True when the largest displacement since the last build, plus extra (moving walls),
-  // exceeds half the skin: only then can a pair have come into contact unseen.
-  bool needs_rebuild(const Particles& p, const Box& box, double skin, double extra = 0.0) const;
-
-  // Positions at the last build, for the caller's own displacement test.
+  // Positions at the last build: the caller rebuilds when the largest displacement since
+  // (plus wall travel) exceeds half the skin, the only way a pair can come into contact unseen.
   const std::vector<Vec3>& reference_positions() const { return position_at_build_; }
 
   std::size_t pair_count() const { return partner.size(); }
@@ -39,7 +36,6 @@ class PairList {
   // Transposed rows: for particle j, the pairs (ascending) in which it is the partner.
   std::vector<Index> reverse_start, reverse_pair;
 
-  int builds = 0;
 
  private:
   std::vector<Vec3> position_at_build_;

@@ -19,6 +19,7 @@ struct BondTable {
   // Sorted partner rows per particle, for excluding bonded pairs from contact search.
   void index_partners(std::size_t particle_count);
   bool bonded(Index a, Index b) const;
+  bool has_bonds(Index a) const { return partner_start_[a + 1] > partner_start_[a]; }
 
   // Adds bond forces and torques to p.force / p.torque.
   // The rest vector is carried by each particle's orientation (half the shear spring each),

@@ -24,7 +24,7 @@ struct ContactLaw {
     const double fn =
         nr.force - damping.coefficient(nr.tangent_stiffness, g.inverse_mass_sum) * g.normal_velocity;
     const auto tr = tangential.evaluate(g, std::max(fn, 0.0), h);
-    return {tr.force_on_i - fn * g.normal, fn, nr.energy + tr.energy};
+    return {tr.force_on_i - fn * g.normal, fn, nr.energy + tr.energy, tr.force_on_i};
   }
 
   // Elastic energy held by a contact in this geometry with this history (normal spring plus

@@ -64,6 +64,7 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   }
   s_.bonds.index_partners(n);
   s_.bonds.select_active(p);
+  select_rotating();
   choose_time_step();
   build_neighbors();
   restore_history();
@@ -116,6 +117,26 @@ void Simulation::validate_scene() const {
   for (std::size_t w = 0; w < s_.walls.size(); ++w)
     if (std::abs(s_.walls[w].normal.norm() - 1.0) > 1e-9)
       throw Error("wall '" + s_.walls[w].name + "' has a normal that is not a unit vector");
+}
+
+// A frictionless contact law exerts no torque (the tangential force is capped at mu fn = 0),
+// so an unbonded sphere that does not spin now never will: skipping its spin and orientation
+// update gives the same numbers as integrating them, for less work.
+void Simulation::select_rotating() {
+  const Particles& p = s_.particles;
+  const ContactSettings& c = s_.config.contact;
+  const bool contacts_torque = c.mu_static != 0.0 || c.mu_dynamic != 0.0;
+  const std::size_t n = p.size();
+  advance_spin_.assign(n, 0);
+  advance_orientation_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Index k = static_cast<Index>(i);
+    const bool spinning = p.angular_velocity[i].squaredNorm() > 0.0;
+    advance_spin_[i] = p.rotates(k) && (contacts_torque || s_.bonds.has_bonds(k) || spinning);
+    // Kinematic spheres turn with whatever spin their controller gives them.
+    advance_orientation_[i] =
+        !(p.flags[i] & kFixedOrientation) && (advance_spin_[i] || spinning || p.is_kinematic(k));
+  }
 }
 
 void Simulation::choose_time_step() {
@@ -173,7 +194,21 @@ void Simulation::build_neighbors() {
   wall_contacts_.build(s_.walls, p, s_.config.neighbor.skin);
   wall_point_at_build_.clear();
   for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);
+  balance_row_blocks();
   ++diag_.neighbor_builds;
+}
+
+void Simulation::balance_row_blocks() {
+  const Index n = static_cast<Index>(s_.particles.size());
+  const double pairs = static_cast<double>(pairs_.pair_count());
+  row_block_.assign(threads_ + 1, n);
+  row_block_[0] = 0;
+  for (int t = 1; t < threads_; ++t) {
+    const auto target = static_cast<Index>(pairs * t / threads_);
+    const Index row = static_cast<Index>(std::lower_bound(pairs_.start.begin(), pairs_.start.end() - 1, target) -
+                                         pairs_.start.begin());
+    row_block_[t] = std::max(row_block_[t - 1], std::min(row, n));
+  }
 }
 
 double Simulation::max_wall_travel() const {
@@ -230,80 +265,120 @@ void Simulation::restore_history() {
   s_.wall_contacts.clear();
 }
 
+// Evaluates candidate pair k = (i, j) at the current positions: false if the spheres do not
+// touch (a contact that just separated forgets its spring), else the force on i and the
+// torques on i and j, and the overlap as a fraction of the smaller radius.
+template <class Law>
+bool Simulation::evaluate_pair(const Law& law, Index i, Index k, double spring_dt, PairContribution& out) {
+  Particles& p = s_.particles;
+  const Index j = pairs_.partner[k];
+  const Vec3& xi = p.position[i];
+  const Vec3 d = s_.box.min_image(p.position[j] - xi);
+  const double ri = p.radius[i], rj = p.radius[j], rs = ri + rj;
+  const double dist2 = d.squaredNorm();
+  if (dist2 >= rs * rs) {
+    if (pairs_.touching[k]) {
+      pairs_.touching[k] = 0;
+      pairs_.history[k] = TangentialHistory{};
+      pairs_.normal_force[k] = 0.0;
+    }
+    return false;
+  }
+  const double dist = std::sqrt(dist2);
+  ContactGeometry g;
+  g.normal = d * (1.0 / dist);
+  g.overlap = rs - dist;
+  // Contact point in the middle of the overlap, so the arms add up to the distance.
+  const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
+  const Vec3& wi = p.angular_velocity[i];
+  const Vec3& wj = p.angular_velocity[j];
+  const Vec3 vrel = (p.velocity[j] - aj * wj.cross(g.normal)) - (p.velocity[i] + ai * wi.cross(g.normal));
+  g.normal_velocity = vrel.dot(g.normal);
+  g.tangential_velocity = vrel - g.normal_velocity * g.normal;
+  g.radius_i = ri;
+  g.radius_j = rj;
+  g.effective_radius = ri * rj / rs;
+  g.inverse_mass_sum = inv_mass_[i] + inv_mass_[j];
+  g.twist_angle = 0.5 * (wi + wj).dot(g.normal) * spring_dt;
+  g.dt = spring_dt;
+  const ContactForce cf = law.evaluate(g, pairs_.history[k]);
+  const Vec3 arm_cross_f = g.normal.cross(cf.tangential_force);
+  pairs_.touching[k] = 1;
+  pairs_.force_on_i[k] = cf.force_on_i;
+  pairs_.normal_force[k] = cf.normal_force;
+  out.force_on_i = cf.force_on_i;
+  out.torque_on_i = ai * arm_cross_f;
+  out.torque_on_j = aj * arm_cross_f;
+  out.overlap_fraction = g.overlap / std::min(ri, rj);
+  return true;
+}
+
+// Each thread owns a contiguous block of rows (threads_ blocks balanced by pair count, fixed at
+// the neighbour build). A pair whose partner lies in a later block is evaluated first into the
+// pair buffers; then each thread starts its particles from those earlier-block contributions
+// and scatters its own pairs in row order. Every particle thereby receives its contributions in
+// the serial order (pairs where it is the partner by ascending row, then its own row), so the
+// result is identical bit for bit whatever the thread count.
 template <class Law>
 void Simulation::pair_pass(const Law& law, double spring_dt) {
   Particles& p = s_.particles;
-  // One thread adds each pair's force straight into both particles; several threads write
-  // per-pair buffers that gather_pair_forces() sums. Both add a particle's contributions in the
-  // same order (pairs where it is the partner, then its own row), so results are identical
-  // bit for bit whatever the thread count.
-  const bool scatter = threads_ == 1;
-  if (scatter) {
-    std::fill(p.force.begin(), p.force.end(), Vec3::Zero());
-    std::fill(p.torque.begin(), p.torque.end(), Vec3::Zero());
-  }
-  const Box& box = s_.box;
-  const Index n = static_cast<Index>(p.size());
   double best = 0.0;
   Index best_pair = -1;
-#pragma omp parallel if (!scatter)
+#pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num();
+#else
+    const int t = 0;
+#endif
+    const Index a = row_block_[t], b = row_block_[t + 1];
     double local_best = 0.0;
     Index local_pair = -1;
-#pragma omp for schedule(static)
-    for (Index i = 0; i < n; ++i) {
-      const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.angular_velocity[i];
-      const double ri = p.radius[i], inv_i = inv_mass_[i];
+    const auto track = [&](const PairContribution& c, Index k) {
+      if (c.overlap_fraction > local_best) {
+        local_best = c.overlap_fraction;
+        local_pair = k;
+      }
+    };
+    PairContribution c;
+    for (Index i = a; i < b; ++i)
+      for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+        if (pairs_.partner[k] < b) continue;
+        if (!evaluate_pair(law, i, k, spring_dt, c)) continue;
+        pairs_.torque_on_i[k] = c.torque_on_i;
+        pairs_.torque_on_j[k] = c.torque_on_j;
+        track(c, k);
+      }
+#pragma omp barrier
+    const Index first_own_pair = pairs_.first(a);
+    for (Index i = a; i < b; ++i) {
+      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+      for (Index r = pairs_.reverse_start[i]; r < pairs_.reverse_start[i + 1]; ++r) {
+        const Index k = pairs_.reverse_pair[r];
+        if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
+        if (!pairs_.touching[k]) continue;
+        f -= pairs_.force_on_i[k];
+        tq += pairs_.torque_on_j[k];
+      }
+      p.force[i] = f;
+      p.torque[i] = tq;
+    }
+    for (Index i = a; i < b; ++i)
       for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
         const Index j = pairs_.partner[k];
-        const Vec3 d = box.min_image(p.position[j] - xi);
-        const double rj = p.radius[j], rs = ri + rj;
-        const double dist2 = d.squaredNorm();
-        if (dist2 >= rs * rs) {
-          if (pairs_.touching[k]) {  // just separated: the contact forgets its spring
-            pairs_.touching[k] = 0;
-            pairs_.history[k] = TangentialHistory{};
-            pairs_.normal_force[k] = 0.0;
-          }
+        if (j >= b) {  // evaluated above
+          if (!pairs_.touching[k]) continue;
+          p.force[i] += pairs_.force_on_i[k];
+          p.torque[i] += pairs_.torque_on_i[k];
           continue;
         }
-        const double dist = std::sqrt(dist2);
-        ContactGeometry g;
-        g.normal = d * (1.0 / dist);
-        g.overlap = rs - dist;
-        // Contact point in the middle of the overlap, so the arms add up to the distance.
-        const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
-        const Vec3& wj = p.angular_velocity[j];
-        const Vec3 vrel = (p.velocity[j] - aj * wj.cross(g.normal)) - (vi + ai * wi.cross(g.normal));
-        g.normal_velocity = vrel.dot(g.normal);
-        g.tangential_velocity = vrel - g.normal_velocity * g.normal;
-        g.radius_i = ri;
-        g.radius_j = rj;
-        g.effective_radius = ri * rj / rs;
-        g.inverse_mass_sum = inv_i + inv_mass_[j];
-        g.twist_angle = 0.5 * (wi + wj).dot(g.normal) * spring_dt;
-        g.dt = spring_dt;
-        const ContactForce cf = law.evaluate(g, pairs_.history[k]);
-        const Vec3 arm_cross_f = g.normal.cross(cf.force_on_i);
-        pairs_.touching[k] = 1;
-        pairs_.force_on_i[k] = cf.force_on_i;
-        pairs_.normal_force[k] = cf.normal_force;
-        if (scatter) {
-          p.force[i] += cf.force_on_i;
-          p.torque[i] += ai * arm_cross_f;
-          p.force[j] -= cf.force_on_i;
-          p.torque[j] += aj * arm_cross_f;
-        } else {
-          pairs_.torque_on_i[k] = ai * arm_cross_f;
-          pairs_.torque_on_j[k] = aj * arm_cross_f;
-        }
-        const double frac = g.overlap / std::min(ri, rj);
-        if (frac > local_best) {
-          local_best = frac;
-          local_pair = k;
-        }
+        if (!evaluate_pair(law, i, k, spring_dt, c)) continue;
+        p.force[i] += c.force_on_i;
+        p.torque[i] += c.torque_on_i;
+        p.force[j] -= c.force_on_i;
+        p.torque[j] += c.torque_on_j;
+        track(c, k);
       }
-    }
 #pragma omp critical
     if (local_best > best || (local_best == best && local_pair >= 0 && local_pair < best_pair)) {
       best = local_best;
@@ -349,7 +424,7 @@ void Simulation::wall_pass(const Law& law, double spring_dt) {
     g.dt = spring_dt;
     const ContactForce cf = law.evaluate(g, wall_contacts_.history[k]);
     p.force[i] += cf.force_on_i;
-    p.torque[i] += arm * g.normal.cross(cf.force_on_i);
+    p.torque[i] += arm * g.normal.cross(cf.tangential_force);
     w.force -= cf.force_on_i;
     wall_contacts_.normal_force[k] = cf.normal_force;
     const double frac = g.overlap / ri;
@@ -361,34 +436,10 @@ void Simulation::wall_pass(const Law& law, double spring_dt) {
   }
 }
 
-void Simulation::gather_pair_forces() {
-  if (threads_ == 1) return;  // the pair pass scattered already
-  Particles& p = s_.particles;
-  const Index n = static_cast<Index>(p.size());
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (Index r = pairs_.reverse_start[i]; r < pairs_.reverse_start[i + 1]; ++r) {
-      const Index k = pairs_.reverse_pair[r];
-      if (!pairs_.touching[k]) continue;
-      f -= pairs_.force_on_i[k];
-      t += pairs_.torque_on_j[k];
-    }
-    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-      if (!pairs_.touching[k]) continue;
-      f += pairs_.force_on_i[k];
-      t += pairs_.torque_on_i[k];
-    }
-    p.force[i] = f;
-    p.torque[i] = t;
-  }
-}
-
 void Simulation::compute_forces(double spring_dt) {
   std::visit(
       [&](const auto& law) {
         pair_pass(law, spring_dt);
-        gather_pair_forces();
         wall_pass(law, spring_dt);
       },
       law_);
@@ -398,7 +449,9 @@ void Simulation::compute_forces(double spring_dt) {
   const double nu = s_.config.damping.viscous;
   const bool has_gravity = g.squaredNorm() > 0.0;
   if (has_gravity || nu > 0.0) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    const Index n = static_cast<Index>(p.size());
+#pragma omp parallel for schedule(static) if (threads_ > 1)
+    for (Index i = 0; i < n; ++i) {
       if (p.is_kinematic(i)) continue;
       if (has_gravity) p.force[i] += p.mass[i] * g;
       if (damped_[i]) {
@@ -436,10 +489,10 @@ void Simulation::step() {
   for (Index i = 0; i < n; ++i) {
     if (!p.is_kinematic(i)) {
       p.velocity[i] += (half * inv_mass_[i]) * p.force[i];
-      if (p.rotates(i)) p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
+      if (advance_spin_[i]) p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
     }
     p.position[i] += dt * p.velocity[i];
-    if (!(p.flags[i] & kFixedOrientation)) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
+    if (advance_orientation_[i]) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
     s_.box.wrap(p.position[i], p.image[i]);
     if (!s_.box.contains(p.position[i])) escaped = std::max(escaped, i);
     if (have_reference) moved2 = std::max(moved2, s_.box.min_image(p.position[i] - reference[i]).squaredNorm());
@@ -462,7 +515,7 @@ void Simulation::step() {
   for (Index i = 0; i < n; ++i) {
     if (p.is_kinematic(i)) continue;
     p.velocity[i] += (half * inv_mass_[i]) * p.force[i];
-    if (p.rotates(i)) p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
+    if (advance_spin_[i]) p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
   }
   diag_.max_overlap_fraction = max_overlap_;
 }

@@ -55,12 +55,19 @@ class Simulation {
   // neighbours sit close in memory.
   void sort_spatially();
   void choose_time_step();
+  void select_rotating();
   void build_neighbors();
   void restore_history();
   void compute_forces(double spring_dt);
+  struct PairContribution {
+    Vec3 force_on_i, torque_on_i, torque_on_j;
+    double overlap_fraction;
+  };
+  template <class Law> bool evaluate_pair(const Law& law, Index i, Index k, double spring_dt, PairContribution& out);
   template <class Law> void pair_pass(const Law& law, double spring_dt);
   template <class Law> void wall_pass(const Law& law, double spring_dt);
-  void gather_pair_forces();
+  // Splits the rows into threads_ contiguous blocks of about equal pair count.
+  void balance_row_blocks();
   void check_overlap() const;
   double max_wall_travel() const;
 
@@ -70,7 +77,11 @@ class Simulation {
   WallContacts wall_contacts_;
   std::vector<double> inv_mass_;      // 0 for kinematic particles
   std::vector<std::uint8_t> damped_;  // background damping applies
+  // Spin and orientation are advanced only where something can turn the particle (see
+  // select_rotating); elsewhere they stay exactly what they were.
+  std::vector<std::uint8_t> advance_spin_, advance_orientation_;
   std::vector<Vec3> wall_point_at_build_;
+  std::vector<Index> row_block_;  // thread t owns rows [row_block_[t], row_block_[t+1])
   int threads_ = 1;
   double dt_ = 0.0, critical_dt_ = 0.0;
   double max_overlap_ = 0.0;

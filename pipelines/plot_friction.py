@@ -2,8 +2,14 @@
 """Plots the friction coefficient mu(t) of a shear time series with its detected slip events.
 
 usage: plot_friction.py SERIES.h5 OUT.png [--title TEXT]
+
+Beside OUT.png it writes the plotted numbers: OUT.csv (time, mu, gouge kinetic energy) and
+OUT-events.csv (the slip events), each headed by comment lines naming the source file, its
+SHA-256 and the source's provenance.
 """
 import argparse
+import hashlib
+import os
 import sys
 
 import h5py
@@ -11,6 +17,31 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+
+def provenance_header(path, f, figure):
+    """Comment lines naming the figure, the source file with its hash, and how the source was made."""
+    digest = hashlib.sha256(open(path, "rb").read()).hexdigest()
+    lines = [f"# figure: {figure}", f"# source: {path} sha256 {digest}"]
+    if "gouge/provenance" in f:
+        attrs = f["gouge/provenance"].attrs
+        for key in ("tool", "version", "command_line"):
+            if key in attrs:
+                value = attrs[key]
+                value = value.decode() if isinstance(value, bytes) else str(value)
+                lines.append(f"# source {key}: {value}")
+    return "\n".join(lines) + "\n"
+
+
+def write_csv(path, header, columns, rows):
+    """Written to a temporary name and renamed, so a failed run leaves no half-written table."""
+    part = f"{path}.part-{os.getpid()}"
+    with open(part, "w") as out:
+        out.write(header)
+        out.write(",".join(columns) + "\n")
+        for row in rows:
+            out.write(",".join(f"{v:.10g}" for v in row) + "\n")
+    os.replace(part, path)
 
 
 def main():
@@ -50,6 +81,14 @@ def main():
     fig.text(0.01, 0.01, f"source: {args.series}", fontsize=6, color="gray")
     fig.tight_layout()
     fig.savefig(args.out, dpi=130)
+
+    stem = args.out[:-4] if args.out.endswith(".png") else args.out
+    header = provenance_header(args.series, f, args.out)
+    write_csv(stem + ".csv", header, ["time", "mu", "gouge_kinetic_energy"], zip(t, mu, ke))
+    if events is not None:
+        names = ["t_start", "t_end", "mu_start", "mu_end", "drop", "ke_peak", "recurrence", "large"]
+        cols = [events[n][...] for n in names]
+        write_csv(stem + "-events.csv", header, names, zip(*cols))
     print(f"wrote {args.out} ({len(t)} samples, {n_large} large slips)")
 
 

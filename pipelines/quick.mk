@@ -4,7 +4,8 @@ PREPARED   := data/prepared/quick-sheared.h5
 PREP_RUN   := runs/prepare
 DEMO_RUN   := runs/demo
 DEMO_TIME  ?= 4
-SHEAR      := bin/shear
+# Every shear stage keeps a rolling restart and resumes from it when rerun after an interruption.
+SHEAR      := bin/shear --resume true --output.checkpoint_every 0.25
 
 .PHONY: prepare demo
 # Compact (pack), run in fast (V = 0.4 to 22 % strain; CALIBRATION-NOTES.md found a run-in
@@ -36,4 +37,4 @@ prepare-paper: bin/pack bin/shear
 	bin/pack --config $(PAPER_INI) --seed 1 --out $(PAPER_RUN)/packed.h5
 	$(SHEAR) --in $(PAPER_RUN)/packed.h5 --out $(PAPER_RUN)/runin.h5 --duration 3 --drive.velocity 0.4
 	$(SHEAR) --in $(PAPER_RUN)/runin.h5 --out $(PAPER_RUN)/sheared.h5 --duration 40 --drive.velocity 0.004 \
-	  --output.stop_after_events 2 --output.checkpoint_every 1 --series $(PAPER_RUN)/sheared-series.h5
+	  --output.stop_after_events 2 --series $(PAPER_RUN)/sheared-series.h5

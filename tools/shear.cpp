@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "analysis/layer_observables.hpp"
 #include "cli/frontend.hpp"
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   std::string in, out, series_path;
   double duration = 0.0;
   long steps = 0;
+  bool resume = false;
   auto& s = fe.schema();
   config.register_keys(s);
   scene.register_keys(s);
@@ -46,6 +48,10 @@ int main(int argc, char** argv) {
   s.add("series", &series_path, "time-series output (HDF5, H5MD observables)", {}, false);
   s.add("duration", &duration, "simulated time to run", Range::non_negative(), false);
   s.add("steps", &steps, "free mode: number of steps (instead of --duration)", Range{0, 1e15}, false);
+  s.add("resume", &resume,
+        "continue from OUT.restart.h5 (output.checkpoint_every) if it was written by this run (same --in and "
+        "duration): the result equals an uninterrupted run's",
+        false);
 
   return fe.main(argc, argv, [&](Invocation& inv) {
     if (in.empty()) throw UsageError("--in is required");
@@ -89,14 +95,31 @@ int main(int argc, char** argv) {
       return;
     }
 
-    ShearDrive shear_drive(drive, sim.state());
-    read_parts(in, {&shear_drive});
-    LayerProbe probe(sim.state(), scene);
     const double run_time = steps > 0 ? steps * sim.dt() : duration;
+    ShearRunPlan plan{sim.state().step, sim.state().step + std::llround(run_time / sim.dt()), run_time,
+                      prov.parents.front().sha256};
+    const std::string restart = ShearProtocol::restart_path(out);
+    std::optional<ShearRunPlan> resumed = resume ? ShearProtocol::matching_restart(restart, plan) : std::nullopt;
+    std::string state_file = in;
+    if (resumed) {  // the restart holds this run's state further on: continue from there
+      LoadedCheckpoint at = read_checkpoint(restart);
+      at.state.config = config;
+      sim = Simulation(std::move(at.state));
+      plan = *resumed;
+      state_file = restart;
+    }
+    ShearDrive shear_drive(drive, sim.state());
+    read_parts(state_file, {&shear_drive});
+    LayerProbe probe(sim.state(), scene);
     ShearProtocol protocol(sim, shear_drive, {}, probe, slip, output, out, s.persistent_values(), prov);
+    if (resumed) {
+      protocol.resume_from(restart);
+      if (!inv.quiet())
+        std::fprintf(stderr, "resuming from %s at t = %g\n", restart.c_str(), sim.state().time);
+    }
     const std::int64_t first_step = sim.state().step;
     const auto start = std::chrono::steady_clock::now();
-    const ShearRunResult result = protocol.run(run_time, !inv.quiet());
+    const ShearRunResult result = protocol.run(plan, !inv.quiet());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     protocol.write_state(out);
     if (!series_path.empty())

@@ -36,20 +36,28 @@ void TimeSeries::write(const std::string& path, const Provenance& provenance,
     h5::set_attr(f, "/h5md/creator", "version", provenance.version);
     h5::create_group(f, "/h5md/modules/gouge");
     h5::set_attr(f, "/h5md/modules/gouge", "version", std::string(kSchemaVersion));
-    const hsize_t n = rows();
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      const std::string g = "/observables/" + names[c];
-      h5::write(f, g + "/step", step, {{n}});
-      h5::write(f, g + "/time", time, {{n}});
-      h5::write(f, g + "/value", columns[c], {{n}});
-    }
+    write_observables(f);
     provenance.write(f);
     if (extra) extra(f);
   });
 }
 
+void TimeSeries::write_observables(const h5::File& f) const {
+  const hsize_t n = rows();
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    const std::string g = "/observables/" + names[c];
+    h5::write(f, g + "/step", step, {{n}});
+    h5::write(f, g + "/time", time, {{n}});
+    h5::write(f, g + "/value", columns[c], {{n}});
+  }
+}
+
 TimeSeries TimeSeries::read(const std::string& path) {
   h5::File f = h5::File::open_read(path);
+  return read_observables(f, path);
+}
+
+TimeSeries TimeSeries::read_observables(const h5::File& f, const std::string& path) {
   if (!h5::exists(f, "/observables")) throw Error(path + ": no /observables group (not a time series)");
   TimeSeries ts(h5::member_names(f, "/observables"));
   if (ts.names.empty()) throw Error(path + ": /observables is empty");

@@ -25,6 +25,9 @@ struct TimeSeries {
   void write(const std::string& path, const Provenance& provenance,
              const std::function<void(const h5::File&)>& extra = {}) const;
   static TimeSeries read(const std::string& path);
+  // The /observables groups alone, in an open file (a rolling restart carries the series so far).
+  void write_observables(const h5::File& f) const;
+  static TimeSeries read_observables(const h5::File& f, const std::string& path);
 };
 
 }  // namespace gouge

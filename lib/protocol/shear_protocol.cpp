@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "cli/progress.hpp"
@@ -77,6 +79,93 @@ void ShearProtocol::write_snapshot(const Snapshot& snap, const std::string& path
   write_checkpoint(path, snap.state, parameters_, provenance_, ps);
 }
 
+namespace {
+
+// The run's own state in a rolling restart: /gouge/run (plan and stick bookkeeping) and the
+// series so far as H5MD observables.
+struct RunPart : CheckpointPart {
+  ShearRunPlan plan;
+  double last_slip_end = -1.0;
+  int stick_count = 0;
+  const TimeSeries* series = nullptr;
+  void write(const h5::File& f) const override {
+    h5::create_group(f, "/gouge/run");
+    h5::set_attr(f, "/gouge/run", "first_step", plan.first_step);
+    h5::set_attr(f, "/gouge/run", "end_step", plan.end_step);
+    h5::set_attr(f, "/gouge/run", "duration", plan.duration);
+    h5::set_attr(f, "/gouge/run", "input_sha256", plan.input_sha256);
+    h5::set_attr(f, "/gouge/run", "last_slip_end", last_slip_end);
+    h5::set_attr(f, "/gouge/run", "stick_count", static_cast<std::int64_t>(stick_count));
+    if (series) series->write_observables(f);
+  }
+  void read(const h5::File& f) override {
+    auto text = [&](const char* name) { return h5::attr_text(f, "/gouge/run", name); };
+    plan.first_step = std::stoll(text("first_step"));
+    plan.end_step = std::stoll(text("end_step"));
+    plan.duration = std::stod(text("duration"));
+    plan.input_sha256 = text("input_sha256");
+    last_slip_end = std::stod(text("last_slip_end"));
+    stick_count = std::stoi(text("stick_count"));
+  }
+  std::unique_ptr<CheckpointPart> clone() const override { return std::make_unique<RunPart>(*this); }
+};
+
+}  // namespace
+
+std::string ShearProtocol::restart_path(const std::string& out_path) {
+  std::string stem = out_path;
+  if (stem.size() > 3 && stem.compare(stem.size() - 3, 3, ".h5") == 0) stem.resize(stem.size() - 3);
+  return stem + ".restart.h5";
+}
+
+std::optional<ShearRunPlan> ShearProtocol::matching_restart(const std::string& path, const ShearRunPlan& plan) {
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  RunPart stored;
+  try {
+    h5::File f = h5::File::open_read(path);
+    if (!h5::exists(f, "/gouge/run")) throw Error("it has no /gouge/run");
+    stored.read(f);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "not resuming from %s: %s\n", path.c_str(), e.what());
+    return std::nullopt;
+  }
+  if (stored.plan.input_sha256 != plan.input_sha256 || stored.plan.duration != plan.duration) {
+    std::fprintf(stderr, "not resuming from %s: it continues another input or duration\n", path.c_str());
+    return std::nullopt;
+  }
+  return stored.plan;
+}
+
+void ShearProtocol::resume_from(const std::string& path) {
+  h5::File f = h5::File::open_read(path);
+  RunPart stored;
+  stored.read(f);
+  last_slip_end_ = stored.last_slip_end;
+  stick_count_ = stored.stick_count;
+  const TimeSeries stored_series = TimeSeries::read_observables(f, path);  // columns by name order
+  series_ = TimeSeries(LayerSample::names());
+  series_.step = stored_series.step;
+  series_.time = stored_series.time;
+  for (std::size_t c = 0; c < series_.names.size(); ++c) series_.columns[c] = stored_series.column(series_.names[c]);
+  const auto& mu = series_.column("mu");
+  const auto& ke = series_.column("gouge_kinetic_energy");
+  replayed_events_.clear();
+  for (std::size_t r = 0; r < series_.rows(); ++r)
+    if (auto e = detector_.feed(series_.time[r], mu[r], ke[r])) replayed_events_.push_back(*e);
+  resumed_ = true;
+}
+
+void ShearProtocol::write_restart(const ShearRunPlan& plan) const {
+  RunPart run;
+  run.plan = plan;
+  run.last_slip_end = last_slip_end_;
+  run.stick_count = stick_count_;
+  run.series = &series_;
+  std::vector<const CheckpointPart*> ps = parts();
+  ps.push_back(&run);
+  write_checkpoint(stem_ + ".restart.h5", sim_.snapshot(), parameters_, provenance_, ps);
+}
+
 void ShearProtocol::on_large_slip(const SlipEvent& e, ShearRunResult& result) {
   if (out_.stick_fraction > 0.0 && last_slip_end_ >= 0.0 && !stick_snapshots_.empty()) {
     const double target = last_slip_end_ + out_.stick_fraction * (e.t_start - last_slip_end_);
@@ -106,13 +195,16 @@ void ShearProtocol::on_large_slip(const SlipEvent& e, ShearRunResult& result) {
                          stick_snapshots_.end());
 }
 
-ShearRunResult ShearProtocol::run(double duration, bool show_progress) {
+ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) {
   ShearRunResult result;
   result.stop_reason = "duration";
   const double dt = sim_.dt();
   auto steps_of = [&](double t) { return std::max<std::int64_t>(1, std::llround(t / dt)); };
-  const std::int64_t first = sim_.state().step;
-  const std::int64_t total = std::llround(duration / dt);
+  // k counts steps from the start of the run (not of this process), so that sampling and
+  // checkpoints fall on the same steps in a resumed run as in a straight one.
+  const std::int64_t first = plan.first_step;
+  const std::int64_t total = plan.end_step - plan.first_step;
+  const std::int64_t resumed_at = sim_.state().step - first;
   const std::int64_t sample_every = steps_of(out_.series_every);
   const std::int64_t checkpoint_every = out_.checkpoint_every > 0 ? steps_of(out_.checkpoint_every) : 0;
   const std::int64_t snapshot_every = steps_of(out_.stick_snapshot_every);
@@ -125,13 +217,17 @@ ShearRunResult ShearProtocol::run(double duration, bool show_progress) {
       char* end = nullptr;
       const double t = std::strtod(word.c_str(), &end);
       if (*end != '\0' || !std::isfinite(t)) throw UsageError("bad time '" + word + "' in output.checkpoint_times");
-      scheduled.push_back(std::llround((t - sim_.state().time) / dt));
+      scheduled.push_back(resumed_at + std::llround((t - sim_.state().time) / dt));
     }
   }
   install_stop_handlers();
   Progress progress(show_progress, first, first + total);
   double mu = 0.0;
   int large_events = 0;
+  for (const auto& e : replayed_events_) {
+    result.events.push_back(e);
+    if (e.large) ++large_events;
+  }
   auto handle = [&](const std::optional<SlipEvent>& e) {
     if (!e) return;
     result.events.push_back(*e);
@@ -146,10 +242,11 @@ ShearRunResult ShearProtocol::run(double duration, bool show_progress) {
     mu = s.mu;
     handle(detector_.feed(sim_.state().time, s.mu, s.gouge_ke));
   };
-  record();
-  for (std::int64_t k = 1; k <= total; ++k) {
+  if (!resumed_) record();
+  for (std::int64_t k = resumed_at + 1; k <= total; ++k) {
     if (stop_requested()) {
       result.stop_reason = "signal";
+      if (checkpoint_every) write_restart(plan);  // so that --resume continues from here
       break;
     }
     for (auto* c : controllers_) c->before_step(sim_);
@@ -162,7 +259,7 @@ ShearRunResult ShearProtocol::run(double duration, bool show_progress) {
       }
     }
     if (out_.stick_fraction > 0.0 && k % snapshot_every == 0) stick_snapshots_.push_back(take_snapshot());
-    if (checkpoint_every && k % checkpoint_every == 0) write_state(stem_ + ".restart.h5");
+    if (checkpoint_every && k % checkpoint_every == 0) write_restart(plan);
     for (std::int64_t s : scheduled)
       if (s == k) {
         const std::string path = stem_ + ".t" + format_double(sim_.state().time) + ".h5";

@@ -4,6 +4,7 @@
 #pragma once
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,14 @@ struct ShearOutputSettings {
   void register_keys(ConfigSchema& schema);
 };
 
+// Which steps a run covers and what it started from; a rolling restart records it so that a
+// resumed run ends where the interrupted one would have, and never continues another run.
+struct ShearRunPlan {
+  std::int64_t first_step = 0, end_step = 0;
+  double duration = 0.0;
+  std::string input_sha256;
+};
+
 struct ShearRunResult {
   std::string stop_reason;  // "duration", "events", "signal"
   std::vector<SlipEvent> events;
@@ -37,9 +46,18 @@ class ShearProtocol {
                 const LayerProbe& probe, const SlipSettings& slip, const ShearOutputSettings& out,
                 std::string out_path, std::map<std::string, std::string> parameters, Provenance provenance);
 
-  ShearRunResult run(double duration, bool show_progress);
+  ShearRunResult run(const ShearRunPlan& plan, bool show_progress);
   const TimeSeries& series() const { return series_; }
   void write_state(const std::string& path) const;
+
+  // The rolling restart of a run writing out_path.
+  static std::string restart_path(const std::string& out_path);
+  // The plan stored in a restart file if it continues `plan` (same input file and duration),
+  // else nothing; a restart of another run is reported on stderr and left alone.
+  static std::optional<ShearRunPlan> matching_restart(const std::string& path, const ShearRunPlan& plan);
+  // Before run(): takes the series and stick bookkeeping from the restart file the simulation
+  // was loaded from, and replays the series through the slip detector to restore its state.
+  void resume_from(const std::string& path);
 
  private:
   struct Snapshot {
@@ -49,6 +67,7 @@ class ShearProtocol {
   Snapshot take_snapshot() const;
   void write_snapshot(const Snapshot& s, const std::string& path, const std::map<std::string, std::string>& extra) const;
   void on_large_slip(const SlipEvent& e, ShearRunResult& result);
+  void write_restart(const ShearRunPlan& plan) const;
   std::vector<const CheckpointPart*> parts() const;
 
   Simulation& sim_;
@@ -65,6 +84,8 @@ class ShearProtocol {
   std::vector<Snapshot> stick_snapshots_;
   double last_slip_end_ = -1.0;
   int stick_count_ = 0;
+  bool resumed_ = false;
+  std::vector<SlipEvent> replayed_events_;
 };
 
 }  // namespace gouge

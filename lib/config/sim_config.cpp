@@ -41,6 +41,9 @@ void SimConfig::register_keys(ConfigSchema& s) {
   s.add("guard.max_overlap", &guard.max_overlap,
         "stop when an overlap exceeds this fraction of the smaller radius", Range{0.0, 1.0, true});
   s.add("run.threads", &threads, "OpenMP threads", Range{1, 256}, false);
+  s.add("run.skip_idle_rotations", &skip_idle_rotations,
+        "do not advance spin and orientation of spheres nothing can turn (frictionless, unbonded, not spinning)",
+        false);
 }
 
 ContactModel make_contact_model(const ContactSettings& c) {

@@ -48,6 +48,9 @@ struct SimConfig {
   Vec3 gravity = Vec3::Zero();
   GuardSettings guard;
   long threads = 1;
+  // Leave spin and orientation alone where nothing can turn a sphere (same numbers, less work);
+  // false integrates them everywhere, for measuring what the skip saves.
+  bool skip_idle_rotations = true;
 
   // Registers every key ("contact.kn", ...) bound to this object's fields.
   void register_keys(ConfigSchema& schema);

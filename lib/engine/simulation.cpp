@@ -125,7 +125,7 @@ void Simulation::validate_scene() const {
 void Simulation::select_rotating() {
   const Particles& p = s_.particles;
   const ContactSettings& c = s_.config.contact;
-  const bool contacts_torque = c.mu_static != 0.0 || c.mu_dynamic != 0.0;
+  const bool contacts_torque = c.mu_static != 0.0 || c.mu_dynamic != 0.0 || !s_.config.skip_idle_rotations;
   const std::size_t n = p.size();
   advance_spin_.assign(n, 0);
   advance_orientation_.assign(n, 0);
@@ -269,7 +269,7 @@ void Simulation::restore_history() {
 // touch (a contact that just separated forgets its spring), else the force on i and the
 // torques on i and j, and the overlap as a fraction of the smaller radius.
 template <class Law>
-bool Simulation::evaluate_pair(const Law& law, Index i, Index k, double spring_dt, PairContribution& out) {
+[[gnu::always_inline]] inline bool Simulation::evaluate_pair(const Law& law, Index i, Index k, double spring_dt, PairContribution& out) {
   Particles& p = s_.particles;
   const Index j = pairs_.partner[k];
   const Vec3& xi = p.position[i];

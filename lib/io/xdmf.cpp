@@ -19,54 +19,26 @@ std::string xdmf_path_for(const std::string& h5_path) {
 
 namespace {
 
-std::string frame_slab(const std::string& file, const std::string& dataset, std::size_t n, int width) {
+// A dataset of the given shape ("N 3"), referenced by the file's name alone: the sidecar sits
+// beside it, and ParaView resolves the name relative to the .xdmf.
+std::string item(const std::string& file, const std::string& dataset, const std::string& dims, const char* type,
+                 int precision) {
   std::ostringstream x;
-  x << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n << " " << width << "\">\n"
-    << "        <DataItem Dimensions=\"3 3\" Format=\"XML\">0 0 0 1 1 1 1 " << n << " " << width << "</DataItem>\n"
-    << "        <DataItem Dimensions=\"1 " << n << " " << width << "\" NumberType=\"Float\" Precision=\"8\" "
-    << "Format=\"HDF\">" << file << ":" << dataset << "</DataItem>\n"
-    << "      </DataItem>";
-  return x.str();
-}
-
-std::string plain(const std::string& file, const std::string& dataset, std::size_t n, const char* type,
-                  int precision) {
-  std::ostringstream x;
-  x << "<DataItem Dimensions=\"" << n << "\" NumberType=\"" << type << "\" Precision=\"" << precision
+  x << "<DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type << "\" Precision=\"" << precision
     << "\" Format=\"HDF\">" << file << ":" << dataset << "</DataItem>";
   return x.str();
 }
 
-}  // namespace
+std::string base_name(const std::string& path) {
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
 
-void write_xdmf_sidecar(const std::string& h5_path, const State& state) {
-  const std::size_t n = state.particles.size();
-  const auto slash = h5_path.rfind('/');
-  const std::string file = slash == std::string::npos ? h5_path : h5_path.substr(slash + 1);
-  std::ostringstream x;
-  x << "<?xml version=\"1.0\" ?>\n<!-- sidecar of " << file << ": open this file in ParaView -->\n"
-    << "<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"particles\" GridType=\"Uniform\">\n"
-    << "   <Time Value=\"" << format_double(state.time) << "\"/>\n"
-    << "   <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
-    << "   <Geometry GeometryType=\"XYZ\">\n      " << frame_slab(file, "/particles/all/position/value", n, 3)
-    << "\n   </Geometry>\n";
-  auto attribute = [&](const char* name, const char* kind, const std::string& item) {
-    x << "   <Attribute Name=\"" << name << "\" AttributeType=\"" << kind << "\" Center=\"Node\">\n      " << item
-      << "\n   </Attribute>\n";
-  };
-  attribute("radius", "Scalar", plain(file, "/particles/all/radius", n, "Float", 8));
-  attribute("velocity", "Vector", frame_slab(file, "/particles/all/velocity/value", n, 3));
-  attribute("angular_velocity", "Vector", frame_slab(file, "/particles/all/angular_velocity/value", n, 3));
-  attribute("force", "Vector", frame_slab(file, "/particles/all/force/value", n, 3));
-  attribute("group", "Scalar", plain(file, "/particles/all/group", n, "Int", 4));
-  attribute("id", "Scalar", plain(file, "/particles/all/id", n, "Int", 8));
-  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-
-  const std::string path = xdmf_path_for(h5_path);
+void write_text_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".part-" + std::to_string(::getpid());
   {
     std::ofstream out(tmp);
-    out << x.str();
+    out << text;
     if (!out.flush()) {
       std::remove(tmp.c_str());
       throw Error(path + ": cannot write the XDMF sidecar");
@@ -76,6 +48,51 @@ void write_xdmf_sidecar(const std::string& h5_path, const State& state) {
     std::remove(tmp.c_str());
     throw Error(path + ": cannot move the XDMF sidecar into place");
   }
+}
+
+struct GridWriter {
+  std::ostringstream x;
+  GridWriter(const std::string& file, const char* grid, double time) {
+    x << "<?xml version=\"1.0\" ?>\n<!-- sidecar of " << file << ": open this file in ParaView -->\n"
+      << "<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"" << grid << "\" GridType=\"Uniform\">\n"
+      << "   <Time Value=\"" << format_double(time) << "\"/>\n";
+  }
+  void attribute(const char* name, const char* kind, const char* center, const std::string& data) {
+    x << "   <Attribute Name=\"" << name << "\" AttributeType=\"" << kind << "\" Center=\"" << center << "\">\n      "
+      << data << "\n   </Attribute>\n";
+  }
+  std::string finish() {
+    x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    return x.str();
+  }
+};
+
+}  // namespace
+
+void write_xdmf_sidecar(const std::string& h5_path, const State& state) {
+  const std::size_t n = state.particles.size();
+  const std::string file = base_name(h5_path);
+  // Time-dependent elements hold one frame (F = 1) in every file the tools write, so the whole
+  // (1, N, 3) value is the frame. ParaView's Xdmf3 readers (its default for .xdmf) read no
+  // points through a HyperSlab item, and make no cells of a Polyvertex without explicit
+  // connectivity, hence the plain references and the inline 0..N-1 list.
+  const std::string frame = "1 " + std::to_string(n) + " 3";
+  GridWriter g(file, "particles", state.time);
+  g.x << "   <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n"
+      << "      <DataItem Dimensions=\"" << n << "\" NumberType=\"Int\" Precision=\"8\" Format=\"XML\">";
+  for (std::size_t k = 0; k < n; ++k) g.x << (k % 20 ? " " : "\n        ") << k;
+  g.x << "\n      </DataItem>\n   </Topology>\n"
+      << "   <Geometry GeometryType=\"XYZ\">\n      " << item(file, "/particles/all/position/value", frame, "Float", 8)
+      << "\n   </Geometry>\n";
+  const std::string nn = std::to_string(n);
+  g.attribute("radius", "Scalar", "Node", item(file, "/particles/all/radius", nn, "Float", 8));
+  g.attribute("velocity", "Vector", "Node", item(file, "/particles/all/velocity/value", frame, "Float", 8));
+  g.attribute("angular_velocity", "Vector", "Node",
+              item(file, "/particles/all/angular_velocity/value", frame, "Float", 8));
+  g.attribute("force", "Vector", "Node", item(file, "/particles/all/force/value", frame, "Float", 8));
+  g.attribute("group", "Scalar", "Node", item(file, "/particles/all/group", nn, "Int", 4));
+  g.attribute("id", "Scalar", "Node", item(file, "/particles/all/id", nn, "Int", 8));
+  write_text_atomically(xdmf_path_for(h5_path), g.finish());
 }
 
 }  // namespace gouge

@@ -1,6 +1,6 @@
 // XDMF sidecar for a checkpoint: a small XML file beside FILE.h5 (FILE.xdmf) that lets
-// ParaView open the particles (positions, radius, velocity, spin, group, id) straight from
-// the HDF5 datasets, with no data copied.
+// ParaView open the particles (positions, radius, velocity, spin, force, group, id) straight
+// from the HDF5 datasets.
 #pragma once
 #include <string>
 

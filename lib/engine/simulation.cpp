@@ -30,6 +30,36 @@ void rotate_orientation(Quat& q, const Vec3& w, double dt) {
   q.normalize();
 }
 
+// Geometry of a touching pair at centre offset d = x_j - x_i (minimum image) and distance
+// |d| = dist, shared by the force pass and touching_pair_forces() so both see the same contact.
+// arm_i, arm_j: distances from the centres to the contact point.
+struct PairContact {
+  ContactGeometry g;
+  double arm_i, arm_j;
+};
+[[gnu::always_inline]] inline PairContact pair_contact(const Vec3& d, double dist, double ri, double rj,
+                                                       const Vec3& vi, const Vec3& wi, const Vec3& vj,
+                                                       const Vec3& wj, double inverse_mass_sum, double spring_dt) {
+  PairContact c;
+  ContactGeometry& g = c.g;
+  const double rs = ri + rj;
+  g.normal = d * (1.0 / dist);
+  g.overlap = rs - dist;
+  // Contact point in the middle of the overlap, so the arms add up to the distance.
+  c.arm_i = ri - 0.5 * g.overlap;
+  c.arm_j = rj - 0.5 * g.overlap;
+  const Vec3 vrel = (vj - c.arm_j * wj.cross(g.normal)) - (vi + c.arm_i * wi.cross(g.normal));
+  g.normal_velocity = vrel.dot(g.normal);
+  g.tangential_velocity = vrel - g.normal_velocity * g.normal;
+  g.radius_i = ri;
+  g.radius_j = rj;
+  g.effective_radius = ri * rj / rs;
+  g.inverse_mass_sum = inverse_mass_sum;
+  g.twist_angle = 0.5 * (wi + wj).dot(g.normal) * spring_dt;
+  g.dt = spring_dt;
+  return c;
+}
+
 }  // namespace
 
 Simulation::Simulation(State state) : s_(std::move(state)) {
@@ -267,22 +297,10 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
           }
           continue;
         }
-        const double dist = std::sqrt(dist2);
-        ContactGeometry g;
-        g.normal = d * (1.0 / dist);
-        g.overlap = rs - dist;
-        // Contact point in the middle of the overlap, so the arms add up to the distance.
-        const double ai = ri - 0.5 * g.overlap, aj = rj - 0.5 * g.overlap;
-        const Vec3& wj = p.angular_velocity[j];
-        const Vec3 vrel = (p.velocity[j] - aj * wj.cross(g.normal)) - (vi + ai * wi.cross(g.normal));
-        g.normal_velocity = vrel.dot(g.normal);
-        g.tangential_velocity = vrel - g.normal_velocity * g.normal;
-        g.radius_i = ri;
-        g.radius_j = rj;
-        g.effective_radius = ri * rj / rs;
-        g.inverse_mass_sum = inv_i + inv_mass_[j];
-        g.twist_angle = 0.5 * (wi + wj).dot(g.normal) * spring_dt;
-        g.dt = spring_dt;
+        const PairContact c = pair_contact(d, std::sqrt(dist2), ri, rj, vi, wi, p.velocity[j], p.angular_velocity[j],
+                                           inv_i + inv_mass_[j], spring_dt);
+        const ContactGeometry& g = c.g;
+        const double ai = c.arm_i, aj = c.arm_j;
         const ContactForce cf = law.evaluate(g, pairs_.history[k]);
         const Vec3 arm_cross_f = g.normal.cross(cf.force_on_i);
         pairs_.touching[k] = 1;
@@ -412,6 +430,39 @@ void Simulation::compute_forces(double spring_dt) {
 void Simulation::refresh_forces() {
   compute_forces(0.0);
   check_overlap();
+}
+
+std::vector<PairForce> Simulation::touching_pair_forces() const {
+  const Particles& p = s_.particles;
+  std::vector<PairForce> out;
+  std::visit(
+      [&](const auto& law) {
+        for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+          for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+            const Index j = pairs_.partner[k];
+            const Vec3 d = s_.box.min_image(p.position[j] - p.position[i]);
+            const double rs = p.radius[i] + p.radius[j];
+            if (d.squaredNorm() >= rs * rs) continue;  // the force pass's touching test
+            const PairContact c =
+                pair_contact(d, d.norm(), p.radius[i], p.radius[j], p.velocity[i], p.angular_velocity[i],
+                             p.velocity[j], p.angular_velocity[j], inv_mass_[i] + inv_mass_[j], 0.0);
+            TangentialHistory spring = pairs_.history[k];  // a copy: the stored spring stays as it is
+            const ContactForce cf = law.evaluate(c.g, spring);
+            PairForce f;
+            f.i = i;
+            f.j = j;
+            f.branch = d;
+            f.normal = c.g.normal;
+            f.overlap = c.g.overlap;
+            f.contact_point = p.position[i] + c.arm_i * c.g.normal;
+            f.normal_force = cf.normal_force;
+            // force_on_i = friction - fn n (contact_law.hpp), so the friction part is:
+            f.tangential_force = cf.force_on_i + cf.normal_force * c.g.normal;
+            out.push_back(f);
+          }
+      },
+      law_);
+  return out;
 }
 
 void Simulation::check_overlap() const {

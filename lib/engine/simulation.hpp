@@ -19,6 +19,17 @@ struct EnergyBudget {
   }
 };
 
+// One touching pair as the contact law sees it at the current positions, velocities and springs.
+struct PairForce {
+  Index i, j;               // storage indices (i < j in pair-list order)
+  Vec3 branch;              // x_j - x_i, minimum image
+  Vec3 normal;              // branch / |branch|
+  double overlap;           // r_i + r_j - |branch|
+  Vec3 contact_point;       // x_i + (r_i - overlap / 2) normal, where the force pass applies it
+  double normal_force;      // elastic plus damping; positive is repulsive
+  Vec3 tangential_force;    // friction force on i (on j: its negative)
+};
+
 struct StepDiagnostics {
   double max_overlap_fraction = 0.0;  // largest overlap / smaller radius of the last step
   std::int64_t neighbor_builds = 0;
@@ -48,6 +59,9 @@ class Simulation {
 
   // Recomputes forces at the current positions without advancing the tangential springs.
   void refresh_forces();
+  // Every touching pair's force by the force pass's own geometry and law, evaluated on copies
+  // of the springs with no time advance (spring_dt = 0): analysis without side effects.
+  std::vector<PairForce> touching_pair_forces() const;
 
  private:
   void validate_scene() const;

@@ -95,4 +95,19 @@ void write_xdmf_sidecar(const std::string& h5_path, const State& state) {
   write_text_atomically(xdmf_path_for(h5_path), g.finish());
 }
 
+void write_network_xdmf(const std::string& h5_path, std::size_t contacts, double time) {
+  const std::string file = base_name(h5_path);
+  const std::string c = std::to_string(contacts);
+  GridWriter g(file, "contact_network", time);
+  g.x << "   <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << c << "\" NodesPerElement=\"2\">\n      "
+      << item(file, "/contact_network/segments", c + " 2", "Int", 8) << "\n   </Topology>\n"
+      << "   <Geometry GeometryType=\"XYZ\">\n      "
+      << item(file, "/contact_network/points", std::to_string(2 * contacts) + " 3", "Float", 8)
+      << "\n   </Geometry>\n";
+  g.attribute("fn", "Scalar", "Cell", item(file, "/contact_network/fn", c, "Float", 8));
+  g.attribute("ft", "Scalar", "Cell", item(file, "/contact_network/ft", c, "Float", 8));
+  g.attribute("strong", "Scalar", "Cell", item(file, "/contact_network/strong", c, "Char", 1));
+  write_text_atomically(xdmf_path_for(h5_path), g.finish());
+}
+
 }  // namespace gouge

@@ -1,7 +1,9 @@
-// XDMF sidecar for a checkpoint: a small XML file beside FILE.h5 (FILE.xdmf) that lets
-// ParaView open the particles (positions, radius, velocity, spin, force, group, id) straight
-// from the HDF5 datasets.
+// XDMF sidecars: small XML files beside FILE.h5 (FILE.xdmf) that let ParaView open the data
+// straight from the HDF5 datasets. For a checkpoint: the particles (positions, radius,
+// velocity, spin, force, group, id); for a contact network file: its segments with fn, ft and
+// the strong flag. Checked with ParaView's XDMF readers by `make check-paraview`.
 #pragma once
+#include <cstddef>
 #include <string>
 
 #include "engine/state.hpp"
@@ -12,5 +14,7 @@ namespace gouge {
 std::string xdmf_path_for(const std::string& h5_path);
 // Writes it atomically (temporary name, then rename).
 void write_xdmf_sidecar(const std::string& h5_path, const State& state);
+// Sidecar of a contact network file (lib/io/network_file.hpp) holding `contacts` segments.
+void write_network_xdmf(const std::string& h5_path, std::size_t contacts, double time);
 
 }  // namespace gouge

@@ -168,6 +168,29 @@ status=$?
 grep -q -- '--in' missing-in.stderr || fail "missing --in: stderr does not mention --in: $(cat missing-in.stderr)"
 [ -z "$(ls -A case-missing-in)" ] || fail "missing --in: files appeared: $(ls -A case-missing-in)"
 
+# --- bin/analyze-contacts on bad input: exit 1, one line naming the file, no --network output.
+# analyze_case NAME INPUT PATTERN [ARGS...]
+analyze_case() {
+  local name=$1 input=$2 pattern=$3
+  shift 3
+  local dir="analyze-$name"
+  mkdir "$dir"
+  [ -e "$input" ] && cp "$input" "$dir/"
+  local before
+  before=$(cd "$dir" && ls -A | sort)
+  (cd "$dir" && "$BIN/analyze-contacts" --in "$input" --network net.h5 "$@" >"../$dir.stdout" 2>"../$dir.stderr")
+  local status=$?
+  [ "$status" = 1 ] || fail "analyze $name: exit status $status, expected 1 ($(head -c 300 "$dir.stderr"))"
+  [ "$(awk 'END { print NR }' "$dir.stderr")" = 1 ] || fail "analyze $name: stderr is not one line: $(head -c 600 "$dir.stderr")"
+  grep -Eiq -- "$pattern" "$dir.stderr" || fail "analyze $name: stderr does not match /$pattern/: $(cat "$dir.stderr")"
+  grep -Fq -- "$input" "$dir.stderr" || fail "analyze $name: stderr does not name the file $input: $(cat "$dir.stderr")"
+  [ "$(cd "$dir" && ls -A | sort)" = "$before" ] || fail "analyze $name: files appeared: $(ls -A "$dir")"
+}
+analyze_case truncated truncated.h5 'truncated|damaged|corrupt'
+# The two-sphere scene has no group "gouge", the default selection.
+analyze_case no-gouge-group good.h5 "group 'gouge'"
+analyze_case contact-not-touching phantom_contact.h5 'contact.*\b1\b.*\b2\b' --groups ''
+
 # --- --help and --version succeed, print to stdout only, and write nothing.
 for option in --help --version; do
   mkdir "case$option"

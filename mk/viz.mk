@@ -1,0 +1,46 @@
+# Looking at a state: ParaView (headless) and MDAnalysis open a small sheared checkpoint and its
+# contact network. Own targets, not part of `make test`: Debian's paraview and python3-paraview
+# alone install about 540 MB, before their dependencies.
+VIZ_RUN      := runs/check-viz
+# pvpython is in python3-paraview, which paraview only recommends.
+VIZ_PACKAGES := paraview python3-paraview xvfb
+MDA_PACKAGES := python3-mdanalysis
+# Debian's ParaView renders through X only (no EGL or OSMesa build), so even offscreen
+# rendering needs an X server: a private Xvfb (tests/paraview/headless.sh).
+PVPYTHON     := bash tests/paraview/headless.sh pvpython --force-offscreen-rendering
+
+.PHONY: check-paraview check-mdanalysis viz-deps mda-deps
+
+# install_missing PACKAGES: as mk/deps.mk, installs them when root, else prints the line to run.
+define install_missing
+	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "installing: $$missing"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
+	  else \
+	    echo "missing Debian packages; run: sudo apt-get install -y $$missing"; exit 1; \
+	  fi; \
+	fi
+endef
+
+viz-deps:
+	$(call install_missing,$(VIZ_PACKAGES))
+mda-deps:
+	$(call install_missing,$(MDA_PACKAGES))
+
+# The tiny preset, packed and sheared briefly so that friction and velocities are non-zero.
+$(VIZ_RUN)/packed.h5: bin/pack data/scenes/tiny.ini
+	@mkdir -p $(VIZ_RUN)
+	bin/pack --config data/scenes/tiny.ini --seed 1 --out $@ -q
+$(VIZ_RUN)/sheared.h5: $(VIZ_RUN)/packed.h5 bin/shear
+	bin/shear --in $< --out $@ --duration 0.3 -q
+$(VIZ_RUN)/network.h5: $(VIZ_RUN)/sheared.h5 bin/analyze-contacts
+	bin/analyze-contacts --in $< --network $@
+
+check-paraview: viz-deps $(VIZ_RUN)/network.h5 tests/paraview/check_xdmf.py tests/paraview/headless.sh
+	$(PVPYTHON) tests/paraview/check_xdmf.py $(VIZ_RUN)/sheared.xdmf --network $(VIZ_RUN)/network.xdmf \
+	  --png $(VIZ_RUN)/spheres.png --network-png $(VIZ_RUN)/chains.png
+
+check-mdanalysis: mda-deps $(VIZ_RUN)/sheared.h5 examples/mdanalysis_open.py
+	$(PYTHON) examples/mdanalysis_open.py $(VIZ_RUN)/sheared.h5

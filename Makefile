@@ -38,7 +38,7 @@ all: deps $(BINS)
 help:
 	@echo "make            build bin/ (installs missing Debian packages when run as root)"
 	@echo "make test       build and run the test suite (SAN=address,undefined for sanitizers)"
-	@echo "make demo       shear the prepared quick scene for DEMO_TIME (4) t0 and plot mu(t) to runs/demo/mu.png"
+	@echo "make demo       shear the prepared quick scene for DEMO_TIME (13) t0 and plot mu(t) to runs/demo/mu.png"
 	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
 	@echo "make bench      throughput vs LAMMPS and LIGGGHTS (installs them), 1 and 2 threads"
 	@echo "make check-paraview / check-mdanalysis  open a tiny state and its force network in ParaView (headless) / MDAnalysis; not in make test (installs paraview)"

@@ -3,19 +3,23 @@ QUICK_INI  := data/scenes/quick.ini
 PREPARED   := data/prepared/quick-sheared.h5
 PREP_RUN   := runs/prepare
 DEMO_RUN   := runs/demo
-DEMO_TIME  ?= 4
+DEMO_TIME  ?= 13
 # Every shear stage keeps a rolling restart and resumes from it when rerun after an interruption.
 SHEAR      := bin/shear --resume true --output.checkpoint_every 0.25
 
 .PHONY: prepare demo
 # Compact (pack), run in fast (V = 0.4 to 22 % strain; CALIBRATION-NOTES.md found a run-in
-# essential), then shear at the preset's velocity into steady stick-slip.
+# essential), settle into stick-slip at 10x the preset's velocity (a few cycles, quickly), then
+# shear at the preset's velocity (the paper's 0.004) for 30 t0, five cycles or more.
+PRESET_V := $$(sed -n 's/^velocity *= *//p' $(QUICK_INI))
 prepare: bin/pack bin/shear
 	@mkdir -p $(PREP_RUN) data/prepared
 	bin/pack --config $(QUICK_INI) --seed 1 --out $(PREP_RUN)/packed.h5
 	$(SHEAR) --in $(PREP_RUN)/packed.h5 --out $(PREP_RUN)/runin.h5 --duration 3 --drive.velocity 0.4
-	$(SHEAR) --in $(PREP_RUN)/runin.h5 --out $(PREP_RUN)/sheared.h5 --duration 4 \
-	  --drive.velocity $$(sed -n 's/^velocity *= *//p' $(QUICK_INI)) --series $(PREP_RUN)/sheared-series.h5
+	$(SHEAR) --in $(PREP_RUN)/runin.h5 --out $(PREP_RUN)/settled.h5 --duration 4 --drive.velocity 0.04 \
+	  --series $(PREP_RUN)/settled-series.h5
+	$(SHEAR) --in $(PREP_RUN)/settled.h5 --out $(PREP_RUN)/sheared.h5 --duration 30 \
+	  --drive.velocity $(PRESET_V) --series $(PREP_RUN)/sheared-series.h5
 	cp $(PREP_RUN)/sheared.h5 $(PREPARED)
 
 # From the prepared state: several stick-slip cycles, slip events, mu(t) plot.

@@ -63,9 +63,14 @@ Provenance Invocation::provenance() const {
 
 Frontend::Frontend(std::string tool, std::string summary) : tool_(std::move(tool)), summary_(std::move(summary)) {}
 
+int Frontend::run(int argc, char** argv, const std::function<void(Invocation&)>& body) {
+  rethrow_ = true;
+  return main(argc, argv, body);
+}
+
 int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>& body) {
   // From the start, so that SIGINT/SIGTERM during set-up also end in a clean stop.
-  install_stop_handlers();
+  if (!rethrow_) install_stop_handlers();
   try {
     po::options_description generic("General options");
     generic.add_options()("help,h", "show this help and exit")("version", "show the version and exit")(
@@ -105,20 +110,32 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
       } catch (const po::error& e) {
         throw UsageError(path + ": " + e.what());
       }
-      for (const auto& e : schema_.entries())
-        if (file_values.count(e.key) && !values.count(e.key)) values[e.key] = file_values[e.key].as<std::string>();
+      for (const auto& e : schema_.entries()) {
+        if (!file_values.count(e.key) || values.count(e.key)) continue;
+        const std::string value = file_values[e.key].as<std::string>();
+        // Checked here so that a bad value names the file it came from (Invocation sets it again).
+        try {
+          e.set(value);
+        } catch (const UsageError& err) {
+          throw UsageError(path + ": " + err.what());
+        }
+        values[e.key] = value;
+      }
     }
     std::vector<std::string> args(argv, argv + argc);
     Invocation inv(tool_, schema_, args, values, cli.count("quiet") > 0, cli.count("print-config") > 0);
     body(inv);
     return 0;
   } catch (const UsageError& e) {
+    if (rethrow_) throw;
     std::cerr << tool_ << ": error: " << e.what() << " (see " << tool_ << " --help)\n";
     return 2;
   } catch (const std::bad_alloc&) {
+    if (rethrow_) throw;
     std::cerr << tool_ << ": error: out of memory\n";
     return 1;
   } catch (const std::exception& e) {
+    if (rethrow_) throw;
     std::cerr << tool_ << ": error: " << e.what() << "\n";
     return 1;
   }

@@ -42,10 +42,14 @@ class Frontend {
   ConfigSchema& schema() { return schema_; }
   // Parses argv, then runs body; returns the exit status (0 ok, 2 usage, 1 other failure).
   int main(int argc, char** argv, const std::function<void(Invocation&)>& body);
+  // The same without signal handlers, letting every exception out instead of mapping it to a
+  // status, so that a fuzz target can tell gouge errors from the rest. 0 after --help/--version.
+  int run(int argc, char** argv, const std::function<void(Invocation&)>& body);
 
  private:
   std::string tool_, summary_;
   ConfigSchema schema_;
+  bool rethrow_ = false;  // set by run()
 };
 
 }  // namespace gouge

@@ -91,11 +91,11 @@ void ShearDrive::write(const h5::File& f) const {
 
 void ShearDrive::read(const h5::File& f) {
   if (!h5::exists(f, "/gouge/drive")) return;  // a scene never sheared starts from zero travel
-  displacement_ = std::stod(h5::attr_text(f, "/gouge/drive", "displacement"));
-  load_point_ = std::stod(h5::attr_text(f, "/gouge/drive", "load_point"));
-  row_velocity_x_ = std::stod(h5::attr_text(f, "/gouge/drive", "row_velocity_x"));
+  displacement_ = h5::attr_double(f, "/gouge/drive", "displacement");
+  load_point_ = h5::attr_double(f, "/gouge/drive", "load_point");
+  row_velocity_x_ = h5::attr_double(f, "/gouge/drive", "row_velocity_x");
   if (h5::has_attr(f, "/gouge/drive", "error_integral"))
-    error_integral_ = std::stod(h5::attr_text(f, "/gouge/drive", "error_integral"));
+    error_integral_ = h5::attr_double(f, "/gouge/drive", "error_integral");
   const std::string stored_mode = h5::has_attr(f, "/gouge/drive", "mode") ? h5::attr_text(f, "/gouge/drive", "mode") : "";
   if (settings_.mode == "spring" && stored_mode != "spring") {
     // Switching to the spring: pre-stretch it to carry the present shear force, moving at V.

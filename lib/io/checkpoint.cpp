@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <set>
 
 #include "core/error.hpp"
@@ -175,6 +176,7 @@ std::vector<double> read_frame(const h5::File& f, const std::string& name, hsize
   if (h5::exists(f, path)) {
     all = h5::read_doubles(f, path, {0, n, width});
     const std::size_t frame = n * width;
+    if (all.size() < frame) throw Error(f.path() + ": " + path + " holds no frame");
     all.erase(all.begin(), all.end() - frame);
   } else {
     path = g;
@@ -252,7 +254,15 @@ State read_state(const h5::File& f) {
   }
   if (has_element(f, "image")) {
     auto img = read_frame(f, "image", n, 3);
-    for (std::size_t k = 0; k < n; ++k) p.image[k] = Vec3i(int(img[3 * k]), int(img[3 * k + 1]), int(img[3 * k + 2]));
+    for (std::size_t k = 0; k < n; ++k)
+      for (int a = 0; a < 3; ++a) {
+        // Converting a double outside the int range is undefined: refuse it first.
+        const double v = img[3 * k + a];
+        if (!(std::abs(v) <= std::numeric_limits<int>::max()))
+          throw Error(f.path() + ": periodic image count " + format_double(v) + " of particle " + std::to_string(k) +
+                      " is out of range");
+        p.image[k][a] = static_cast<int>(v);
+      }
   }
 
   if (h5::exists(f, kParticles + "/id")) {
@@ -379,9 +389,8 @@ State read_state(const h5::File& f) {
   }
 
   if (h5::has_attr(f, "/gouge/state", "step")) {
-    s.step = std::stoll(h5::attr_text(f, "/gouge/state", "step"));
-    s.time = std::stod(h5::attr_text(f, "/gouge/state", "time"));
-    if (!std::isfinite(s.time)) throw Error(f.path() + ": /gouge/state@time is not finite");
+    s.step = h5::attr_int(f, "/gouge/state", "step");
+    s.time = h5::attr_double(f, "/gouge/state", "time");
     if (h5::has_attr(f, "/gouge/state", "forces_valid"))
       s.forces_valid = s.forces_valid && h5::attr_text(f, "/gouge/state", "forces_valid") == "1";
   }

@@ -1,7 +1,9 @@
 #include "io/h5.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "config/schema.hpp"
@@ -53,6 +55,38 @@ std::string dims_text(const std::vector<hsize_t>& d) {
   return s + ")";
 }
 
+// Checkpoint numbers are IEEE floats or plain integers of 1 to 8 bytes. Refusing any other
+// bit layout keeps damaged type messages away from HDF5's converters (HDF5 1.10.8 smashes its
+// stack converting some of them; docs/fuzzing.md).
+bool standard_number(hid_t type) {
+  const hid_t known[] = {H5T_IEEE_F32LE, H5T_IEEE_F32BE, H5T_IEEE_F64LE, H5T_IEEE_F64BE, H5T_STD_I8LE,
+                         H5T_STD_I8BE,   H5T_STD_I16LE,  H5T_STD_I16BE,  H5T_STD_I32LE,  H5T_STD_I32BE,
+                         H5T_STD_I64LE,  H5T_STD_I64BE,  H5T_STD_U8LE,   H5T_STD_U8BE,   H5T_STD_U16LE,
+                         H5T_STD_U16BE,  H5T_STD_U32LE,  H5T_STD_U32BE,  H5T_STD_U64LE,  H5T_STD_U64BE};
+  for (hid_t k : known)
+    if (H5Tequal(type, k) > 0) return true;
+  return false;
+}
+
+// The declared shape must be backed by stored bytes: a damaged dataspace can declare 1e15
+// elements in a small file, and reading would allocate room for all of them first. Data in
+// other files (external or virtual layouts) is refused: a checkpoint is one file.
+void check_storage(const File& f, const std::string& path, hid_t ds, hid_t type, const Shape& shape) {
+  Handle dcpl(H5Dget_create_plist(ds));
+  const H5D_layout_t layout = H5Pget_layout(dcpl.id());
+  if (layout == H5D_VIRTUAL || H5Pget_external_count(dcpl.id()) != 0)
+    fail(f, path + " keeps its data in other files, which a checkpoint does not");
+  const std::size_t count = shape.count();
+  if (count == 0) return;
+  const double declared = static_cast<double>(count) * static_cast<double>(H5Tget_size(type));
+  const double stored = static_cast<double>(H5Dget_storage_size(ds));
+  // deflate, the strongest filter in use, cannot compress more than about 1032:1
+  const double limit = H5Pget_nfilters(dcpl.id()) > 0 ? 1100.0 * stored : stored;
+  if (layout != H5D_COMPACT && declared > limit)
+    fail(f, path + " declares " + std::to_string(count) + " values but the file holds only " +
+                std::to_string(static_cast<long long>(stored)) + " bytes of them (damaged or truncated file)");
+}
+
 Handle open_dataset_checked(const File& f, const std::string& path, H5T_class_t want,
                             const std::vector<hsize_t>& expect, Shape& shape) {
   if (!exists(f, path)) fail(f, "missing dataset " + path);
@@ -62,7 +96,9 @@ Handle open_dataset_checked(const File& f, const std::string& path, H5T_class_t 
   const H5T_class_t cls = H5Tget_class(type.id());
   if (cls != want && !(want == H5T_FLOAT && cls == H5T_INTEGER))
     fail(f, path + " has the wrong type (expected " + (want == H5T_FLOAT ? "numbers" : "integers") + ")");
+  if (!standard_number(type.id())) fail(f, path + " has an unsupported number format");
   shape = shape_of(f, path);
+  check_storage(f, path, ds.id(), type.id(), shape);
   bool ok = shape.dims.size() == expect.size();
   for (std::size_t k = 0; ok && k < expect.size(); ++k) ok = expect[k] == 0 || expect[k] == shape.dims[k];
   if (!ok) {
@@ -246,6 +282,10 @@ Shape shape_of(const File& f, const std::string& path) {
   Shape s;
   s.dims.resize(rank);
   H5Sget_simple_extent_dims(space.id(), s.dims.data(), nullptr);
+  // So that Shape::count() cannot wrap around (a wrapped count would under-size buffers).
+  double product = 1.0;
+  for (auto d : s.dims) product *= static_cast<double>(d);
+  if (product > 1e15) fail(f, path + " declares an impossible shape " + dims_text(s.dims));
   return s;
 }
 
@@ -272,6 +312,10 @@ std::string read_string(const File& f, const std::string& path) {
   Handle ds(H5Dopen2(f.id(), path.c_str(), H5P_DEFAULT));
   Handle t(H5Dget_type(ds.id()));
   if (H5Tget_class(t.id()) != H5T_STRING) fail(f, path + " is not a string");
+  // The reads below fill a buffer for one string: a dataset of several would overrun it.
+  Handle space(H5Dget_space(ds.id()));
+  if (H5Sget_simple_extent_npoints(space.id()) != 1) fail(f, path + " should hold one string");
+  if (H5Tis_variable_str(t.id()) <= 0) check_storage(f, path, ds.id(), t.id(), Shape{{1}});
   if (H5Tis_variable_str(t.id()) > 0) {
     char* value = nullptr;
     Handle mem(H5Tcopy(H5T_C_S1));
@@ -315,6 +359,9 @@ std::vector<std::string> attr_strings(const File& f, const std::string& object, 
       }
     } else {
       const std::size_t width = H5Tget_size(t.id());
+      // Attributes here are names and values of a few bytes; a damaged header can claim gigabytes.
+      if (width == 0 || static_cast<double>(width) * n > 16e6)
+        fail(f, "attribute " + object + "@" + name + " has an implausible size (damaged file)");
       std::vector<char> buf(width * n + 1, '\0');
       if (H5Aread(a.id(), t.id(), buf.data()) < 0) fail(f, "cannot read attribute " + object + "@" + name);
       for (hssize_t k = 0; k < n; ++k) {
@@ -325,9 +372,17 @@ std::vector<std::string> attr_strings(const File& f, const std::string& object, 
       }
     }
   } else if (cls == H5T_FLOAT || cls == H5T_INTEGER) {
-    std::vector<double> v(n);
-    if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, v.data()) < 0) fail(f, "cannot read attribute " + object + "@" + name);
-    for (double x : v) out.push_back(cls == H5T_INTEGER ? std::to_string(static_cast<long long>(x)) : format_double(x));
+    if (!standard_number(t.id())) fail(f, "attribute " + object + "@" + name + " has an unsupported number format");
+    // Integers are read as integers: through a double, 2^63 and above would not convert back.
+    if (cls == H5T_INTEGER) {
+      std::vector<long long> v(n);
+      if (H5Aread(a.id(), H5T_NATIVE_LLONG, v.data()) < 0) fail(f, "cannot read attribute " + object + "@" + name);
+      for (long long x : v) out.push_back(std::to_string(x));
+    } else {
+      std::vector<double> v(n);
+      if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, v.data()) < 0) fail(f, "cannot read attribute " + object + "@" + name);
+      for (double x : v) out.push_back(format_double(x));
+    }
   } else if (cls == H5T_ENUM && H5Tget_size(t.id()) == 1) {  // h5py booleans
     std::vector<std::int8_t> v(n);
     if (H5Aread(a.id(), H5T_NATIVE_INT8, v.data()) < 0) fail(f, "cannot read attribute " + object + "@" + name);
@@ -344,6 +399,25 @@ std::string attr_text(const File& f, const std::string& object, const std::strin
   return v[0];
 }
 
+double attr_double(const File& f, const std::string& object, const std::string& name) {
+  const std::string text = attr_text(f, object, name);
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v))
+    fail(f, object + "@" + name + " is not a finite number ('" + text + "')");
+  return v;
+}
+
+std::int64_t attr_int(const File& f, const std::string& object, const std::string& name) {
+  const std::string text = attr_text(f, object, name);
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE)
+    fail(f, object + "@" + name + " is not a 64-bit integer ('" + text + "')");
+  return v;
+}
+
 std::vector<std::string> attr_names(const File& f, const std::string& object) {
   Handle obj = open_object(f, object);
   H5O_info_t info;
@@ -351,6 +425,7 @@ std::vector<std::string> attr_names(const File& f, const std::string& object) {
   std::vector<std::string> names;
   for (hsize_t k = 0; k < info.num_attrs; ++k) {
     const ssize_t len = H5Aget_name_by_idx(obj.id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (len < 0) fail(f, "cannot read the attribute names of " + object + " (damaged file)");
     std::string name(len, '\0');
     H5Aget_name_by_idx(obj.id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), len + 1, H5P_DEFAULT);
     names.push_back(name);
@@ -362,10 +437,11 @@ std::vector<std::string> member_names(const File& f, const std::string& group) {
   Handle g(H5Gopen2(f.id(), group.c_str(), H5P_DEFAULT));
   if (!g.valid()) fail(f, "missing group " + group);
   H5G_info_t info;
-  H5Gget_info(g.id(), &info);
+  if (H5Gget_info(g.id(), &info) < 0) fail(f, "cannot list group " + group + " (damaged file)");
   std::vector<std::string> names;
   for (hsize_t k = 0; k < info.nlinks; ++k) {
     const ssize_t len = H5Lget_name_by_idx(g.id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (len < 0) fail(f, "cannot read the member names of " + group + " (damaged file)");
     std::string name(len, '\0');
     H5Lget_name_by_idx(g.id(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), len + 1, H5P_DEFAULT);
     names.push_back(name);

@@ -71,6 +71,10 @@ bool has_attr(const File& f, const std::string& object, const std::string& name)
 // Any scalar attribute (string or number) as text; a 1-D array as its elements.
 std::string attr_text(const File& f, const std::string& object, const std::string& name);
 std::vector<std::string> attr_strings(const File& f, const std::string& object, const std::string& name);
+// A scalar attribute stored as a number or as the text of one (finite, for attr_double);
+// anything else is an Error naming the file.
+double attr_double(const File& f, const std::string& object, const std::string& name);
+std::int64_t attr_int(const File& f, const std::string& object, const std::string& name);
 std::vector<std::string> attr_names(const File& f, const std::string& object);
 std::vector<std::string> member_names(const File& f, const std::string& group);
 

@@ -151,6 +151,27 @@ edit good.h5 short_box.h5 "f['particles/all/box'].attrs['boundary'] = np.array([
 run_case periodic-box-too-short 1 short_box.h5 'periodic.*cutoff|cutoff'
 edit good.h5 nan_parameter.h5 "f['parameters'].attrs['contact.kn'] = 'nan'"
 run_case nan-parameter 1 nan_parameter.h5 'contact\.kn'
+# Found by the fuzz targets (fuzz/, docs/fuzzing.md) or while writing them: each used to
+# crash, read out of bounds, or fail with a message that named neither file nor problem.
+edit checkpoint.h5 big_image.h5 "f['particles/all/image/value'][-1, 0, 0] = 2**40"
+run_case image-out-of-range 1 big_image.h5 'image.*range'
+edit checkpoint.h5 no_frame.h5 "del f['particles/all/velocity/value']; f['particles/all/velocity/value'] = np.zeros((0, 2, 3))"
+run_case element-without-frame 1 no_frame.h5 'velocity.*no frame'
+# 2^31 frames declared, none written: reading them would first allocate 100 GB.
+edit checkpoint.h5 huge_declared.h5 "del f['particles/all/velocity/value']; f.create_dataset('particles/all/velocity/value', shape=(2**31, 2, 3), dtype='f8')"
+run_case declared-but-not-stored 1 huge_declared.h5 'velocity.*declares.*holds only'
+edit checkpoint.h5 text_step.h5 "f['gouge/state'].attrs['step'] = 'abc'"
+run_case step-not-a-number 1 text_step.h5 'step.*abc'
+edit checkpoint.h5 nan_time.h5 "f['gouge/state'].attrs['time'] = np.nan"
+run_case time-not-finite 1 nan_time.h5 'time.*finite'
+# A provenance text of 64 strings: the reader's one-string buffer used to be overrun.
+edit checkpoint.h5 many_strings.h5 "del f['gouge/provenance/config']; f['gouge/provenance/config'] = np.array([b'x' * 64] * 64)"
+run_case provenance-not-one-string 1 many_strings.h5 'config.*one string'
+# Numbers must be IEEE float32/64 or plain integers (a damaged float layout smashed HDF5's
+# stack in conversion); float16, which h5py can write, stands in for any other layout.
+edit checkpoint.h5 half_float.h5 "del f['particles/all/radius']; f['particles/all/radius'] = np.array([0.5, 0.5], dtype=np.float16)"
+run_case unsupported-number-format 1 half_float.h5 'radius.*number format'
+
 # Absurd configuration values on the command line: usage errors.
 run_case negative-dt 2 good.h5 'time\.dt' --time.dt -1
 run_case unstable-dt 2 good.h5 'critical|safety' --time.dt 1
@@ -159,6 +180,15 @@ run_case restitution-zero 2 good.h5 'restitution' --contact.restitution 0
 run_case mu-dynamic-above-static 2 good.h5 'mu_dynamic' --contact.mu_dynamic 0.9 --contact.mu_static 0.5
 run_case unknown-option 2 good.h5 'contact\.bogus' --contact.bogus 1
 run_case non-numeric-value 2 good.h5 'contact\.kn.*abc|abc.*contact\.kn' --contact.kn abc
+
+# A bad value in a --config file: a usage error whose one line names the file and the key.
+mkdir case-bad-ini && cp good.h5 case-bad-ini/ && printf '[contact]\nkn = abc\n' >case-bad-ini/bad.ini
+(cd case-bad-ini && "$BIN/shear" --config bad.ini --in good.h5 --out out.h5 --duration 0.01 >../bad-ini.stdout 2>../bad-ini.stderr)
+status=$?
+[ "$status" = 2 ] || fail "bad INI value: exit status $status, expected 2"
+[ "$(awk 'END { print NR }' bad-ini.stderr)" = 1 ] || fail "bad INI value: stderr is not one line: $(cat bad-ini.stderr)"
+grep -Eq 'bad\.ini.*(abc.*contact\.kn|contact\.kn.*abc)' bad-ini.stderr || fail "bad INI value: stderr does not name the file, key and value: $(cat bad-ini.stderr)"
+[ ! -e case-bad-ini/out.h5 ] || fail "bad INI value: an output was written"
 
 mkdir case-missing-in
 (cd case-missing-in && "$BIN/shear" --out out.h5 --duration 0.01 >../missing-in.stdout 2>../missing-in.stderr)

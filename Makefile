@@ -25,6 +25,7 @@ PYTHON   := /usr/bin/python3
 
 include mk/deps.mk
 include pipelines/quick.mk
+include mk/fuzz.mk
 
 .PHONY: all test help clean deps bench stress
 bench: all
@@ -41,6 +42,7 @@ help:
 	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
 	@echo "make bench      throughput vs LAMMPS and LIGGGHTS (installs them), 1 and 2 threads"
 	@echo "make stress     stability stress test (dt, stiffness, overlaps, shock, tiny radii); table as in docs/stability.md"
+	@echo "make fuzz       libFuzzer runs of the checkpoint reader and the config parser, FUZZ_TIME (60) s each (clang, build-fuzz/)"
 	@echo "make clean      remove build products"
 
 # Objects depend on the compiler flags too: mixing Eigen code built for different vector

@@ -218,6 +218,9 @@ State read_state(const h5::File& f) {
     throw Error(f.path() + ": " + pos_path + " must have shape (frames, N, 3) or (N, 3)");
   const hsize_t n = pos_shape.dims[pos_shape.dims.size() - 2];
   if (n == 0) throw Error(f.path() + ": the scene holds no particles");
+  // Positions first: reading them checks that the file really holds n particles, before n
+  // sizes every per-particle array (a damaged shape can claim billions).
+  std::vector<Vec3> position = to_vec3(read_frame(f, "position", n, 3));
   Particles& p = s.particles;
   p.resize(n);
 
@@ -235,7 +238,7 @@ State read_state(const h5::File& f) {
     s.box.periodic[a] = boundary[a] == "periodic";
   }
 
-  p.position = to_vec3(read_frame(f, "position", n, 3));
+  p.position = std::move(position);
   if (has_element(f, "velocity")) p.velocity = to_vec3(read_frame(f, "velocity", n, 3));
   if (has_element(f, "angular_velocity")) p.angular_velocity = to_vec3(read_frame(f, "angular_velocity", n, 3));
   s.forces_valid = has_element(f, "force") && has_element(f, "torque");

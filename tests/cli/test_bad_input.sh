@@ -160,6 +160,9 @@ run_case element-without-frame 1 no_frame.h5 'velocity.*no frame'
 # 2^31 frames declared, none written: reading them would first allocate 100 GB.
 edit checkpoint.h5 huge_declared.h5 "del f['particles/all/velocity/value']; f.create_dataset('particles/all/velocity/value', shape=(2**31, 2, 3), dtype='f8')"
 run_case declared-but-not-stored 1 huge_declared.h5 'velocity.*declares.*holds only'
+# The same for the positions, whose shape gives the particle count that sizes every array.
+edit checkpoint.h5 huge_count.h5 "del f['particles/all/position/value']; f.create_dataset('particles/all/position/value', shape=(1, 2**30, 3), dtype='f8')"
+run_case particle-count-not-stored 1 huge_count.h5 'position.*declares.*holds only'
 edit checkpoint.h5 text_step.h5 "f['gouge/state'].attrs['step'] = 'abc'"
 run_case step-not-a-number 1 text_step.h5 'step.*abc'
 edit checkpoint.h5 nan_time.h5 "f['gouge/state'].attrs['time'] = np.nan"

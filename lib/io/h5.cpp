@@ -82,7 +82,7 @@ void check_storage(const File& f, const std::string& path, hid_t ds, hid_t type,
   const double stored = static_cast<double>(H5Dget_storage_size(ds));
   // deflate, the strongest filter in use, cannot compress more than about 1032:1
   const double limit = H5Pget_nfilters(dcpl.id()) > 0 ? 1100.0 * stored : stored;
-  if (layout != H5D_COMPACT && declared > limit)
+  if (declared > limit)
     fail(f, path + " declares " + std::to_string(count) + " values but the file holds only " +
                 std::to_string(static_cast<long long>(stored)) + " bytes of them (damaged or truncated file)");
 }

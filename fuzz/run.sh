@@ -16,6 +16,11 @@ mkdir -p "$corpus" "$crashes" "$work"
 extra=()
 [ -f "$build/$name.dict" ] && extra+=(-dict="$build/$name.dict")
 before=$(ls "$corpus" | wc -l)
+# The targets' scratch files: a crashing child cannot remove its own, so they all go in one
+# directory removed at the end (tmpfs when there is one).
+scratch=$(mktemp -d /dev/shm/gouge-fuzz.XXXXXX 2>/dev/null || mktemp -d)
+export GOUGE_FUZZ_TMP=$scratch
+trap 'rm -rf "$scratch"' EXIT
 stamp=$(mktemp) && touch "$stamp"
 
 # work-NAME is an empty directory: file names the config target makes up resolve there.

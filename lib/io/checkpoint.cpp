@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <set>
 
 #include "core/error.hpp"
@@ -175,6 +176,7 @@ std::vector<double> read_frame(const h5::File& f, const std::string& name, hsize
   if (h5::exists(f, path)) {
     all = h5::read_doubles(f, path, {0, n, width});
     const std::size_t frame = n * width;
+    if (all.size() < frame) throw Error(f.path() + ": " + path + " holds no frame");
     all.erase(all.begin(), all.end() - frame);
   } else {
     path = g;
@@ -216,6 +218,9 @@ State read_state(const h5::File& f) {
     throw Error(f.path() + ": " + pos_path + " must have shape (frames, N, 3) or (N, 3)");
   const hsize_t n = pos_shape.dims[pos_shape.dims.size() - 2];
   if (n == 0) throw Error(f.path() + ": the scene holds no particles");
+  // Positions first: reading them checks that the file really holds n particles, before n
+  // sizes every per-particle array (a damaged shape can claim billions).
+  std::vector<Vec3> position = to_vec3(read_frame(f, "position", n, 3));
   Particles& p = s.particles;
   p.resize(n);
 
@@ -233,7 +238,7 @@ State read_state(const h5::File& f) {
     s.box.periodic[a] = boundary[a] == "periodic";
   }
 
-  p.position = to_vec3(read_frame(f, "position", n, 3));
+  p.position = std::move(position);
   if (has_element(f, "velocity")) p.velocity = to_vec3(read_frame(f, "velocity", n, 3));
   if (has_element(f, "angular_velocity")) p.angular_velocity = to_vec3(read_frame(f, "angular_velocity", n, 3));
   s.forces_valid = has_element(f, "force") && has_element(f, "torque");
@@ -252,7 +257,15 @@ State read_state(const h5::File& f) {
   }
   if (has_element(f, "image")) {
     auto img = read_frame(f, "image", n, 3);
-    for (std::size_t k = 0; k < n; ++k) p.image[k] = Vec3i(int(img[3 * k]), int(img[3 * k + 1]), int(img[3 * k + 2]));
+    for (std::size_t k = 0; k < n; ++k)
+      for (int a = 0; a < 3; ++a) {
+        // Converting a double outside the int range is undefined: refuse it first.
+        const double v = img[3 * k + a];
+        if (!(std::abs(v) <= std::numeric_limits<int>::max()))
+          throw Error(f.path() + ": periodic image count " + format_double(v) + " of particle " + std::to_string(k) +
+                      " is out of range");
+        p.image[k][a] = static_cast<int>(v);
+      }
   }
 
   if (h5::exists(f, kParticles + "/id")) {
@@ -379,9 +392,8 @@ State read_state(const h5::File& f) {
   }
 
   if (h5::has_attr(f, "/gouge/state", "step")) {
-    s.step = std::stoll(h5::attr_text(f, "/gouge/state", "step"));
-    s.time = std::stod(h5::attr_text(f, "/gouge/state", "time"));
-    if (!std::isfinite(s.time)) throw Error(f.path() + ": /gouge/state@time is not finite");
+    s.step = h5::attr_int(f, "/gouge/state", "step");
+    s.time = h5::attr_double(f, "/gouge/state", "time");
     if (h5::has_attr(f, "/gouge/state", "forces_valid"))
       s.forces_valid = s.forces_valid && h5::attr_text(f, "/gouge/state", "forces_valid") == "1";
   }

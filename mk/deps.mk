@@ -3,9 +3,10 @@ DEB_PACKAGES := g++ make bc libeigen3-dev libhdf5-dev libboost-program-options-d
                 hdf5-tools python3-h5py python3-numpy python3-matplotlib
 DEPS_STAMP := build/.deps-ok
 
-deps: $(DEPS_STAMP)
-$(DEPS_STAMP): mk/deps.mk
-	@missing=$$(for p in $(DEB_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+# install_missing PACKAGES: installs the missing ones when root, else prints the one line to run.
+# Shared by every target that needs packages (deps here, fuzz-deps, viz-deps, mda-deps).
+define install_missing
+	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ]; then \
 	    echo "installing: $$missing"; \
@@ -14,4 +15,9 @@ $(DEPS_STAMP): mk/deps.mk
 	    echo "missing Debian packages; run: sudo apt-get install -y $$missing"; exit 1; \
 	  fi; \
 	fi
+endef
+
+deps: $(DEPS_STAMP)
+$(DEPS_STAMP): mk/deps.mk
+	$(call install_missing,$(DEB_PACKAGES))
 	@mkdir -p build && touch $@

@@ -25,15 +25,7 @@ fuzz-build: fuzz-deps $(FUZZ_BINS)
 # Like mk/deps.mk, for the fuzzing toolchain only: installs as root, otherwise prints the line.
 fuzz-deps: $(FUZZ_BUILD)/.deps-ok
 $(FUZZ_BUILD)/.deps-ok: mk/fuzz.mk
-	@missing=$$(for p in $(FUZZ_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	  if [ "$$(id -u)" = 0 ]; then \
-	    echo "installing: $$missing"; \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
-	  else \
-	    echo "missing Debian packages; run: sudo apt-get install -y $$missing"; exit 1; \
-	  fi; \
-	fi
+	$(call install_missing,$(FUZZ_PACKAGES))
 	@mkdir -p $(FUZZ_BUILD) && touch $@
 
 # Library objects of their own (clang, sanitizers, coverage for libFuzzer), rebuilt when the

@@ -11,19 +11,6 @@ PVPYTHON     := bash tests/paraview/headless.sh pvpython --force-offscreen-rende
 
 .PHONY: check-paraview check-mdanalysis viz-deps mda-deps
 
-# install_missing PACKAGES: as mk/deps.mk, installs them when root, else prints the line to run.
-define install_missing
-	@missing=$$(for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	  if [ "$$(id -u)" = 0 ]; then \
-	    echo "installing: $$missing"; \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
-	  else \
-	    echo "missing Debian packages; run: sudo apt-get install -y $$missing"; exit 1; \
-	  fi; \
-	fi
-endef
-
 viz-deps:
 	$(call install_missing,$(VIZ_PACKAGES))
 mda-deps:

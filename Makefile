@@ -25,6 +25,7 @@ PYTHON   := /usr/bin/python3
 
 include mk/deps.mk
 include pipelines/quick.mk
+include mk/accuracy.mk
 
 .PHONY: all test help clean deps bench stress
 bench: all
@@ -40,6 +41,7 @@ help:
 	@echo "make demo       shear the prepared quick scene for DEMO_TIME (4) t0 and plot mu(t) to runs/demo/mu.png"
 	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
 	@echo "make bench      throughput vs LAMMPS and LIGGGHTS (installs them), 1 and 2 threads"
+	@echo "make bench-accuracy  run time against error for dt = 1/5..1/80 of the critical step (and neighbour skins); runs/accuracy/, docs/accuracy.md"
 	@echo "make stress     stability stress test (dt, stiffness, overlaps, shock, tiny radii); table as in docs/stability.md"
 	@echo "make clean      remove build products"
 

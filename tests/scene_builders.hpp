@@ -1,5 +1,5 @@
-// Helpers shared by the physics and neighbour-list tests: small scenes built directly in C++,
-// packings, brute-force contact search and a least-squares line.
+// Helpers shared by the physics and neighbour-list tests and by bench/accuracy: small scenes
+// built directly in C++, packings, brute-force contact search and a least-squares line.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -150,6 +150,44 @@ inline std::multiset<std::pair<ParticleId, ParticleId>> engine_touching(const Si
         const ParticleId a = p.id[i], b = p.id[pl.partner[k]];
         out.insert({std::min(a, b), std::max(a, b)});
       }
+  return out;
+}
+
+// Dense periodic packing (energy test, bench/accuracy): 4 n^3 spheres, radii uniform in
+// 0.35..0.5, start on an FCC lattice with nearest-neighbour distance 0.88 (solid fraction ~0.69,
+// above random close packing for this polydispersity) where ~40 % of the lattice neighbours
+// overlap by up to 0.12. A damped relaxation (e = 0.3 plus viscous damping, 5000 steps) turns
+// that into a jammed packing with ~950 contacts for 256 spheres (mean coordination ~7.4:
+// nearly every sphere touches). Damping is then switched off (e = 1, nu = 0) and random
+// velocities with zero total momentum are given. kt = mu = 0 (the default) is frictionless;
+// with friction the relaxation already runs with it, so the springs start loaded.
+inline State jammed_packing(int n, double vscale, unsigned seed, double kt = 0.0, double mu = 0.0) {
+  const double a = 0.88;
+  const double L = n * a * std::sqrt(2.0);
+  State s;
+  s.box = periodic_box(Vec3(L, L, L));
+  s.config = linear_config(1e5, kt, mu, 0.3);
+  s.config.guard.max_overlap = 0.4;  // the initial lattice overlaps reach 0.35 of the smaller radius
+  s.config.damping.viscous = 20.0;
+  const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.0, 0.0, seed);
+  add_specs(s, specs, identity_order(specs.size()));
+  Simulation relax(std::move(s));
+  relax.run(5000);
+  State out = relax.snapshot();
+  out.config.contact.restitution = 1.0;
+  out.config.damping.viscous = 0.0;
+  out.forces_valid = false;
+  std::mt19937_64 rng(seed + 1);
+  std::normal_distribution<double> nv(0.0, 1.0);
+  Vec3 p = Vec3::Zero();
+  double m = 0.0;
+  for (std::size_t i = 0; i < out.particles.size(); ++i) {
+    out.particles.velocity[i] = vscale * Vec3(nv(rng), nv(rng), nv(rng));
+    out.particles.angular_velocity[i] = Vec3::Zero();
+    p += out.particles.mass[i] * out.particles.velocity[i];
+    m += out.particles.mass[i];
+  }
+  for (auto& v : out.particles.velocity) v -= p / m;
   return out;
 }
 

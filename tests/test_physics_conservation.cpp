@@ -15,43 +15,6 @@ using namespace gouge::test;
 
 namespace {
 
-// Dense periodic packing for the energy test: 4 n^3 spheres, radii uniform in 0.35..0.5, start
-// on an FCC lattice with nearest-neighbour distance 0.88 (solid fraction ~0.69, above random
-// close packing for this polydispersity) where ~40 % of the lattice neighbours overlap by up to
-// 0.12. A damped relaxation (e = 0.3 plus viscous damping, 5000 steps) turns that into a
-// jammed packing with ~950 contacts for 256 spheres (mean coordination ~7.4: nearly every
-// sphere touches). Damping is then switched off (e = 1, nu = 0) and random velocities with
-// zero total momentum are given.
-State jammed_packing(int n, double vscale, unsigned seed) {
-  const double a = 0.88;
-  const double L = n * a * std::sqrt(2.0);
-  State s;
-  s.box = periodic_box(Vec3(L, L, L));
-  s.config = linear_config(1e5, 0.0, 0.0, 0.3);  // frictionless: mu = 0, kt = 0
-  s.config.guard.max_overlap = 0.4;  // the initial lattice overlaps reach 0.35 of the smaller radius
-  s.config.damping.viscous = 20.0;
-  const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.0, 0.0, seed);
-  add_specs(s, specs, identity_order(specs.size()));
-  Simulation relax(std::move(s));
-  relax.run(5000);
-  State out = relax.snapshot();
-  out.config.contact.restitution = 1.0;
-  out.config.damping.viscous = 0.0;
-  out.forces_valid = false;
-  std::mt19937_64 rng(seed + 1);
-  std::normal_distribution<double> nv(0.0, 1.0);
-  Vec3 p = Vec3::Zero();
-  double m = 0.0;
-  for (std::size_t i = 0; i < out.particles.size(); ++i) {
-    out.particles.velocity[i] = vscale * Vec3(nv(rng), nv(rng), nv(rng));
-    out.particles.angular_velocity[i] = Vec3::Zero();
-    p += out.particles.mass[i] * out.particles.velocity[i];
-    m += out.particles.mass[i];
-  }
-  for (auto& v : out.particles.velocity) v -= p / m;
-  return out;
-}
-
 // One relaxed packing shared by the energy tests (deterministic): 256 spheres (n = 4), the
 // rather than 500 or more, since 1e5 steps of it already take ~5 s.
 const State& energy_scene() {

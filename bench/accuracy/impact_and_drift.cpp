@@ -320,7 +320,7 @@ int main(int argc, char** argv) {
   std::string fraction_words = fractions_arg;
   std::replace(fraction_words.begin(), fraction_words.end(), ',', ' ');
   std::ostringstream head;
-  head << "# tool: bench/accuracy/impact_and_drift; gouge-dem " << version_string() << "\n"
+  head << "# tool: bench/accuracy/impact_and_drift; libgouge built at " << version_string() << "\n"
        << "# host: nproc=" << std::thread::hardware_concurrency() << " cpu=\"" << cpu_model() << "\"; 1 thread\n"
        << "# dt_fractions: " << fraction_words << " (of the engine's critical step of each scene)\n";
   try {

@@ -27,6 +27,7 @@ include mk/deps.mk
 include pipelines/quick.mk
 include mk/viz.mk
 include mk/fuzz.mk
+include mk/accuracy.mk
 
 .PHONY: all test help clean deps bench stress
 bench: all
@@ -43,6 +44,7 @@ help:
 	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
 	@echo "make bench      throughput vs LAMMPS and LIGGGHTS (installs them), 1 and 2 threads"
 	@echo "make check-paraview / check-mdanalysis  open a tiny state and its force network in ParaView (headless) / MDAnalysis; not in make test (installs paraview)"
+	@echo "make bench-accuracy  run time against error for dt = 1/5..1/80 of the critical step (and neighbour skins); runs/accuracy/, docs/accuracy.md"
 	@echo "make stress     stability stress test (dt, stiffness, overlaps, shock, tiny radii); table as in docs/stability.md"
 	@echo "make fuzz       libFuzzer runs of the checkpoint reader and the config parser, FUZZ_TIME (60) s each (clang, build-fuzz/)"
 	@echo "make clean      remove build products"

@@ -299,12 +299,12 @@ void Simulation::restore_history() {
 // touch (a contact that just separated forgets its spring), else the force on i and the
 // torques on i and j, and the overlap as a fraction of the smaller radius.
 template <class Law>
-[[gnu::always_inline]] inline bool Simulation::evaluate_pair(const Law& law, Index i, Index k, double spring_dt, PairContribution& out) {
+[[gnu::always_inline]] inline bool Simulation::evaluate_pair(const Law& law, const RowParticle& row, Index k,
+                                                              double spring_dt, PairContribution& out) {
   Particles& p = s_.particles;
   const Index j = pairs_.partner[k];
-  const Vec3& xi = p.position[i];
-  const Vec3 d = s_.box.min_image(p.position[j] - xi);
-  const double ri = p.radius[i], rj = p.radius[j], rs = ri + rj;
+  const Vec3 d = s_.box.min_image(p.position[j] - row.x);
+  const double ri = row.r, rj = p.radius[j], rs = ri + rj;
   const double dist2 = d.squaredNorm();
   if (dist2 >= rs * rs) {
     if (pairs_.touching[k]) {
@@ -314,8 +314,8 @@ template <class Law>
     }
     return false;
   }
-  const PairContact c = pair_contact(d, std::sqrt(dist2), ri, rj, p.velocity[i], p.angular_velocity[i],
-                                     p.velocity[j], p.angular_velocity[j], inv_mass_[i] + inv_mass_[j], spring_dt);
+  const PairContact c = pair_contact(d, std::sqrt(dist2), ri, rj, row.v, row.w, p.velocity[j],
+                                     p.angular_velocity[j], row.inv_m + inv_mass_[j], spring_dt);
   const ContactGeometry& g = c.g;
   const double ai = c.arm_i, aj = c.arm_j;
   const ContactForce cf = law.evaluate(g, pairs_.history[k]);
@@ -358,18 +358,26 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
       }
     };
     PairContribution c;
-    for (Index i = a; i < b; ++i)
+    const bool alone = threads_ == 1;  // one block: no pair has its partner in a later block
+    for (Index i = a; i < b && !alone; ++i) {
+      const RowParticle row = row_particle(i);
       for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
         if (pairs_.partner[k] < b) continue;
-        if (!evaluate_pair(law, i, k, spring_dt, c)) continue;
+        if (!evaluate_pair(law, row, k, spring_dt, c)) continue;
         pairs_.torque_on_i[k] = c.torque_on_i;
         pairs_.torque_on_j[k] = c.torque_on_j;
         track(c, k);
       }
+    }
 #pragma omp barrier
     const Index first_own_pair = pairs_.first(a);
     for (Index i = a; i < b; ++i) {
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+      if (alone) {
+        p.force[i] = f;
+        p.torque[i] = tq;
+        continue;
+      }
       for (Index r = pairs_.reverse_start[i]; r < pairs_.reverse_start[i + 1]; ++r) {
         const Index k = pairs_.reverse_pair[r];
         if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
@@ -380,7 +388,8 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
       p.force[i] = f;
       p.torque[i] = tq;
     }
-    for (Index i = a; i < b; ++i)
+    for (Index i = a; i < b; ++i) {
+      const RowParticle row = row_particle(i);
       for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
         const Index j = pairs_.partner[k];
         if (j >= b) {  // evaluated above
@@ -389,13 +398,14 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
           p.torque[i] += pairs_.torque_on_i[k];
           continue;
         }
-        if (!evaluate_pair(law, i, k, spring_dt, c)) continue;
+        if (!evaluate_pair(law, row, k, spring_dt, c)) continue;
         p.force[i] += c.force_on_i;
         p.torque[i] += c.torque_on_i;
         p.force[j] -= c.force_on_i;
         p.torque[j] += c.torque_on_j;
         track(c, k);
       }
+    }
 #pragma omp critical
     if (local_best > best || (local_best == best && local_pair >= 0 && local_pair < best_pair)) {
       best = local_best;

@@ -77,7 +77,18 @@ class Simulation {
     Vec3 force_on_i, torque_on_i, torque_on_j;
     double overlap_fraction;
   };
-  template <class Law> bool evaluate_pair(const Law& law, Index i, Index k, double spring_dt, PairContribution& out);
+  // The row particle's data, loaded once per row: the compiler cannot keep it in registers
+  // across the pair loop's stores by itself (they might alias).
+  struct RowParticle {
+    Vec3 x, v, w;
+    double r, inv_m;
+  };
+  RowParticle row_particle(Index i) const {
+    const Particles& p = s_.particles;
+    return {p.position[i], p.velocity[i], p.angular_velocity[i], p.radius[i], inv_mass_[i]};
+  }
+  template <class Law>
+  bool evaluate_pair(const Law& law, const RowParticle& row, Index k, double spring_dt, PairContribution& out);
   template <class Law> void pair_pass(const Law& law, double spring_dt);
   template <class Law> void wall_pass(const Law& law, double spring_dt);
   // Splits the rows into threads_ contiguous blocks of about equal pair count.

@@ -57,7 +57,9 @@ TEST(SlipEvents, FindsEveryLargeDropOfANoisySawtooth) {
     EXPECT_NEAR(large[k].t_start, onset, onset_tolerance) << "event " << k;
     EXPECT_NEAR(large[k].drop, 0.10, 0.01) << "event " << k;
     EXPECT_DOUBLE_EQ(large[k].ke_peak, 10.0);
-    if (k > 0) EXPECT_NEAR(large[k].recurrence, period, 2 * onset_tolerance);
+    if (k > 0) {
+      EXPECT_NEAR(large[k].recurrence, period, 2 * onset_tolerance);
+    }
   }
   EXPECT_EQ(events.size(), large.size()) << "noise below the band must not produce microslips";
 }

@@ -39,10 +39,9 @@ void write_element(const h5::File& f, const std::string& name, const std::vector
   h5::write(f, g + "/time", std::vector<double>{s.time}, {{1}});
 }
 
-void write_state(const h5::File& f, const State& s, const std::map<std::string, std::string>& parameters,
-                 const Provenance& provenance) {
-  const Particles& p = s.particles;
-  const hsize_t n = p.size();
+}  // namespace
+
+void write_h5md_header(const h5::File& f, const Provenance& provenance) {
   h5::create_group(f, "/h5md");
   h5::set_attr(f, "/h5md", "version", std::vector<std::int32_t>{1, 1});
   h5::create_group(f, "/h5md/author");
@@ -52,6 +51,15 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   h5::set_attr(f, "/h5md/creator", "version", provenance.version);
   h5::create_group(f, "/h5md/modules/gouge");
   h5::set_attr(f, "/h5md/modules/gouge", "version", std::string(kSchemaVersion));
+}
+
+namespace {
+
+void write_state(const h5::File& f, const State& s, const std::map<std::string, std::string>& parameters,
+                 const Provenance& provenance) {
+  const Particles& p = s.particles;
+  const hsize_t n = p.size();
+  write_h5md_header(f, provenance);
 
   h5::create_group(f, kParticles + "/box");
   h5::set_attr(f, kParticles + "/box", "dimension", std::int64_t{3});

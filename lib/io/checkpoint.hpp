@@ -44,6 +44,9 @@ void write_checkpoint(const std::string& path, const State& state,
 
 // Runs write_body on a file created under a temporary name, then renames it to path; on any
 // failure the temporary file is removed and path is left as it was.
+// The H5MD root group (/h5md: version, author, creator, the gouge module) of every output.
+void write_h5md_header(const h5::File& f, const Provenance& provenance);
+
 void write_atomically(const std::string& path, const std::function<void(const h5::File&)>& write_body);
 
 }  // namespace gouge

@@ -36,15 +36,7 @@ void write_contact_network(const std::string& path, const ContactNetwork& net, c
 
   const std::string g = "/contact_network";
   write_atomically(path, [&](const h5::File& f) {
-    h5::create_group(f, "/h5md");
-    h5::set_attr(f, "/h5md", "version", std::vector<std::int32_t>{1, 1});
-    h5::create_group(f, "/h5md/author");
-    h5::set_attr(f, "/h5md/author", "name", std::string("gouge-dem user"));
-    h5::create_group(f, "/h5md/creator");
-    h5::set_attr(f, "/h5md/creator", "name", std::string("gouge-dem ") + provenance.tool);
-    h5::set_attr(f, "/h5md/creator", "version", provenance.version);
-    h5::create_group(f, "/h5md/modules/gouge");
-    h5::set_attr(f, "/h5md/modules/gouge", "version", std::string(kSchemaVersion));
+    write_h5md_header(f, provenance);
 
     h5::write(f, g + "/points", points, {{2 * c, 3}});
     h5::write(f, g + "/segments", segments, {{c, 2}});

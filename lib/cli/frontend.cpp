@@ -98,9 +98,13 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
         "config", po::value<std::string>(), "read settings from an INI file ([section] key = value)")(
         "print-config", "print the effective configuration as INI and exit")("quiet,q", "no progress output");
     po::options_description settings("Settings (also valid in --config files as [section] key = value)");
-    for (const auto& e : schema_.entries())
-      settings.add_options()(e.key.c_str(), po::value<std::string>(),
-                             (e.help + " [" + e.get() + "]").c_str());
+    for (const auto& e : schema_.entries()) {
+      const std::string help = e.help + " [" + e.get() + "]";
+      if (e.multiple)
+        settings.add_options()(e.key.c_str(), po::value<std::vector<std::string>>()->multitoken(), help.c_str());
+      else
+        settings.add_options()(e.key.c_str(), po::value<std::string>(), help.c_str());
+    }
     po::options_description all;
     all.add(generic).add(settings);
 
@@ -119,8 +123,16 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
       return 0;
     }
     std::map<std::string, std::string> values;
-    for (const auto& e : schema_.entries())
-      if (cli.count(e.key)) values[e.key] = cli[e.key].as<std::string>();
+    for (const auto& e : schema_.entries()) {
+      if (!cli.count(e.key)) continue;
+      if (!e.multiple) {
+        values[e.key] = cli[e.key].as<std::string>();
+        continue;
+      }
+      std::string lines;
+      for (const auto& w : cli[e.key].as<std::vector<std::string>>()) lines += w + "\n";
+      values[e.key] = lines;
+    }
     if (cli.count("config")) {
       const std::string path = cli["config"].as<std::string>();
       std::ifstream in(path);
@@ -133,6 +145,7 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
       }
       for (const auto& e : schema_.entries()) {
         if (!file_values.count(e.key) || values.count(e.key)) continue;
+        if (e.multiple) throw UsageError(path + ": list option '" + e.key + "' belongs on the command line");
         const std::string value = file_values[e.key].as<std::string>();
         // Checked here so that a bad value names the file it came from (Invocation sets it again).
         try {
@@ -147,6 +160,10 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
     Invocation inv(tool_, schema_, args, values, cli.count("quiet") > 0, cli.count("print-config") > 0);
     body(inv);
     return 0;
+  } catch (const Interrupted& e) {
+    if (rethrow_) throw;
+    std::cerr << tool_ << ": " << e.what() << "; outputs not written\n";
+    return 128 + e.signal;
   } catch (const UsageError& e) {
     if (rethrow_) throw;
     std::cerr << tool_ << ": error: " << e.what() << " (see " << tool_ << " --help)\n";

@@ -7,7 +7,7 @@ namespace gouge {
 namespace {
 // A signal handler can only communicate through a flag of this type.
 volatile std::sig_atomic_t stop_flag = 0;
-extern "C" void on_stop_signal(int) { stop_flag = 1; }
+extern "C" void on_stop_signal(int sig) { stop_flag = sig; }
 }  // namespace
 
 void install_stop_handlers() {
@@ -16,5 +16,6 @@ void install_stop_handlers() {
 }
 
 bool stop_requested() { return stop_flag != 0; }
+int stop_signal() { return stop_flag; }
 
 }  // namespace gouge

@@ -5,5 +5,6 @@ namespace gouge {
 
 void install_stop_handlers();
 bool stop_requested();
+int stop_signal();  // the signal that asked to stop (0: none)
 
 }  // namespace gouge

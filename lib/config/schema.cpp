@@ -117,6 +117,27 @@ void ConfigSchema::add(const std::string& key, std::string* target, const std::s
                       [=] { return *target; }});
 }
 
+void ConfigSchema::add(const std::string& key, std::vector<std::string>* target, const std::string& help,
+                       bool persistent) {
+  Entry e{key, help, persistent,
+          [=](const std::string& t) {
+            // The command line hands the words over one per line; a file gives them on one line.
+            const bool lines = t.find('\n') != std::string::npos;
+            std::vector<std::string> words;
+            std::istringstream in(t);
+            for (std::string w; lines ? static_cast<bool>(std::getline(in, w)) : static_cast<bool>(in >> w);)
+              if (!w.empty()) words.push_back(w);
+            *target = words;
+          },
+          [=] {
+            std::string s;
+            for (const auto& w : *target) s += (s.empty() ? "" : " ") + w;
+            return s;
+          }};
+  e.multiple = true;
+  entries_.push_back(e);
+}
+
 const ConfigSchema::Entry* ConfigSchema::find(const std::string& key) const {
   for (const auto& e : entries_)
     if (e.key == key) return &e;

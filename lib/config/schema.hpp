@@ -27,6 +27,7 @@ class ConfigSchema {
     bool persistent;  // stored with the simulation state (physics), not a per-run option
     std::function<void(const std::string&)> set;  // throws UsageError naming key and value
     std::function<std::string()> get;
+    bool multiple = false;  // a list: several values after one option (files, say)
   };
 
   void add(const std::string& key, double* target, const std::string& help, Range range = {},
@@ -38,6 +39,10 @@ class ConfigSchema {
   // choices empty: any string
   void add(const std::string& key, std::string* target, const std::string& help,
            std::vector<std::string> choices = {}, bool persistent = true);
+
+  // A list of words (file names): `--key a b c` on the command line, `key = a b c` in a file.
+  void add(const std::string& key, std::vector<std::string>* target, const std::string& help,
+           bool persistent = false);
 
   const std::vector<Entry>& entries() const { return entries_; }
   const Entry* find(const std::string& key) const;

@@ -20,4 +20,11 @@ struct SimulationError : Error {
   using Error::Error;
 };
 
+// A run stopped by a signal (after writing its restart file, never its outputs); the tool
+// exits 128 + signal, the shell's convention, so that make and scripts stop there.
+struct Interrupted : Error {
+  explicit Interrupted(int sig) : Error("stopped by signal " + std::to_string(sig)), signal(sig) {}
+  int signal;
+};
+
 }  // namespace gouge

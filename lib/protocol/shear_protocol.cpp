@@ -47,7 +47,9 @@ ShearProtocol::ShearProtocol(Simulation& sim, ShearDrive& drive, std::vector<Con
 }
 
 std::vector<const CheckpointPart*> ShearProtocol::parts() const {
-  return std::vector<const CheckpointPart*>(controllers_.begin(), controllers_.end());
+  std::vector<const CheckpointPart*> ps(controllers_.begin(), controllers_.end());
+  ps.insert(ps.end(), extra_parts_.begin(), extra_parts_.end());
+  return ps;
 }
 
 void ShearProtocol::write_state(const std::string& path) const {
@@ -56,7 +58,7 @@ void ShearProtocol::write_state(const std::string& path) const {
 
 ShearProtocol::Snapshot ShearProtocol::take_snapshot() const {
   Snapshot s{sim_.snapshot(), {}};
-  for (const auto* c : controllers_) s.parts.push_back(c->clone());
+  for (const auto* c : parts()) s.parts.push_back(c->clone());
   return s;
 }
 
@@ -94,6 +96,7 @@ struct RunPart : CheckpointPart {
     h5::set_attr(f, "/gouge/run", "end_step", plan.end_step);
     h5::set_attr(f, "/gouge/run", "duration", plan.duration);
     h5::set_attr(f, "/gouge/run", "input_sha256", plan.input_sha256);
+    h5::set_attr(f, "/gouge/run", "configuration", plan.configuration);
     h5::set_attr(f, "/gouge/run", "last_slip_end", last_slip_end);
     h5::set_attr(f, "/gouge/run", "stick_count", static_cast<std::int64_t>(stick_count));
     if (series) series->write_observables(f);
@@ -104,11 +107,23 @@ struct RunPart : CheckpointPart {
     plan.end_step = std::stoll(text("end_step"));
     plan.duration = std::stod(text("duration"));
     plan.input_sha256 = text("input_sha256");
+    plan.configuration = h5::has_attr(f, "/gouge/run", "configuration") ? text("configuration") : "";
     last_slip_end = std::stod(text("last_slip_end"));
     stick_count = std::stoi(text("stick_count"));
   }
   std::unique_ptr<CheckpointPart> clone() const override { return std::make_unique<RunPart>(*this); }
 };
+
+// The first setting in which two INI texts differ, as "key: old -> new", for the message.
+std::string first_difference(const std::string& old_text, const std::string& new_text) {
+  std::istringstream a(old_text), b(new_text);
+  std::string la, lb;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga && !gb) return "same text";
+    if (la != lb || ga != gb) return (ga ? la : std::string("(none)")) + " -> " + (gb ? lb : std::string("(none)"));
+  }
+}
 
 }  // namespace
 
@@ -131,6 +146,11 @@ std::optional<ShearRunPlan> ShearProtocol::matching_restart(const std::string& p
   }
   if (stored.plan.input_sha256 != plan.input_sha256 || stored.plan.duration != plan.duration) {
     std::fprintf(stderr, "not resuming from %s: it continues another input or duration\n", path.c_str());
+    return std::nullopt;
+  }
+  if (stored.plan.configuration != plan.configuration) {
+    std::fprintf(stderr, "not resuming from %s: it was written with other settings (%s)\n", path.c_str(),
+                 first_difference(stored.plan.configuration, plan.configuration).c_str());
     return std::nullopt;
   }
   return stored.plan;
@@ -183,6 +203,8 @@ void ShearProtocol::on_large_slip(const SlipEvent& e, ShearRunResult& result) {
                       {"slip_onset", format_double(e.t_start)},
                       {"slip_end", format_double(e.t_end)},
                       {"mu_drop", format_double(e.drop)},
+                      {"mu_peak", format_double(e.mu_start)},
+                      {"mu_trough", format_double(e.mu_end)},
                       {"recurrence", format_double(e.recurrence)},
                       {"fraction", format_double(fraction)},
                       {"time", format_double(best->state.time)}});
@@ -228,9 +250,14 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
     result.events.push_back(e);
     if (e.large) ++large_events;
   }
+  bool stop_now = false;
   auto handle = [&](const std::optional<SlipEvent>& e) {
     if (!e) return;
     result.events.push_back(*e);
+    if (stop_ && !stop_now && stop_(*e)) {
+      stop_now = true;
+      result.stopping_event = *e;
+    }
     if (e->large) {
       ++large_events;
       on_large_slip(*e, result);
@@ -245,9 +272,9 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
   if (!resumed_) record();
   for (std::int64_t k = resumed_at + 1; k <= total; ++k) {
     if (stop_requested()) {
-      result.stop_reason = "signal";
+      progress.finish();
       if (checkpoint_every) write_restart(plan);  // so that --resume continues from here
-      break;
+      throw Interrupted(stop_signal());
     }
     for (auto* c : controllers_) c->before_step(sim_);
     sim_.step();
@@ -255,6 +282,10 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
       record();
       if (out_.stop_after_events > 0 && large_events >= out_.stop_after_events) {
         result.stop_reason = "events";
+        break;
+      }
+      if (stop_now) {
+        result.stop_reason = stop_reason_;
         break;
       }
     }
@@ -270,6 +301,7 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
   }
   progress.finish();
   handle(detector_.flush());  // an event still waiting for its merge window
+  if (stop_now && result.stop_reason == "duration") result.stop_reason = stop_reason_ + " (at the end)";
   return result;
 }
 

@@ -1,7 +1,9 @@
-// The shearing run shared by shear (and later perturb): steps the simulation under its
-// controllers, samples the layer into a time series, detects slips online, and writes
-// periodic, scheduled and stick-phase checkpoints; stops on a signal or after N large slips.
+// The shearing run shared by shear and perturb: steps the simulation under its controllers,
+// samples the layer into a time series, detects slips online, and writes periodic, scheduled
+// and stick-phase checkpoints; stops after N large slips or at an event a caller asks for, and
+// on a signal writes its restart and throws Interrupted.
 #pragma once
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -32,12 +34,14 @@ struct ShearRunPlan {
   std::int64_t first_step = 0, end_step = 0;
   double duration = 0.0;
   std::string input_sha256;
+  std::string configuration;  // the effective configuration (INI text) of the command
 };
 
 struct ShearRunResult {
-  std::string stop_reason;  // "duration", "events", "signal"
+  std::string stop_reason;  // "duration", "events", or the reason given with stop_when
   std::vector<SlipEvent> events;
   std::vector<std::string> written;  // checkpoint files written besides --out
+  std::optional<SlipEvent> stopping_event;  // the event stop_when stopped at
 };
 
 class ShearProtocol {
@@ -45,6 +49,14 @@ class ShearProtocol {
   ShearProtocol(Simulation& sim, ShearDrive& drive, std::vector<Controller*> extra_controllers,
                 const LayerProbe& probe, const SlipSettings& slip, const ShearOutputSettings& out,
                 std::string out_path, std::map<std::string, std::string> parameters, Provenance provenance);
+
+  // Checkpoint parts written besides the controllers (perturbation metadata, say).
+  void add_parts(std::vector<const CheckpointPart*> parts) { extra_parts_ = std::move(parts); }
+  // Stop after the sample at which an event satisfying `stop` became final.
+  void stop_when(std::function<bool(const SlipEvent&)> stop, std::string reason) {
+    stop_ = std::move(stop);
+    stop_reason_ = std::move(reason);
+  }
 
   ShearRunResult run(const ShearRunPlan& plan, bool show_progress);
   const TimeSeries& series() const { return series_; }
@@ -73,6 +85,9 @@ class ShearProtocol {
   Simulation& sim_;
   ShearDrive& drive_;
   std::vector<Controller*> controllers_;
+  std::vector<const CheckpointPart*> extra_parts_;
+  std::function<bool(const SlipEvent&)> stop_;
+  std::string stop_reason_;
   const LayerProbe& probe_;
   SlipDetector detector_;
   ShearOutputSettings out_;

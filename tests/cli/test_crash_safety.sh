@@ -2,7 +2,8 @@
 # Crash safety: shear is killed with SIGKILL at 20 random moments while it writes a rolling
 # restart checkpoint every few steps. After every kill, each .h5 file in place loads (no
 # truncated or half-valid file is ever left under a real name), and the newest restart file
-# continues. SIGTERM and SIGINT end a run cleanly with its --out written.
+# continues. SIGTERM and SIGINT end a run with exit status 128 + signal, its rolling restart
+# written and no --out (so that make stops there and a rerun resumes).
 set -euo pipefail
 scenes="$EXAMPLES/../data/scenes"
 "$BIN/pack" --config "$scenes/tiny.ini" --seed 5 --out packed.h5 -q >/dev/null
@@ -30,14 +31,17 @@ leftovers=$(find . -maxdepth 1 -name '*.part-*' | wc -l)
 echo "20 kills: every .h5 in place loaded; $before temporary part(s) of killed runs, none after a new run"
 
 for sig in TERM INT; do
-  rm -f sig.h5
-  "$BIN/shear" --in packed.h5 --out sig.h5 --duration 50 -q > sig.txt 2>&1 &
+  rm -f sig.h5 sig.restart.h5 sig-series.h5
+  "$BIN/shear" --in packed.h5 --out sig.h5 --series sig-series.h5 --duration 50 --output.checkpoint_every 0.01 \
+    -q > sig.txt 2>&1 &
   pid=$!
-  sleep 1
+  for _ in $(seq 300); do [ -e sig.restart.h5 ] && break; sleep 0.1; done
   kill -$sig $pid
   status=0; wait $pid || status=$?
-  [ "$status" = 0 ] || { echo "SIG$sig: exit status $status"; cat sig.txt; exit 1; }
-  grep -q "stopped: signal" sig.txt || { echo "SIG$sig: no clean stop"; cat sig.txt; exit 1; }
-  "$BIN/shear" --in sig.h5 --out check.h5 --steps 1 -q >/dev/null
-  echo "SIG$sig: stopped cleanly, final checkpoint written and loadable"
+  want=$(( 128 + $(kill -l $sig) ))
+  [ "$status" = "$want" ] || { echo "SIG$sig: exit status $status, want $want"; cat sig.txt; exit 1; }
+  grep -q "stopped by signal" sig.txt || { echo "SIG$sig: no message"; cat sig.txt; exit 1; }
+  [ ! -e sig.h5 ] && [ ! -e sig-series.h5 ] || { echo "SIG$sig: an interrupted run left its --out or --series"; exit 1; }
+  "$BIN/shear" --in sig.restart.h5 --out check.h5 --steps 1 -q >/dev/null
+  echo "SIG$sig: exit $status, no outputs, the restart file loads"
 done

@@ -38,3 +38,12 @@ grep -q "not resuming from run.restart.h5: it continues another input or duratio
 ! grep -q "resuming from run.restart.h5 at" other/log
 cmp straight/run.h5 other/run.h5
 echo "a restart of another run was not used"
+
+# A restart written with other physics (another drive velocity) is not continued either.
+(cd other && "$BIN/shear" -q --in ../start.h5 --out fast.h5 --duration 0.2 --output.checkpoint_every 0.05 \
+   --drive.velocity 0.8 >/dev/null && rm fast.h5)
+(cd other && "$BIN/shear" -q --in ../start.h5 --out fast.h5 --duration 0.2 --output.checkpoint_every 0.05 \
+   --resume true > settings-log 2>&1)
+grep -q "not resuming from fast.restart.h5: it was written with other settings" other/settings-log \
+  || { echo "a restart with another drive velocity was continued"; cat other/settings-log; exit 1; }
+echo "a restart written with other settings was not used"

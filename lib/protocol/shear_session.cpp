@@ -1,0 +1,143 @@
+#include "protocol/shear_session.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "analysis/layer_observables.hpp"
+#include "core/error.hpp"
+#include "io/xdmf.hpp"
+
+namespace gouge {
+
+void ShearSettings::register_keys(ConfigSchema& s) {
+  config.register_keys(s);
+  scene.register_keys(s);
+  drive.register_keys(s);
+  slip.register_keys(s);
+  output.register_keys(s);
+}
+
+LoadedCheckpoint load_configured(Invocation& inv, const std::string& path) {
+  LoadedCheckpoint loaded = read_checkpoint(path);
+  inv.apply_base(loaded.parameters, path);
+  return loaded;
+}
+
+Simulation simulation_of(State state, const SimConfig& config, const std::string& origin) {
+  state.config = config;
+  try {
+    return Simulation(std::move(state));
+  } catch (const UsageError&) {
+    throw;
+  } catch (const Error& e) {
+    throw Error(origin + ": " + e.what());  // the scene in the file is at fault: name it
+  }
+}
+
+std::int64_t steps_for(double run_time, double dt, const std::string& what) {
+  const double steps = run_time / dt;
+  // Step counters are 64-bit; far below that a run could never finish anyway (1e15 steps is
+  // centuries at today's speed), so anything above is a mistake, not a plan.
+  if (!std::isfinite(steps) || steps > 1e15)
+    throw UsageError(what + " of " + format_double(run_time) + " is " + format_double(steps) + " steps of dt " +
+                     format_double(dt) + ": more than the 1e15 a run may take");
+  return std::llround(steps);
+}
+
+ShearSession::ShearSession(Invocation& inv, const ConfigSchema& schema, LoadedCheckpoint loaded,
+                           ShearSettings& settings, ShearFiles files, double run_time, bool resume, long steps)
+    : settings_(settings),
+      files_(std::move(files)),
+      provenance_(inv.provenance()),
+      parameters_(schema.persistent_values()) {
+  provenance_.add_parent(files_.in);
+  sim_ = std::make_unique<Simulation>(simulation_of(std::move(loaded.state), settings_.config, files_.in));
+  start_time_ = sim_->state().time;
+  const std::int64_t first = sim_->state().step;
+  if (steps > 0) run_time = steps * sim_->dt();
+  plan_ = ShearRunPlan{first, first + steps_for(run_time, sim_->dt(), "a run time"), run_time,
+                       provenance_.parents.front().sha256, provenance_.config_ini};
+  state_file_ = files_.in;
+  const std::string restart = ShearProtocol::restart_path(files_.out);
+  if (resume) {
+    if (std::optional<ShearRunPlan> stored = ShearProtocol::matching_restart(restart, plan_)) {
+      LoadedCheckpoint at = read_checkpoint(restart);
+      sim_ = std::make_unique<Simulation>(simulation_of(std::move(at.state), settings_.config, restart));
+      plan_ = *stored;
+      state_file_ = restart;
+      resumed_ = true;
+    }
+  }
+  first_step_of_process_ = sim_->state().step;
+  drive_ = std::make_unique<ShearDrive>(settings_.drive, sim_->state());
+  read_parts(state_file_, {drive_.get()});
+  probe_ = std::make_unique<LayerProbe>(sim_->state(), settings_.scene);
+}
+
+void ShearSession::add_controller(Controller& c) {
+  read_parts(state_file_, {&c});
+  extra_controllers_.push_back(&c);
+}
+
+void ShearSession::add_part(const CheckpointPart& p) { extra_parts_.push_back(&p); }
+
+void ShearSession::stop_when(std::function<bool(const SlipEvent&)> stop, std::string reason) {
+  stop_ = std::move(stop);
+  stop_reason_ = std::move(reason);
+}
+
+ShearRunResult ShearSession::run(bool show_progress) {
+  // The persistent values are those the tool's schema holds now (checkpoint under command line).
+  protocol_ = std::make_unique<ShearProtocol>(*sim_, *drive_, extra_controllers_, *probe_, settings_.slip,
+                                              settings_.output, files_.out, parameters_, provenance_);
+  protocol_->add_parts(extra_parts_);
+  if (stop_) protocol_->stop_when(stop_, stop_reason_);
+  if (resumed_) {
+    protocol_->resume_from(state_file_);
+    if (show_progress) std::fprintf(stderr, "resuming from %s at t = %g\n", state_file_.c_str(), sim_->state().time);
+  }
+  return protocol_->run(plan_, show_progress);
+}
+
+void ShearSession::write_outputs(const ShearRunResult& result,
+                                 const std::function<void(const h5::File&)>& series_extra) {
+  protocol_->write_state(files_.out);
+  if (files_.series.empty()) return;
+  try {
+    protocol_->series().write(files_.series, provenance_, [&](const h5::File& f) {
+      write_slip_events(f, result.events);
+      if (series_extra) series_extra(f);
+    });
+  } catch (...) {
+    // All outputs of a command appear together or not at all.
+    std::error_code ignored;
+    std::filesystem::remove(files_.out, ignored);
+    std::filesystem::remove(xdmf_path_for(files_.out), ignored);
+    throw;
+  }
+}
+
+void ShearSession::print_report(const ShearRunResult& result, double seconds) const {
+  const TimeSeries& series = protocol_->series();
+  const auto& mu = series.column("mu");
+  const auto& inertia = series.column("inertia_number");
+  double mu_mean = 0, inertia_max = 0;
+  for (std::size_t k = 0; k < mu.size(); ++k) {
+    mu_mean += mu[k] / mu.size();
+    inertia_max = std::max(inertia_max, inertia[k]);
+  }
+  const Simulation& sim = *sim_;
+  const std::int64_t steps = sim.state().step - first_step_of_process_;
+  std::printf("stopped: %s at t = %g (step %lld, dt %g)\n", result.stop_reason.c_str(), sim.state().time,
+              static_cast<long long>(sim.state().step), sim.dt());
+  std::printf("mean mu: %.4f  max inertia number: %.3g\n", mu_mean, inertia_max);
+  std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (with sampling and checkpoints)\n",
+              static_cast<long long>(steps), sim.state().particles.size(), seconds,
+              steps * double(sim.state().particles.size()) / seconds);
+  print_slip_report(stdout, result.events);
+  for (const auto& w : result.written) std::printf("wrote %s\n", w.c_str());
+}
+
+}  // namespace gouge

@@ -1,0 +1,97 @@
+// One shearing run from a checkpoint, wired the way shear and perturb share it: the stored
+// configuration under the command line, the simulation built from the file, the run plan and
+// its rolling restart (resumed only when the restart belongs to this very run), the drive and
+// any further controllers restored from the file the state came from, and the outputs written
+// together at the end.
+#pragma once
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/frontend.hpp"
+#include "config/sim_config.hpp"
+#include "drive/shear_drive.hpp"
+#include "io/checkpoint.hpp"
+#include "protocol/shear_protocol.hpp"
+#include "scene/gouge_scene.hpp"
+
+namespace gouge {
+
+struct ShearFiles {
+  std::string in, out, series;  // series may be empty
+};
+
+// The settings a shearing run reads, bound to the tool's schema.
+struct ShearSettings {
+  SimConfig config;
+  GougeSceneSettings scene;
+  DriveSettings drive;
+  SlipSettings slip;
+  ShearOutputSettings output;
+  void register_keys(ConfigSchema& schema);
+};
+
+// Reads `path` and makes its /parameters the base of the configuration (command line wins).
+LoadedCheckpoint load_configured(Invocation& inv, const std::string& path);
+
+// A Simulation of a loaded state under `config`; a scene the engine refuses names the file.
+Simulation simulation_of(State state, const SimConfig& config, const std::string& origin);
+
+// The number of steps of `run_time` at dt, refused when it does not fit (or is not finite).
+std::int64_t steps_for(double run_time, double dt, const std::string& what);
+
+class ShearSession {
+ public:
+  // After load_configured (and --print-config): builds the run of `run_time` (or of `steps`
+  // steps, when positive) from `loaded`,
+  // continuing OUT.restart.h5 instead when `resume` is set and the restart was written by the
+  // same command (same input, duration and effective configuration).
+  ShearSession(Invocation& inv, const ConfigSchema& schema, LoadedCheckpoint loaded, ShearSettings& settings,
+               ShearFiles files, double run_time, bool resume, long steps = 0);
+
+  Simulation& sim() { return *sim_; }
+  const ShearDrive& drive() const { return *drive_; }
+  const LayerProbe& probe() const { return *probe_; }
+  bool resumed() const { return resumed_; }
+  double start_time() const { return start_time_; }  // of the run (not of this process)
+  const Provenance& provenance() const { return provenance_; }
+  const ShearSettings& settings() const { return settings_; }
+
+  // Adds a controller after the drive; its saved state is read from the file the simulation
+  // state came from (the input, or the restart being resumed).
+  void add_controller(Controller& c);
+  // Further state written into every checkpoint of the run (end state, restarts, snapshots).
+  void add_part(const CheckpointPart& p);
+  // The run stops (reason `reason`) once an event satisfies `stop`.
+  void stop_when(std::function<bool(const SlipEvent&)> stop, std::string reason);
+
+  ShearRunResult run(bool show_progress);
+  // Writes the end state and the series (with the slip events and `series_extra`) together:
+  // if one cannot be written, neither is left behind.
+  void write_outputs(const ShearRunResult& result,
+                     const std::function<void(const h5::File&)>& series_extra = {});
+  void print_report(const ShearRunResult& result, double seconds) const;
+
+ private:
+  ShearSettings& settings_;
+  ShearFiles files_;
+  Provenance provenance_;
+  std::map<std::string, std::string> parameters_;
+  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<ShearDrive> drive_;
+  std::unique_ptr<LayerProbe> probe_;
+  std::unique_ptr<ShearProtocol> protocol_;
+  std::vector<Controller*> extra_controllers_;
+  std::vector<const CheckpointPart*> extra_parts_;
+  std::function<bool(const SlipEvent&)> stop_;
+  std::string stop_reason_;
+  ShearRunPlan plan_;
+  std::string state_file_;
+  bool resumed_ = false;
+  double start_time_ = 0.0;
+  std::int64_t first_step_of_process_ = 0;
+};
+
+}  // namespace gouge

@@ -25,6 +25,7 @@ PYTHON   := /usr/bin/python3
 
 include mk/deps.mk
 include pipelines/quick.mk
+include pipelines/triggering.mk
 include mk/viz.mk
 include mk/fuzz.mk
 include mk/accuracy.mk

@@ -76,8 +76,8 @@ ShearSession::ShearSession(Invocation& inv, const ConfigSchema& schema, LoadedCh
   probe_ = std::make_unique<LayerProbe>(sim_->state(), settings_.scene);
 }
 
-void ShearSession::add_controller(Controller& c) {
-  read_parts(state_file_, {&c});
+void ShearSession::add_controller(Controller& c, bool restore_from_input) {
+  if (resumed_ || restore_from_input) read_parts(state_file_, {&c});
   extra_controllers_.push_back(&c);
 }
 

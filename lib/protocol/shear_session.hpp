@@ -59,9 +59,9 @@ class ShearSession {
   const Provenance& provenance() const { return provenance_; }
   const ShearSettings& settings() const { return settings_; }
 
-  // Adds a controller after the drive; its saved state is read from the file the simulation
-  // state came from (the input, or the restart being resumed).
-  void add_controller(Controller& c);
+  // Adds a controller after the drive. Its saved state is read from the restart being resumed,
+  // and also from the input when `restore_from_input` (state that continues across runs).
+  void add_controller(Controller& c, bool restore_from_input = true);
   // Further state written into every checkpoint of the run (end state, restarts, snapshots).
   void add_part(const CheckpointPart& p);
   // The run stops (reason `reason`) once an event satisfies `stop`.

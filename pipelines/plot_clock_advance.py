@@ -1,0 +1,119 @@
+#!/usr/bin/python3
+"""Plots a clock-advance table (clock-advance --out TABLE.csv) as the paper's Fig. 3.
+
+usage: plot_clock_advance.py fig3a|fig3b|figS-vibration TABLE.csv OUT.png
+
+fig3a: normalised clock advance against strain, one symbol per event, the noise floor of each
+event shaded. fig3b: one curve per frequency, and an inset of the threshold strain against
+frequency with the wavelength over the mean gouge grain diameter on its top axis.
+figS-vibration: one curve per direction and duration. Runs without a slip by their end are drawn
+as open symbols at their lower bound of delay. Writes OUT.png, OUT.pdf, and OUT-points.csv with
+the plotted numbers under the table's provenance lines.
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+MARKERS = "o^sDvP*X"
+
+
+def read_table(path):
+    header, rows = [], []
+    with open(path) as f:
+        lines = f.read().splitlines()
+    header = [l for l in lines if l.startswith("#")]
+    body = [l for l in lines if not l.startswith("#")]
+    for r in csv.DictReader(body):
+        rows.append(r)
+    return header, rows
+
+
+def num(text):
+    return float(text) if text not in ("", None) else math.nan
+
+
+def curve_key(figure, r):
+    if figure == "fig3a":
+        return r["event"]
+    if figure == "fig3b":
+        return f"{float(r['frequency_hz']):g} Hz"
+    return f"{r['direction'].upper()}, {float(r['duration_t0']):g} t0"
+
+
+def main():
+    figure, table, out = sys.argv[1:4]
+    header, rows = read_table(table)
+    if not rows:
+        sys.exit(f"{table}: no runs in the table")
+    curves = {}
+    for r in rows:
+        curves.setdefault(curve_key(figure, r), []).append(r)
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    floors = {}
+    points = []
+    for k, (name, rs) in enumerate(sorted(curves.items(), key=lambda kv: (len(kv[0]), kv[0]))):
+        rs.sort(key=lambda r: num(r["strain"]))
+        marker = MARKERS[k % len(MARKERS)]
+        xs = [num(r["strain"]) for r in rs]
+        ys = [num(r["clock_advance"]) for r in rs]
+        line, = ax.plot([x for x, y in zip(xs, ys) if not math.isnan(y)], [y for y in ys if not math.isnan(y)],
+                        marker=marker, linestyle="-", label=name)
+        censored = [(x, -num(r["delay_at_least"])) for x, r in zip(xs, rs) if math.isnan(num(r["clock_advance"]))]
+        if censored:
+            ax.plot(*zip(*censored), marker=marker, linestyle="none", markerfacecolor="none", color=line.get_color())
+        for r in rs:
+            floors[r["event"]] = num(r["noise_floor"])
+            points.append((name, r["strain"], r["clock_advance"], r["delay_at_least"], r["significant"],
+                           r["threshold_strain"]))
+    floor = max(floors.values())
+    ax.axhspan(-floor, floor, color="0.85", zorder=0, label=f"noise floor (±{floor:.2g})")
+    ax.axhline(0, color="0.5", linewidth=0.8)
+    ax.set_xscale("log")
+    ax.set_xlabel("vibration strain ε = A / λ")
+    ax.set_ylabel("normalised clock advance (t_ref − t_pert) / T_rec")
+    titles = {"fig3a": "Fig. 3a: three reference events, 1000 Hz, Y",
+              "fig3b": "Fig. 3b: one event, frequencies", "figS-vibration": "directions and durations, 1000 Hz"}
+    ax.set_title(titles.get(figure, figure))
+    ax.legend(fontsize=8, loc="upper left")
+    if figure == "fig3b":
+        inset = fig.add_axes([0.62, 0.2, 0.3, 0.25])
+        pts = []
+        for name, rs in curves.items():
+            t = num(rs[0]["threshold_strain"])
+            f = num(rs[0]["frequency_hz"])
+            ratio = num(rs[0]["wavelength_L0"]) / num(rs[0]["mean_diameter_L0"])
+            pts.append((f, t, ratio))
+        pts.sort()
+        found = [(f, t) for f, t, _ in pts if not math.isnan(t)]
+        if found:
+            inset.plot(*zip(*found), "ko-", markersize=3)
+        inset.set_xlabel("frequency (Hz)", fontsize=7)
+        inset.set_ylabel("threshold ε", fontsize=7)
+        inset.tick_params(labelsize=6)
+        top = inset.secondary_xaxis("top", functions=(lambda f: pts[0][2] * pts[0][0] / f if pts else f,
+                                                      lambda r: pts[0][2] * pts[0][0] / r if pts else r))
+        top.set_xlabel("λ / mean grain diameter", fontsize=7)
+        top.tick_params(labelsize=6)
+    fig.tight_layout()
+    stem = os.path.splitext(out)[0]
+    for path in (out, stem + ".pdf"):
+        part = f"{path}.part-{os.getpid()}{os.path.splitext(path)[1]}"
+        fig.savefig(part, dpi=150)
+        os.replace(part, path)
+    csv_path = stem + "-points.csv"
+    with open(csv_path + ".part", "w") as f:
+        f.write("\n".join(header) + "\n" + f"# figure: {figure} from {table}\n")
+        f.write("curve,strain,clock_advance,delay_at_least,significant,threshold_strain\n")
+        for p in points:
+            f.write(",".join(str(v) for v in p) + "\n")
+    os.replace(csv_path + ".part", csv_path)
+
+
+if __name__ == "__main__":
+    main()

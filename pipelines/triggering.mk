@@ -1,0 +1,122 @@
+# Triggered slip (the paper's Fig. 3 and its supplementary comparisons): perturbed
+# continuations of stick-phase checkpoints, their references and null ensembles, clock advance
+# and threshold strain. Every simulation is its own target, so `make -j` runs them side by side
+# and `LAUNCH="srun -n1 -c1"` sends each to a Slurm cluster; a changed input reruns only what
+# depends on it.
+#
+# SCENE=quick (default) starts from data/prepared/events (stick checkpoints of the prepared quick
+# state, made by `make prepare-events`); SCENE=paper from runs/paper/events (`make prepare-paper`
+# then `make prepare-events SCENE=paper`).
+SCENE        ?= quick
+LAUNCH       ?=
+ifeq ($(SCENE),paper)
+EVENT_DIR    := runs/paper/events
+else
+EVENT_DIR    := data/prepared/events
+endif
+TRIG_RUN     := runs/$(SCENE)/triggering
+# The three reference events of Fig. 3a: stick phases long enough (recurrence 6.5..8.7 t0) that
+# the 30 % left after the checkpoint is well above the noise floor (docs/triggering.md).
+FIG3_EVENTS  ?= $(patsubst $(EVENT_DIR)/%.h5,%,$(wildcard $(EVENT_DIR)/event*.h5))
+FIG3B_EVENT  ?= $(firstword $(FIG3_EVENTS))
+AMPLITUDES   ?= 1e-7 1e-6 2e-6 3e-6 4e-6 5e-6 6e-6 7e-6 8e-6 9e-6 1e-5
+FREQUENCIES  ?= 250 500 800 1000 1500 2000
+NULL_SEEDS   ?= 1 2 3 4
+# Null members that change the time step by 1e-12 instead (time.dt_fraction = 0.2 of the preset).
+NULL_DT      ?= 0.2000000000002 0.1999999999998
+PERTURB      := bin/perturb -q --resume true --output.checkpoint_every 0.25
+CLOCK        := bin/clock-advance -q
+
+# $(call run_dir,EVENT,FREQ,DIR,DUR): the folder of one sweep.
+run_dir = $(TRIG_RUN)/$(1)/f$(2)-$(3)-d$(4)
+
+# The layer's K and rho at the start checkpoint, measured once per event.
+$(TRIG_RUN)/%/modulus.h5: $(EVENT_DIR)/%.h5 bin/probe-modulus
+	@mkdir -p $(@D)
+	$(LAUNCH) bin/probe-modulus -q --in $< --out $@
+
+# The reference: the same continuation without vibration.
+$(TRIG_RUN)/%/reference.h5: $(EVENT_DIR)/%.h5 bin/perturb
+	@mkdir -p $(@D)
+	$(LAUNCH) $(PERTURB) --in $< --amplitude 0 --out $(@D)/reference-end.h5 --series $@ > $(@D)/reference.log
+
+# Null ensemble: round-off-sized random displacements of the gouge, and round-off changes of dt.
+define null_rules
+$(TRIG_RUN)/$(1)/null-s$(2).h5: $(EVENT_DIR)/$(1).h5 bin/perturb
+	@mkdir -p $$(@D)
+	$$(LAUNCH) $$(PERTURB) --in $$< --amplitude 0 --null.jitter 1e-12 --null.seed $(2) \
+	  --out $$(@D)/null-s$(2)-end.h5 --series $$@ > $$(@D)/null-s$(2).log
+endef
+define null_dt_rules
+$(TRIG_RUN)/$(1)/null-dt$(2).h5: $(EVENT_DIR)/$(1).h5 bin/perturb
+	@mkdir -p $$(@D)
+	$$(LAUNCH) $$(PERTURB) --in $$< --amplitude 0 --time.dt_fraction $(2) \
+	  --out $$(@D)/null-dt$(2)-end.h5 --series $$@ > $$(@D)/null-dt$(2).log
+endef
+null_files = $(foreach s,$(NULL_SEEDS),$(TRIG_RUN)/$(1)/null-s$(s).h5) \
+             $(foreach d,$(NULL_DT),$(TRIG_RUN)/$(1)/null-dt$(d).h5)
+
+# One perturbed run: $(call perturbed_rule,EVENT,FREQ,DIR,DUR,AMPLITUDE).
+define perturbed_rule
+$(call run_dir,$(1),$(2),$(3),$(4))/a$(5).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/$(1)/modulus.h5 bin/perturb
+	@mkdir -p $$(@D)
+	$$(LAUNCH) $$(PERTURB) --in $$< --modulus $(TRIG_RUN)/$(1)/modulus.h5 --amplitude $(5) --frequency $(2) \
+	  --direction $(3) --vibration.duration $(4) --out $$(@D)/a$(5)-end.h5 --series $$@ > $$(@D)/a$(5).log
+endef
+sweep_files = $(foreach a,$(AMPLITUDES),$(call run_dir,$(1),$(2),$(3),$(4))/a$(a).h5)
+
+TRIG_EVENTS := $(sort $(FIG3_EVENTS) $(FIG3B_EVENT))
+$(foreach e,$(TRIG_EVENTS),$(foreach s,$(NULL_SEEDS),$(eval $(call null_rules,$(e),$(s)))))
+$(foreach e,$(TRIG_EVENTS),$(foreach d,$(NULL_DT),$(eval $(call null_dt_rules,$(e),$(d)))))
+# Sweeps: Fig. 3a (every event, 1000 Hz, Y, 0.1 t0), Fig. 3b (one event, every frequency),
+# the supplementary comparisons (one event: X and Z; durations 0.05 and 0.2 t0).
+SWEEPS := $(foreach e,$(FIG3_EVENTS),$(e):1000:y:0.1) $(foreach f,$(FREQUENCIES),$(FIG3B_EVENT):$(f):y:0.1) \
+          $(FIG3B_EVENT):1000:x:0.1 $(FIG3B_EVENT):1000:z:0.1 $(FIG3B_EVENT):1000:y:0.05 $(FIG3B_EVENT):1000:y:0.2
+sweep_words = $(subst :, ,$(1))
+$(foreach w,$(sort $(SWEEPS)),$(foreach a,$(AMPLITUDES),$(eval $(call perturbed_rule,$(word 1,$(call sweep_words,$(w))),$(word 2,$(call sweep_words,$(w))),$(word 3,$(call sweep_words,$(w))),$(word 4,$(call sweep_words,$(w))),$(a)))))
+
+event_inputs = $(TRIG_RUN)/$(1)/reference.h5 $(call null_files,$(1))
+
+# $(call clock_table,OUT.csv,EVENTS,SWEEP-FILES): clock-advance over a set of runs.
+define clock_table
+	@mkdir -p $(dir $(1))
+	$(CLOCK) --reference $(foreach e,$(2),$(TRIG_RUN)/$(e)/reference.h5) \
+	  --perturbed $(foreach e,$(2),$(call null_files,$(e))) $(3) --out $(1) | tee $(basename $(1)).txt
+endef
+
+FIG3A_RUNS := $(foreach e,$(FIG3_EVENTS),$(call sweep_files,$(e),1000,y,0.1))
+FIG3B_RUNS := $(foreach f,$(FREQUENCIES),$(call sweep_files,$(FIG3B_EVENT),$(f),y,0.1))
+FIGS_RUNS  := $(foreach d,x y z,$(call sweep_files,$(FIG3B_EVENT),1000,$(d),0.1)) \
+              $(foreach t,0.05 0.2,$(call sweep_files,$(FIG3B_EVENT),1000,y,$(t)))
+FIG_DIR    := runs/$(SCENE)/figures
+
+$(FIG_DIR)/fig3a.csv: $(FIG3A_RUNS) $(foreach e,$(FIG3_EVENTS),$(call event_inputs,$(e))) bin/clock-advance
+	$(call clock_table,$@,$(FIG3_EVENTS),$(FIG3A_RUNS))
+$(FIG_DIR)/fig3b.csv: $(FIG3B_RUNS) $(call event_inputs,$(FIG3B_EVENT)) bin/clock-advance
+	$(call clock_table,$@,$(FIG3B_EVENT),$(FIG3B_RUNS))
+$(FIG_DIR)/figS-vibration.csv: $(FIGS_RUNS) $(call event_inputs,$(FIG3B_EVENT)) bin/clock-advance
+	$(call clock_table,$@,$(FIG3B_EVENT),$(FIGS_RUNS))
+
+$(FIG_DIR)/fig3a.png: $(FIG_DIR)/fig3a.csv pipelines/plot_clock_advance.py
+	$(PYTHON) pipelines/plot_clock_advance.py fig3a $< $@
+$(FIG_DIR)/fig3b.png: $(FIG_DIR)/fig3b.csv pipelines/plot_clock_advance.py
+	$(PYTHON) pipelines/plot_clock_advance.py fig3b $< $@
+$(FIG_DIR)/figS-vibration.png: $(FIG_DIR)/figS-vibration.csv pipelines/plot_clock_advance.py
+	$(PYTHON) pipelines/plot_clock_advance.py figS-vibration $< $@
+
+.PHONY: fig3a fig3b figS-vibration prepare-events
+fig3a: $(FIG_DIR)/fig3a.png
+fig3b: $(FIG_DIR)/fig3b.png
+figS-vibration: $(FIG_DIR)/figS-vibration.png
+
+# Stick-phase checkpoints of the prepared state at 70 % of each phase (the paper's), from a
+# 40 t0 reference continuation; pipelines/select_events.py keeps the three longest phases
+# whose microslips stay clear of the match level, as event1..3 (docs/triggering.md).
+EVENT_SOURCE_quick := $(PREPARED)
+EVENT_SOURCE_paper := runs/paper/sheared.h5
+EVENT_SCAN := runs/$(SCENE)/event-scan
+prepare-events: bin/shear
+	@mkdir -p $(EVENT_SCAN) $(EVENT_DIR)
+	$(LAUNCH) $(SHEAR) --in $(EVENT_SOURCE_$(SCENE)) --out $(EVENT_SCAN)/end.h5 --duration 40 \
+	  --series $(EVENT_SCAN)/series.h5 --output.stick_fraction 0.7
+	$(PYTHON) pipelines/select_events.py $(EVENT_SCAN)/series.h5 $(EVENT_SCAN)/end.stick*.h5 --out $(EVENT_DIR)

@@ -1,5 +1,6 @@
 // Helpers shared by the physics and neighbour-list tests and by bench/accuracy: small scenes
-// built directly in C++, packings, brute-force contact search and a least-squares line.
+// built directly in C++, packings and brute-force contact search (the line fit is
+// lib/analysis/line_fit.hpp).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "analysis/line_fit.hpp"
 #include "engine/simulation.hpp"
 #include "engine/state.hpp"
 
@@ -189,33 +191,6 @@ inline State jammed_packing(int n, double vscale, unsigned seed, double kt = 0.0
   }
   for (auto& v : out.particles.velocity) v -= p / m;
   return out;
-}
-
-// Least-squares line y = a + b t; returns {a, b, rms residual}.
-struct LineFit {
-  double intercept, slope, rms_residual;
-};
-inline LineFit fit_line(const std::vector<double>& t, const std::vector<double>& y) {
-  const std::size_t n = t.size();
-  double mt = 0, my = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    mt += t[k];
-    my += y[k];
-  }
-  mt /= n;
-  my /= n;
-  double stt = 0, sty = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    stt += (t[k] - mt) * (t[k] - mt);
-    sty += (t[k] - mt) * (y[k] - my);
-  }
-  const double b = sty / stt, a = my - b * mt;
-  double r2 = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double r = y[k] - (a + b * t[k]);
-    r2 += r * r;
-  }
-  return {a, b, std::sqrt(r2 / n)};
 }
 
 }  // namespace gouge::test

@@ -57,7 +57,7 @@ TEST(ContactNetwork, TwoSpheresLinearLaw) {
   EXPECT_NEAR(c.contact_point.x(), 2.0 + r - 0.5 * delta, kTight);
   EXPECT_EQ(c.x_i, Vec3(2, 5, 5));
   EXPECT_NEAR(net.mean_fn, kn * delta, kTight * kn * delta);
-  EXPECT_EQ(net.strong_count(), 0u);  // fn equals the mean: not above it
+  EXPECT_EQ(net.strong_count(), 1u);  // fn equals the mean: strong is at or above it (the paper)
 }
 
 // With scale_by_radius the configured kn is a modulus and k = kn (r_i + r_j) / 4.

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "analysis/gouge_contacts.hpp"
 #include "core/error.hpp"
 
 namespace gouge {
@@ -25,41 +26,35 @@ std::vector<std::string> split_groups(const std::string& list) {
 }
 
 ContactNetwork contact_network(const Simulation& sim, const std::vector<std::string>& groups) {
+  return contact_network(sim, groups, gouge_contacts(sim, group_mask(sim.state().particles, groups), ContactDetail::forces));
+}
+
+ContactNetwork contact_network(const Simulation& sim, const std::vector<std::string>& groups,
+                               const std::vector<ContactSample>& contacts) {
   const State& s = sim.state();
   const Particles& p = s.particles;
-  std::vector<std::uint8_t> member(p.size(), groups.empty() ? 1 : 0);
-  for (const auto& name : groups) {
-    const int g = p.find_group(name);
-    if (g < 0) {
-      std::string known;
-      for (const auto& n : p.group_names) known += (known.empty() ? "" : ", ") + n;
-      throw Error("no group '" + name + "' (the state has: " + known + ")");
-    }
-    for (std::size_t k = 0; k < p.size(); ++k)
-      if (p.group[k] == g) member[k] = 1;
-  }
-
   ContactNetwork net;
   net.groups = groups;
   net.step = s.step;
   net.time = s.time;
   double sum = 0.0;
-  for (const PairForce& f : sim.touching_pair_forces()) {
-    if (!member[f.i] && !member[f.j]) continue;
-    net.contacts.push_back({f.i, f.j, p.id[f.i], p.id[f.j], f.normal_force, f.tangential_force.norm(),
-                            p.position[f.i], f.branch, f.contact_point});
-    sum += f.normal_force;
+  for (const ContactSample& c : contacts) {
+    net.contacts.push_back({c.i, c.j, p.id[c.i], p.id[c.j], c.fn, c.ft.norm(), p.position[c.i], c.branch,
+                            c.contact_point});
+    sum += c.fn;
   }
   if (!net.contacts.empty()) net.mean_fn = sum / net.contacts.size();
   return net;
 }
 
-ContactNetwork contact_network(const State& state, const std::vector<std::string>& groups) {
-  State copy = state;
+Simulation simulation_in_file_order(State state) {
   // The engine sorts a step-0 state into cell order; rows must stay those of the input.
-  copy.config.neighbor.sort = false;
-  const Simulation sim(std::move(copy));
-  return contact_network(sim, groups);
+  state.config.neighbor.sort = false;
+  return Simulation(std::move(state));
+}
+
+ContactNetwork contact_network(const State& state, const std::vector<std::string>& groups) {
+  return contact_network(simulation_in_file_order(state), groups);
 }
 
 }  // namespace gouge

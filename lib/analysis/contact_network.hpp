@@ -1,10 +1,11 @@
-// The contact network (force chains) of a state: every touching pair with a sphere in the
-// chosen groups, with its normal and friction force from the engine's own contact law.
+// The contact network (force chains) of a state: every contact (gouge_contacts.hpp) with a
+// sphere in the chosen groups, with its normal and friction force from the engine's own law.
 #pragma once
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "analysis/contact_statistics.hpp"
 #include "engine/simulation.hpp"
 #include "engine/state.hpp"
 
@@ -26,8 +27,8 @@ struct ContactNetwork {
   double time = 0.0;
   double mean_fn = 0.0;             // over the listed contacts (0 when there are none)
 
-  // A strong contact carries more than the mean normal force (Radjai et al., PRL 80 (1998) 61).
-  bool strong(std::size_t k) const { return contacts[k].fn > mean_fn; }
+  // Strong: at or above the mean normal force (strong_contact, contact_statistics.hpp).
+  bool strong(std::size_t k) const { return strong_contact(contacts[k].fn, mean_fn); }
   std::size_t strong_count() const;
   double strong_fraction() const;
 };
@@ -39,6 +40,14 @@ std::vector<std::string> split_groups(const std::string& list);
 // A contact is listed when either sphere belongs to one of the groups (all when empty); an
 // unknown group name is an error.
 ContactNetwork contact_network(const Simulation& sim, const std::vector<std::string>& groups);
+
+// The same from contacts already listed by gouge_contacts(sim, ..., ContactDetail::forces).
+ContactNetwork contact_network(const Simulation& sim, const std::vector<std::string>& groups,
+                               const std::vector<ContactSample>& contacts);
+
+// A simulation of a state (a checkpoint) with its configuration that keeps the storage order
+// (no spatial sort), so that rows are those of the file; for analysis.
+Simulation simulation_in_file_order(State state);
 
 // From a state (a checkpoint): builds a simulation of a copy with the state's configuration,
 // keeping the storage order (no spatial sort), so i and j are rows of the file it came from.

@@ -1,6 +1,9 @@
 #include "analysis/layer_observables.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "analysis/gouge_contacts.hpp"
 
 namespace gouge {
 
@@ -20,12 +23,9 @@ LayerProbe::LayerProbe(const State& s, const GougeSceneSettings& scene)
 }
 
 double LayerProbe::coordination(const Simulation& sim) const {
-  const PairList& pl = sim.pairs();
   long ends = 0;
-  const Index n = static_cast<Index>(is_gouge_.size());
-  for (Index i = 0; i < n; ++i)
-    for (Index k = pl.first(i); k < pl.last(i); ++k)
-      if (pl.touching[k]) ends += is_gouge_[i] + is_gouge_[pl.partner[k]];
+  for (const ContactSample& c : gouge_contacts(sim, is_gouge_, ContactDetail::topology))
+    ends += is_gouge_[c.i] + is_gouge_[c.j];
   return static_cast<double>(ends) / gouge_.size();
 }
 
@@ -75,18 +75,14 @@ namespace gouge {
 
 OverlapStats overlap_stats(const Simulation& sim) {
   const Particles& p = sim.state().particles;
-  const PairList& pl = sim.pairs();
   OverlapStats out;
-  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
-    for (Index k = pl.first(i); k < pl.last(i); ++k) {
-      if (!pl.touching[k]) continue;
-      const Index j = pl.partner[k];
-      const double d = sim.state().box.min_image(p.position[j] - p.position[i]).norm();
-      const double frac = (p.radius[i] + p.radius[j] - d) / std::min(p.radius[i], p.radius[j]);
-      ++out.contacts;
-      out.mean_fraction += frac;
-      out.max_fraction = std::max(out.max_fraction, frac);
-    }
+  for (const ContactSample& c :
+       gouge_contacts(sim, std::vector<std::uint8_t>(p.size(), 1), ContactDetail::topology)) {
+    const double frac = c.overlap / std::min(p.radius[c.i], p.radius[c.j]);
+    ++out.contacts;
+    out.mean_fraction += frac;
+    out.max_fraction = std::max(out.max_fraction, frac);
+  }
   if (out.contacts) out.mean_fraction /= out.contacts;
   return out;
 }

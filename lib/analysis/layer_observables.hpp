@@ -31,7 +31,7 @@ class LayerProbe {
   // Solid fraction of the gouge in a slab one largest grain diameter away from both faces
   // (the boundary roughness does not enter).
   double core_packing_fraction(const State& s, const LayerGeometry& g) const;
-  // Contacts per gouge particle (each gouge end of a touching pair counts once).
+  // Contacts per gouge particle (each gouge end of a contact, gouge_contacts.hpp, counts once).
   double coordination(const Simulation& sim) const;
   double gouge_volume() const { return gouge_volume_; }
   double gouge_mass() const { return gouge_mass_; }

@@ -126,7 +126,7 @@ check(net["ft"].max() > 0, "a sheared, frictional packing should carry friction"
 # Strong contacts and the summary.
 mean = net["fn"].mean()
 check(np.isclose(attrs["mean_fn"], mean, rtol=1e-12), "mean_fn attribute")
-check(np.array_equal(net["strong"], (net["fn"] > mean).astype(np.int8)), "strong should be fn > mean fn")
+check(np.array_equal(net["strong"], (net["fn"] >= mean).astype(np.int8)), "strong should be fn >= mean fn")
 check(np.isclose(attrs["strong_fraction"], net["strong"].mean(), rtol=1e-12), "strong_fraction attribute")
 check(text(attrs["groups"]) == "grains", "groups attribute")
 out = open("stdout.txt").read()

@@ -1,10 +1,12 @@
-// probe-modulus: elastic moduli of the gouge layer in a checkpoint, from a small strain step.
+// probe-modulus: elastic moduli of the gouge layer in a checkpoint (lib/protocol/modulus_probe.hpp).
 #include <cstdio>
 
 #include "cli/frontend.hpp"
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "output_checks.hpp"
 #include "protocol/modulus_probe.hpp"
 #include "scene/gouge_scene.hpp"
 
@@ -12,33 +14,62 @@ using namespace gouge;
 
 int main(int argc, char** argv) {
   Frontend fe("probe-modulus",
-              "Reads a gouge checkpoint (--in), stops the drive and servo, relaxes, applies a small\n"
-              "uniaxial compressive strain through the driver's top row, relaxes again and prints\n"
-              "the bulk modulus K (mean-stress change / volumetric strain, contact virial), the\n"
-              "P-wave modulus, the layer density and the sound speed sqrt(K / rho). Writes nothing.");
+              "Reads a gouge checkpoint (--in; never changed) and measures the elastic moduli of its layer by\n"
+              "the paper's protocol: stop shearing (drive velocity 0, servo off, the driver's top row held),\n"
+              "relax probe.relax_steps steps and report the relative change of the mean normal and friction\n"
+              "contact forces of the gouge; then, each from the relaxed state: a uniaxial compressive step\n"
+              "(bulk modulus K = dp / e_v, P-wave modulus, layer density rho, sound speed sqrt(K / rho)); a\n"
+              "sinusoidal shear cycle of the top row in X of strain amplitude probe.shear_amplitude\n"
+              "(top-row displacement / gouge thickness), G = slope of the gouge's shear stress (contact\n"
+              "virial) against the shear strain at the block faces on the initial unloading part; the same\n"
+              "at probe.check_amplitude (linearity check); and a no-strain control (drift).\n"
+              "Prints one summary line. --out RESULT.h5: every quantity as a root attribute in model units\n"
+              "(bulk_modulus, shear_modulus, density, sound_speed, ...; units in /units), the curves under\n"
+              "/probe (docs/checkpoint-format.md). --csv FILE: the quantities with units and provenance.\n"
+              "Exit 1 with one line when the result is unphysical (a modulus not positive, the layer not\n"
+              "relaxed or not linear beyond probe.relax_limit / probe.linearity_limit); above the\n"
+              "tolerances it warns on stderr and in the outputs.");
   SimConfig config;
   GougeSceneSettings scene;
   ModulusProbeSettings probe;
-  std::string in;
+  std::string in, out, csv;
   auto& s = fe.schema();
   config.register_keys(s);
   scene.register_keys(s);
   probe.register_keys(s);
   s.add("in", &in, "input checkpoint (HDF5)", {}, false);
+  s.add("out", &out, "result file (HDF5; root attributes in model units)", {}, false);
+  s.add("csv", &csv, "result as CSV (quantity, value, unit, SI value, SI unit)", {}, false);
   return fe.main(argc, argv, [&](Invocation& inv) {
     if (in.empty()) throw UsageError("--in is required");
+    check_outputs({in}, {{"out", out}, {"csv", csv}});
     LoadedCheckpoint loaded = read_checkpoint(in);
     inv.apply_base_known(loaded.parameters, in);  // drive, servo and slip keys do not concern the probe
     if (inv.stop_after_print_config()) return;
     loaded.state.config = config;
-    Simulation sim(std::move(loaded.state));
-    const BulkModulusResult r = measure_bulk_modulus(sim, scene, probe, !inv.quiet());
-    std::printf("thickness: %.6g -> %.6g (strain %.4g)\n", r.before.thickness, r.after.thickness, r.strain);
-    std::printf("mean stress p: %.6g -> %.6g\nsigma_yy: %.6g -> %.6g\n", r.before.pressure, r.after.pressure,
-                r.before.sigma_yy, r.after.sigma_yy);
-    std::printf("bulk modulus K: %.4g (%.3g GPa)\nP-wave modulus M: %.4g (%.3g GPa)\n", r.bulk_modulus,
-                r.bulk_modulus * 6666.67e-9, r.p_wave_modulus, r.p_wave_modulus * 6666.67e-9);
-    std::printf("layer density: %.4g (%.4g kg/m^3)\nsound speed sqrt(K/rho): %.4g L0/t0 (%.3g m/s)\n", r.density,
-                r.density * 2.963e11, r.sound_speed, r.sound_speed * 150e-6);
+    const Simulation sim(std::move(loaded.state));
+    const ModulusProbeResult r = [&] {
+      try {
+        return run_modulus_probe(sim, scene, probe, !inv.quiet());
+      } catch (const UsageError&) {
+        throw;
+      } catch (const Error& e) {
+        throw Error(in + ": " + e.what());  // the result belongs to this state: name it
+      }
+    }();
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "probe-modulus: warning: %s: %s\n", in.c_str(), w.c_str());
+    Provenance prov = inv.provenance();
+    prov.add_parent(in);
+    if (!csv.empty()) write_modulus_csv(csv, r, probe, prov);
+    if (!out.empty()) write_modulus_result(out, r, probe, prov);
+    using namespace units;
+    std::printf(
+        "%s: K %.4g (%.3g GPa), G %.4g (%.3g GPa), rho %.4g (%.4g kg/m^3), c %.4g L0/t0 (%.3g m/s); relaxation fn "
+        "%+.2g %%, ft %+.2g %%; G(%.2g)/G(%.2g) - 1 = %+.2g %%; %ld steps, %.1f s%s\n",
+        in.c_str(), r.bulk_modulus, to_gigapascal(r.bulk_modulus), r.shear_modulus(),
+        to_gigapascal(r.shear_modulus()), r.density, to_kg_per_m3(r.density), r.sound_speed,
+        to_m_per_s(r.sound_speed), 100 * r.relax_fn_change, 100 * r.relax_ft_change, probe.check_amplitude,
+        probe.shear_amplitude, 100 * r.linearity_difference, r.steps, r.wall_seconds,
+        r.warnings.empty() ? "" : " (warnings on stderr)");
   });
 }

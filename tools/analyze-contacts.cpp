@@ -1,57 +1,267 @@
-// analyze-contacts: the contact network (force chains) of a checkpoint, summarised and
-// optionally written for ParaView. Early form: the network only.
+// analyze-contacts: per-frame contact statistics of the gouge (lib/analysis/contact_statistics.hpp)
+// and the contact network (force chains) of a checkpoint for ParaView.
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "analysis/contact_network.hpp"
+#include "analysis/contact_statistics.hpp"
 #include "cli/frontend.hpp"
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "io/checkpoint.hpp"
 #include "io/network_file.hpp"
+#include "io/temporary_file.hpp"
 #include "io/xdmf.hpp"
+#include "output_checks.hpp"
 
 using namespace gouge;
 
+namespace {
+
+struct Frame {
+  std::string path;
+  std::int64_t step;
+  double time;
+  ContactStatistics stats;
+};
+
+// The frames are given as `--in A.h5 B.h5 ...`; the front-end takes one value per key, so the
+// words after --in up to the next option are joined into one value, one path per line.
+std::vector<char*> join_in_values(int argc, char** argv, std::vector<std::string>& storage) {
+  std::vector<std::string> args;
+  for (int k = 0; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (k > 0 && (a == "--in" || a.rfind("--in=", 0) == 0)) {
+      std::vector<std::string> words;
+      if (a != "--in") words.push_back(a.substr(5));
+      else if (k + 1 < argc) words.push_back(argv[++k]);  // the first value may start with '-'
+      while (k + 1 < argc && argv[k + 1][0] != '-') words.push_back(argv[++k]);
+      std::string value;
+      for (const auto& w : words) value += (value.empty() ? "" : "\n") + w;
+      args.push_back("--in");
+      args.push_back(value);
+      continue;
+    }
+    args.push_back(a);
+  }
+  storage = args;
+  std::vector<char*> out;
+  for (auto& s : storage) out.push_back(s.data());
+  out.push_back(nullptr);
+  return out;
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// One column of the table, declared once for the CSV and the HDF5 file.
+struct Column {
+  const char* name;
+  const char* unit;
+  double (*get)(const Frame&);
+};
+const std::vector<Column>& columns() {
+  static const std::vector<Column> c = {
+      {"step", "1", [](const Frame& f) { return static_cast<double>(f.step); }},
+      {"time", units::kTimeName, [](const Frame& f) { return f.time; }},
+      {"particles", "1", [](const Frame& f) { return static_cast<double>(f.stats.particles); }},
+      {"contacts", "1", [](const Frame& f) { return static_cast<double>(f.stats.contacts); }},
+      {"coordination", "1", [](const Frame& f) { return f.stats.coordination; }},
+      {"coordination_no_rattlers", "1", [](const Frame& f) { return f.stats.coordination_no_rattlers; }},
+      {"rattlers", "1", [](const Frame& f) { return static_cast<double>(f.stats.rattlers); }},
+      {"weak", "1", [](const Frame& f) { return static_cast<double>(f.stats.weak); }},
+      {"strong", "1", [](const Frame& f) { return static_cast<double>(f.stats.strong); }},
+      {"mean_fn", units::kForceName, [](const Frame& f) { return f.stats.mean_fn; }},
+      {"sliding_fraction", "1", [](const Frame& f) { return f.stats.sliding_fraction; }},
+      {"tail_rate", "1", [](const Frame& f) { return f.stats.tail_rate; }},
+      {"tail_contacts", "1", [](const Frame& f) { return static_cast<double>(f.stats.tail_contacts); }},
+      {"histogram_overflow", "1", [](const Frame& f) { return static_cast<double>(f.stats.histogram_overflow); }},
+  };
+  return c;
+}
+
+std::string bin_name(double lo, double hi) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "p_%.3g_%.3g", lo, hi);
+  return buf;
+}
+
+void write_csv(const std::string& path, const std::vector<Frame>& frames, const ContactStatisticsSettings& cs,
+               const std::string& groups, const Provenance& prov) {
+  const std::string part = temporary_path(path);
+  {
+    std::ofstream out(part);
+    out << "# analyze-contacts: contact statistics per frame of the spheres in groups '" << groups << "'\n";
+    out << "# a contact: two spheres overlapping at the frame's positions, at least one in the groups;\n";
+    out << "# coordination = selected ends / selected spheres; rattlers: selected spheres with fewer than "
+        << cs.rattler_below << " contacts, removed repeatedly;\n";
+    out << "# weak: fn < mean fn, strong: fn >= mean fn; p_a_b: probability density of fn / mean fn in [a, b);\n";
+    out << "# tail_rate: beta of P(f) ~ exp(-beta f) for f = fn / mean fn >= " << cs.tail_from
+        << " (maximum likelihood, 0 with fewer than 10 contacts there)\n";
+    out << "# units:";
+    for (const Column& c : columns()) out << " " << c.name << " [" << c.unit << "];";
+    out << " p_* [1]; model units L0 = 150e-6 m, t0 = 1 s, M0 = 1 kg\n";
+    std::istringstream text(prov.text());
+    for (std::string line; std::getline(text, line);) out << "# " << line << "\n";
+    out << "file";
+    for (const Column& c : columns()) out << "," << c.name;
+    const double w = cs.histogram_max / cs.histogram_bins;
+    for (int b = 0; b < cs.histogram_bins; ++b) out << "," << bin_name(b * w, (b + 1) * w);
+    out << "\n";
+    char buf[40];
+    for (const Frame& f : frames) {
+      out << f.path;
+      for (const Column& c : columns()) {
+        std::snprintf(buf, sizeof buf, "%.10g", c.get(f));
+        out << "," << buf;
+      }
+      for (double h : f.stats.histogram) {
+        std::snprintf(buf, sizeof buf, "%.6g", h);
+        out << "," << buf;
+      }
+      out << "\n";
+    }
+    out.flush();
+    if (!out) {
+      std::remove(part.c_str());
+      throw Error(path + ": cannot write (" + part + ")");
+    }
+  }
+  if (std::rename(part.c_str(), path.c_str()) != 0) {
+    std::remove(part.c_str());
+    throw Error(path + ": cannot rename " + part + " into place");
+  }
+}
+
+void write_h5(const std::string& path, const std::vector<Frame>& frames, const ContactStatisticsSettings& cs,
+              const std::string& groups, const Provenance& prov) {
+  const hsize_t n = frames.size(), bins = cs.histogram_bins;
+  const std::string g = "/contact_statistics";
+  write_atomically(path, [&](const h5::File& f) {
+    write_h5md_header(f, prov);
+    for (const Column& c : columns()) {
+      std::vector<double> v;
+      for (const Frame& fr : frames) v.push_back(c.get(fr));
+      h5::write(f, g + "/" + c.name, v, {{n}});
+      h5::set_attr(f, g + "/" + c.name, "unit", std::string(c.unit));
+    }
+    std::vector<double> hist, edges;
+    for (const Frame& fr : frames) hist.insert(hist.end(), fr.stats.histogram.begin(), fr.stats.histogram.end());
+    for (hsize_t b = 0; b <= bins; ++b) edges.push_back(b * cs.histogram_max / bins);
+    h5::write(f, g + "/fn_histogram", hist, {{n, bins}});
+    h5::set_attr(f, g + "/fn_histogram", "unit", std::string("1"));
+    h5::write(f, g + "/fn_bin_edges", edges, {{bins + 1}});
+    h5::set_attr(f, g + "/fn_bin_edges", "unit", std::string("1 (fn / mean fn)"));
+    std::vector<std::string> files;
+    for (const Frame& fr : frames) files.push_back(fr.path);
+    h5::set_attr(f, g, "files", files);
+    h5::set_attr(f, g, "groups", groups);
+    h5::set_attr(f, g, "rattler_below", std::int64_t{cs.rattler_below});
+    h5::set_attr(f, g, "tail_from", cs.tail_from);
+    prov.write(f);
+  });
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   Frontend fe("analyze-contacts",
-              "Reads a checkpoint (--in) and lists its touching contacts that involve a sphere of\n"
-              "--groups, with normal and friction force from the contact law stored in the file.\n"
-              "Prints the number of contacts, the mean normal force and the fraction of strong\n"
-              "contacts (fn above the mean). With --network OUT.h5, writes the network (segment\n"
-              "ends, fn, ft, strong flag, branch vectors, contact points; docs/checkpoint-format.md)\n"
-              "and OUT.xdmf, which ParaView opens as lines. Writes nothing else.");
+              "Reads checkpoints (--in FRAME.h5 ..., one or more) and computes, per frame, statistics of the\n"
+              "contacts of the spheres in --groups (default: the gouge). A contact is a pair of spheres that\n"
+              "overlap at the frame's positions with at least one in the groups (a gouge-block contact\n"
+              "counts with its gouge end); forces come from the contact law stored in the file.\n"
+              "Per frame: step, time; coordination number (gouge ends / gouge spheres) with and without\n"
+              "rattlers (a rattler is a gouge sphere with fewer than 2 contacts; removed repeatedly, since\n"
+              "removing one can leave a neighbour with fewer than 2; block spheres never are); contacts;\n"
+              "weak (fn < mean fn) and strong (fn >= mean fn) contacts; mean normal force; fraction of\n"
+              "sliding contacts; the histogram of fn / mean fn (probability density per bin) and the rate\n"
+              "beta of its exponential tail P(f) ~ exp(-beta f) above stats.tail_from. --out TABLE.csv\n"
+              "(a row per frame, units and provenance in a '#' header) or TABLE.h5 (a dataset per column);\n"
+              "without --out, one line per frame on stdout.\n"
+              "With one frame, --network OUT.h5 writes its contact network (segment ends, fn, ft, strong\n"
+              "flag, branch vectors, contact points; docs/checkpoint-format.md) and OUT.xdmf, which\n"
+              "ParaView opens as lines. Inputs are never changed.");
   SimConfig config;
-  std::string in, network, groups = "gouge";
+  ContactStatisticsSettings cs;
+  std::string in, network, out, groups = "gouge";
+  long bins = cs.histogram_bins;
   auto& s = fe.schema();
   config.register_keys(s);
-  s.add("in", &in, "input checkpoint (HDF5)", {}, false);
-  s.add("network", &network, "contact network output (HDF5, with an .xdmf sidecar)", {}, false);
+  s.add("in", &in, "input checkpoints (HDF5), one or more: --in A.h5 B.h5 ...", {}, false);
+  s.add("out", &out, "statistics table per frame: .csv or .h5", {}, false);
+  s.add("network", &network, "contact network output of a single frame (HDF5, with an .xdmf sidecar)", {}, false);
   s.add("groups", &groups, "comma-separated groups; a contact is listed if either sphere is in one (empty: all)", {},
         false);
-  return fe.main(argc, argv, [&](Invocation& inv) {
-    if (in.empty()) throw UsageError("--in is required");
-    if (!network.empty() && (network == in || xdmf_path_for(network) == xdmf_path_for(in)))
-      throw UsageError("--network must differ from --in (inputs are never overwritten)");
-    LoadedCheckpoint loaded = read_checkpoint(in);
-    inv.apply_base_known(loaded.parameters, in);  // scene, drive, servo and slip keys do not concern it
-    if (inv.stop_after_print_config()) return;
-    loaded.state.config = config;
-    const ContactNetwork net = [&] {
+  s.add("stats.histogram_bins", &bins, "bins of the fn / mean fn histogram", Range{1, 1000}, false);
+  s.add("stats.histogram_max", &cs.histogram_max, "upper end of the histogram (in fn / mean fn)", Range::positive(),
+        false);
+  s.add("stats.tail_from", &cs.tail_from, "fn / mean fn from which the exponential tail is fitted",
+        Range::non_negative(), false);
+  std::vector<std::string> storage;
+  std::vector<char*> args = join_in_values(argc, argv, storage);
+  return fe.main(static_cast<int>(args.size()) - 1, args.data(), [&](Invocation& inv) {
+    const std::vector<std::string> inputs = split_lines(in);
+    if (inputs.empty()) throw UsageError("--in is required");
+    if (!network.empty() && inputs.size() > 1) throw UsageError("--network takes a single --in frame");
+    if (!out.empty() && !ends_with(out, ".csv") && !ends_with(out, ".h5"))
+      throw UsageError("--out " + out + ": the table is written as .csv or .h5");
+    std::vector<std::pair<std::string, std::string>> outputs = {{"out", out}, {"network", network}};
+    if (!network.empty()) outputs.push_back({"network (its .xdmf sidecar)", xdmf_path_for(network)});
+    std::vector<std::string> guarded = inputs;
+    for (const auto& i : inputs) guarded.push_back(xdmf_path_for(i));
+    check_outputs(guarded, outputs);
+    cs.histogram_bins = static_cast<int>(bins);
+    Provenance prov = inv.provenance();
+    // The frames were joined with newlines for the front-end; the command line had spaces.
+    std::replace(prov.command_line.begin(), prov.command_line.end(), '\n', ' ');
+    std::vector<Frame> frames;
+    for (const std::string& path : inputs) {
+      LoadedCheckpoint loaded = read_checkpoint(path);
+      inv.apply_base_known(loaded.parameters, path);  // scene, drive, servo and slip keys do not concern it
+      if (inv.stop_after_print_config()) return;
+      loaded.state.config = config;
       try {
-        return contact_network(loaded.state, split_groups(groups));
+        const Simulation sim = simulation_in_file_order(std::move(loaded.state));
+        const std::vector<std::uint8_t> member = group_mask(sim.state().particles, split_groups(groups));
+        const std::vector<ContactSample> contacts = gouge_contacts(sim, member, ContactDetail::forces);
+        frames.push_back({path, sim.state().step, sim.state().time, contact_statistics(contacts, member, cs)});
+        const ContactStatistics& st = frames.back().stats;
+        if (out.empty() || !inv.quiet())
+          std::printf("%s: t = %g, contacts %ld, CN %.4f (%.4f without %ld rattlers), weak %ld, strong %ld, mean fn "
+                      "%.6g, sliding %.4f\n",
+                      path.c_str(), sim.state().time, st.contacts, st.coordination, st.coordination_no_rattlers,
+                      st.rattlers, st.weak, st.strong, st.mean_fn, st.sliding_fraction);
+        if (!network.empty()) {
+          const ContactNetwork net = contact_network(sim, split_groups(groups), contacts);
+          prov.add_parent(path);
+          write_contact_network(network, net, prov);
+          if (!inv.quiet()) std::printf("wrote %s and %s\n", network.c_str(), xdmf_path_for(network).c_str());
+          continue;
+        }
       } catch (const UsageError&) {
         throw;
       } catch (const Error& e) {
-        throw Error(in + ": " + e.what());  // the state in the file is at fault: name it
+        throw Error(path + ": " + e.what());  // the state in the file is at fault: name it
       }
-    }();
-    std::printf("contacts: %zu (groups: %s; step %lld, t = %g)\n", net.contacts.size(),
-                groups.empty() ? "all" : groups.c_str(), static_cast<long long>(net.step), net.time);
-    std::printf("mean normal force: %.6g\n", net.mean_fn);
-    std::printf("strong contacts (fn > mean): %zu, fraction %.4f\n", net.strong_count(), net.strong_fraction());
-    if (network.empty()) return;
-    Provenance prov = inv.provenance();
-    prov.add_parent(in);
-    write_contact_network(network, net, prov);
-    if (!inv.quiet()) std::printf("wrote %s and %s\n", network.c_str(), xdmf_path_for(network).c_str());
+      prov.add_parent(path);
+    }
+    if (out.empty()) return;
+    if (ends_with(out, ".csv"))
+      write_csv(out, frames, cs, groups, prov);
+    else
+      write_h5(out, frames, cs, groups, prov);
+    if (!inv.quiet()) std::printf("wrote %s (%zu frames)\n", out.c_str(), frames.size());
   });
 }

@@ -130,9 +130,9 @@ check(np.array_equal(net["strong"], (net["fn"] >= mean).astype(np.int8)), "stron
 check(np.isclose(attrs["strong_fraction"], net["strong"].mean(), rtol=1e-12), "strong_fraction attribute")
 check(text(attrs["groups"]) == "grains", "groups attribute")
 out = open("stdout.txt").read()
-check(f"contacts: {c} " in out, "stdout should give the number of contacts")
-check(re.search(r"mean normal force: ([0-9.e+-]+)", out) and
-      np.isclose(float(re.search(r"mean normal force: ([0-9.e+-]+)", out).group(1)), mean, rtol=1e-5),
+check(f"contacts {c}," in out, "stdout should give the number of contacts")
+check(re.search(r"mean fn ([0-9.e+-]+)", out) and
+      np.isclose(float(re.search(r"mean fn ([0-9.e+-]+)", out).group(1)), mean, rtol=1e-5),
       "stdout should give the mean normal force")
 
 # Everything in the file is documented.

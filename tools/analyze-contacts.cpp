@@ -13,9 +13,8 @@
 #include "core/units.hpp"
 #include "io/checkpoint.hpp"
 #include "io/network_file.hpp"
-#include "io/temporary_file.hpp"
 #include "io/xdmf.hpp"
-#include "output_checks.hpp"
+#include "outputs.hpp"
 
 using namespace gouge;
 
@@ -100,9 +99,7 @@ std::string bin_name(double lo, double hi) {
 
 void write_csv(const std::string& path, const std::vector<Frame>& frames, const ContactStatisticsSettings& cs,
                const std::string& groups, const Provenance& prov) {
-  const std::string part = temporary_path(path);
-  {
-    std::ofstream out(part);
+  write_text_atomically(path, [&](std::ostream& out) {
     out << "# analyze-contacts: contact statistics per frame of the spheres in groups '" << groups << "'\n";
     out << "# a contact: two spheres overlapping at the frame's positions, at least one in the groups;\n";
     out << "# coordination = selected ends / selected spheres; rattlers: selected spheres with fewer than "
@@ -133,16 +130,7 @@ void write_csv(const std::string& path, const std::vector<Frame>& frames, const 
       }
       out << "\n";
     }
-    out.flush();
-    if (!out) {
-      std::remove(part.c_str());
-      throw Error(path + ": cannot write (" + part + ")");
-    }
-  }
-  if (std::rename(part.c_str(), path.c_str()) != 0) {
-    std::remove(part.c_str());
-    throw Error(path + ": cannot rename " + part + " into place");
-  }
+  });
 }
 
 void write_h5(const std::string& path, const std::vector<Frame>& frames, const ContactStatisticsSettings& cs,

@@ -6,7 +6,7 @@
 #include "core/units.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
-#include "output_checks.hpp"
+#include "outputs.hpp"
 #include "protocol/modulus_probe.hpp"
 #include "scene/gouge_scene.hpp"
 
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
     for (const std::string& w : r.warnings) std::fprintf(stderr, "probe-modulus: warning: %s: %s\n", in.c_str(), w.c_str());
     Provenance prov = inv.provenance();
     prov.add_parent(in);
-    if (!csv.empty()) write_modulus_csv(csv, r, probe, prov);
+    if (!csv.empty()) write_text_atomically(csv, [&](std::ostream& o) { write_modulus_csv(o, r, probe, prov); });
     if (!out.empty()) write_modulus_result(out, r, probe, prov);
     using namespace units;
     std::printf(

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <sstream>
 
@@ -14,7 +13,6 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "io/checkpoint.hpp"
-#include "io/temporary_file.hpp"
 #include "drive/row_motion.hpp"
 
 namespace gouge {
@@ -413,32 +411,19 @@ void write_modulus_result(const std::string& path, const ModulusProbeResult& r, 
   });
 }
 
-void write_modulus_csv(const std::string& path, const ModulusProbeResult& r, const ModulusProbeSettings& s,
+void write_modulus_csv(std::ostream& out, const ModulusProbeResult& r, const ModulusProbeSettings& s,
                        const Provenance& provenance) {
-  const std::string part = temporary_path(path);
-  {
-    std::ofstream out(part);
-    std::istringstream prov(provenance.text());
-    out << "# probe-modulus result; model units L0 = 150e-6 m, t0 = 1 s, M0 = 1 kg (lib/core/units.hpp)\n";
-    for (std::string line; std::getline(prov, line);) out << "# " << line << "\n";
-    for (const std::string& w : r.warnings) out << "# warning: " << w << "\n";
-    out << "quantity,value,unit,value_si,unit_si\n";
-    char buf[64];
-    for (const ProbeQuantity& q : probe_quantities(r, s)) {
-      std::snprintf(buf, sizeof buf, "%.10g", q.value);
-      out << q.name << "," << buf << ",\"" << q.unit << "\",";
-      std::snprintf(buf, sizeof buf, "%.10g", q.value * q.si_factor);
-      out << buf << "," << q.si_unit << "\n";
-    }
-    out.flush();
-    if (!out) {
-      std::remove(part.c_str());
-      throw Error(path + ": cannot write (" + part + ")");
-    }
-  }
-  if (std::rename(part.c_str(), path.c_str()) != 0) {
-    std::remove(part.c_str());
-    throw Error(path + ": cannot rename " + part + " into place");
+  std::istringstream prov(provenance.text());
+  out << "# probe-modulus result; model units L0 = 150e-6 m, t0 = 1 s, M0 = 1 kg (lib/core/units.hpp)\n";
+  for (std::string line; std::getline(prov, line);) out << "# " << line << "\n";
+  for (const std::string& w : r.warnings) out << "# warning: " << w << "\n";
+  out << "quantity,value,unit,value_si,unit_si\n";
+  char buf[64];
+  for (const ProbeQuantity& q : probe_quantities(r, s)) {
+    std::snprintf(buf, sizeof buf, "%.10g", q.value);
+    out << q.name << "," << buf << ",\"" << q.unit << "\",";
+    std::snprintf(buf, sizeof buf, "%.10g", q.value * q.si_factor);
+    out << buf << "," << q.si_unit << "\n";
   }
 }
 

@@ -24,6 +24,7 @@
 // blocks take a few per cent of the applied displacement); the applied strain (top-row
 // displacement / gouge thickness, the paper's definition) is kept beside it.
 #pragma once
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -140,8 +141,8 @@ std::vector<ProbeQuantity> probe_quantities(const ModulusProbeResult& r, const M
 void write_modulus_result(const std::string& path, const ModulusProbeResult& r, const ModulusProbeSettings& s,
                           const Provenance& provenance);
 // A CSV of the quantities (quantity,value,unit,value_si,unit_si) under a '#' header with the
-// provenance and the units; atomic (temporary name, then rename).
-void write_modulus_csv(const std::string& path, const ModulusProbeResult& r, const ModulusProbeSettings& s,
+// provenance and the units.
+void write_modulus_csv(std::ostream& out, const ModulusProbeResult& r, const ModulusProbeSettings& s,
                        const Provenance& provenance);
 
 }  // namespace gouge

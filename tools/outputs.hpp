@@ -1,14 +1,19 @@
-// Output-path checks shared by probe-modulus and analyze-contacts, done before any work:
-// an output must not be an input however its path is spelled (same device and inode), must
-// not be an existing non-regular file (a device node), must differ from every other output,
-// and its directory must exist.
+// Outputs of probe-modulus and analyze-contacts. Path checks, done before any work: an output
+// must not be an input however its path is spelled (same device and inode), must not be an
+// existing non-regular file (a device node), must differ from every other output, and its
+// directory must exist. Text files are written like the HDF5 ones: to a temporary name, then
+// renamed, so a failed write leaves the path as it was.
 #pragma once
 #include <sys/stat.h>
 
+#include <cstdio>
+#include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/temporary_file.hpp"
 
 namespace gouge {
 
@@ -42,6 +47,23 @@ inline void check_outputs(const std::vector<std::string>& inputs,
     for (std::size_t m = 0; m < k; ++m)
       if (!outputs[m].second.empty() && (outputs[m].second == path || same_file(outputs[m].second, path)))
         throw UsageError("--" + option + " and --" + outputs[m].first + " name the same file " + path);
+  }
+}
+
+inline void write_text_atomically(const std::string& path, const std::function<void(std::ostream&)>& body) {
+  const std::string part = temporary_path(path);
+  {
+    std::ofstream out(part);
+    body(out);
+    out.flush();
+    if (!out) {
+      std::remove(part.c_str());
+      throw Error(path + ": cannot write (" + part + ")");
+    }
+  }
+  if (std::rename(part.c_str(), path.c_str()) != 0) {
+    std::remove(part.c_str());
+    throw Error(path + ": cannot rename " + part + " into place");
   }
 }
 

@@ -23,7 +23,7 @@ def main():
     ap.add_argument("sticks", nargs="+")
     ap.add_argument("--out", required=True)
     ap.add_argument("--count", type=int, default=3)
-    ap.add_argument("--release", type=float, default=0.8)
+    ap.add_argument("--release", type=float, default=0.5)
     ap.add_argument("--margin", type=float, default=0.02)
     a = ap.parse_args()
     with h5py.File(a.series, "r") as f:

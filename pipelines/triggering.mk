@@ -2,7 +2,9 @@
 # continuations of stick-phase checkpoints, their references and null ensembles, clock advance
 # and threshold strain. Every simulation is its own target, so `make -j` runs them side by side
 # and `LAUNCH="srun -n1 -c1"` sends each to a Slurm cluster; a changed input reruns only what
-# depends on it.
+# depends on it. The tools are order-only prerequisites: rebuilding them (a refactoring, a
+# faster engine) does not throw away finished runs; after a change of physics, remove
+# runs/SCENE/triggering (or run make -B) to redo them.
 #
 # SCENE=quick (default) starts from data/prepared/events (stick checkpoints of the prepared quick
 # state, made by `make prepare-events`); SCENE=paper from runs/paper/events (`make prepare-paper`
@@ -31,24 +33,24 @@ CLOCK        := bin/clock-advance -q
 run_dir = $(TRIG_RUN)/$(1)/f$(2)-$(3)-d$(4)
 
 # The layer's K and rho at the start checkpoint, measured once per event.
-$(TRIG_RUN)/%/modulus.h5: $(EVENT_DIR)/%.h5 bin/probe-modulus
+$(TRIG_RUN)/%/modulus.h5: $(EVENT_DIR)/%.h5 | bin/probe-modulus
 	@mkdir -p $(@D)
 	$(LAUNCH) bin/probe-modulus -q --in $< --out $@
 
 # The reference: the same continuation without vibration.
-$(TRIG_RUN)/%/reference.h5: $(EVENT_DIR)/%.h5 bin/perturb
+$(TRIG_RUN)/%/reference.h5: $(EVENT_DIR)/%.h5 | bin/perturb
 	@mkdir -p $(@D)
 	$(LAUNCH) $(PERTURB) --in $< --amplitude 0 --out $(@D)/reference-end.h5 --series $@ > $(@D)/reference.log
 
 # Null ensemble: round-off-sized random displacements of the gouge, and round-off changes of dt.
 define null_rules
-$(TRIG_RUN)/$(1)/null-s$(2).h5: $(EVENT_DIR)/$(1).h5 bin/perturb
+$(TRIG_RUN)/$(1)/null-s$(2).h5: $(EVENT_DIR)/$(1).h5 | bin/perturb
 	@mkdir -p $$(@D)
 	$$(LAUNCH) $$(PERTURB) --in $$< --amplitude 0 --null.jitter 1e-12 --null.seed $(2) \
 	  --out $$(@D)/null-s$(2)-end.h5 --series $$@ > $$(@D)/null-s$(2).log
 endef
 define null_dt_rules
-$(TRIG_RUN)/$(1)/null-dt$(2).h5: $(EVENT_DIR)/$(1).h5 bin/perturb
+$(TRIG_RUN)/$(1)/null-dt$(2).h5: $(EVENT_DIR)/$(1).h5 | bin/perturb
 	@mkdir -p $$(@D)
 	$$(LAUNCH) $$(PERTURB) --in $$< --amplitude 0 --time.dt_fraction $(2) \
 	  --out $$(@D)/null-dt$(2)-end.h5 --series $$@ > $$(@D)/null-dt$(2).log
@@ -58,7 +60,7 @@ null_files = $(foreach s,$(NULL_SEEDS),$(TRIG_RUN)/$(1)/null-s$(s).h5) \
 
 # One perturbed run: $(call perturbed_rule,EVENT,FREQ,DIR,DUR,AMPLITUDE).
 define perturbed_rule
-$(call run_dir,$(1),$(2),$(3),$(4))/a$(5).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/$(1)/modulus.h5 bin/perturb
+$(call run_dir,$(1),$(2),$(3),$(4))/a$(5).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/$(1)/modulus.h5 | bin/perturb
 	@mkdir -p $$(@D)
 	$$(LAUNCH) $$(PERTURB) --in $$< --modulus $(TRIG_RUN)/$(1)/modulus.h5 --amplitude $(5) --frequency $(2) \
 	  --direction $(3) --vibration.duration $(4) --out $$(@D)/a$(5)-end.h5 --series $$@ > $$(@D)/a$(5).log

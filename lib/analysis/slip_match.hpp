@@ -32,7 +32,7 @@ std::optional<StickMetadata> read_stick_metadata(const h5::File& f);
 struct SlipMatchSettings {
   // Share of the reference drop a slip must release, measured down from the reference peak:
   // it matches when mu_end <= mu_peak - release * drop (1 = all the way to the trough).
-  double release = 0.8;
+  double release = 0.5;
   double mu_level = 0.0;  // > 0: this mu level instead of the one from the reference event
   void register_keys(ConfigSchema& schema);
 };

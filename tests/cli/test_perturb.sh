@@ -1,0 +1,82 @@
+#!/bin/bash
+# perturb: with amplitude 0 it is shear, bit for bit; a perturbed run interrupted and resumed
+# equals the straight one byte for byte; bad requests are refused with a clear message and
+# leave nothing behind; clock-advance reads the runs back.
+set -euo pipefail
+cp "$EXAMPLES/../data/prepared/events/event1.h5" stick.h5
+
+# 1. Amplitude 0 == shear from the same checkpoint for the same time.
+"$BIN/shear" -q --in stick.h5 --out shear.h5 --series shear-series.h5 --duration 0.06
+"$BIN/perturb" -q --in stick.h5 --out zero.h5 --series zero-series.h5 --amplitude 0 --max-duration 0.06 \
+  --vibration.duration 0.05 > zero.log
+for d in position velocity angular_velocity orientation force; do
+  h5diff -q shear.h5 zero.h5 /particles/all/$d/value /particles/all/$d/value \
+    || { echo "amplitude 0 differs from shear in $d"; exit 1; }
+done
+h5diff -q shear.h5 zero.h5 /gouge/contacts/spring /gouge/contacts/spring
+for c in mu normal_stress coordination_number; do
+  h5diff -q shear-series.h5 zero-series.h5 /observables/$c/value /observables/$c/value
+done
+echo "amplitude 0: end state and series identical to shear"
+
+# 2. The vibration moves the base row, and the run records what it did.
+"$BIN/perturb" -q --in stick.h5 --out shaken.h5 --series shaken-series.h5 --amplitude 1e-5 --max-duration 0.06 \
+  --vibration.duration 0.05 > shaken.log
+! h5diff -q zero.h5 shaken.h5 /particles/all/position/value /particles/all/position/value >/dev/null \
+  || { echo "the vibration changed nothing"; exit 1; }
+h5dump -a /gouge/perturbation/amplitude shaken-series.h5 | grep -q "1e-05"
+h5dump -a /gouge/perturbation/stop_reason shaken.h5 | grep -q duration
+echo "amplitude 1e-5: the state differs, the vibration and the stop reason are recorded"
+
+# 3. Interrupted and resumed (SIGINT while the row is shaking) == straight, byte for byte.
+mkdir straight interrupted
+args=(--in ../stick.h5 --out run.h5 --series run-series.h5 --amplitude 1e-5 --max-duration 0.12
+      --vibration.duration 0.1 --output.checkpoint_every 0.02 --resume true -q)
+(cd straight && "$BIN/perturb" "${args[@]}" >/dev/null)
+(cd interrupted && exec "$BIN/perturb" "${args[@]}" >/dev/null 2>&1) &
+pid=$!
+for _ in $(seq 600); do [ -e interrupted/run.restart.h5 ] && break; sleep 0.05; done
+kill -INT $pid
+status=0; wait $pid || status=$?
+[ "$status" = 130 ] || { echo "SIGINT: exit $status, want 130"; exit 1; }
+[ ! -e interrupted/run.h5 ] || { echo "an interrupted run left its --out"; exit 1; }
+(cd interrupted && "$BIN/perturb" "${args[@]}" >/dev/null)
+cmp straight/run.h5 interrupted/run.h5
+cmp straight/run-series.h5 interrupted/run-series.h5
+echo "interrupted mid-vibration and resumed: identical end state and series"
+
+# 4. Refusals: exit status, one line, nothing written.
+refuse() {  # refuse STATUS PATTERN ARGS...: perturb must fail with STATUS, say PATTERN, write nothing
+  local want=$1 pattern=$2; shift 2
+  rm -f bad.h5 bad-series.h5
+  status=0; "$BIN/perturb" -q --out bad.h5 --series bad-series.h5 "$@" > bad.log 2>&1 || status=$?
+  [ "$status" = "$want" ] || { echo "perturb $*: exit $status, want $want"; cat bad.log; exit 1; }
+  grep -q -- "$pattern" bad.log || { echo "perturb $*: message lacks '$pattern'"; cat bad.log; exit 1; }
+  [ ! -e bad.h5 ] && [ ! -e bad-series.h5 ] || { echo "perturb $*: wrote an output"; exit 1; }
+  echo "refused ($status): $(head -c 150 bad.log)"
+}
+refuse 2 "must be >= 0" --in stick.h5 --amplitude -1e-6
+refuse 2 "must be finite" --in stick.h5 --amplitude nan
+refuse 2 "must be finite" --in stick.h5 --amplitude inf
+refuse 2 "at most" --in stick.h5 --amplitude 1e-6 --frequency 5000
+refuse 2 "after the run's end" --in stick.h5 --amplitude 1e-6 --max-duration 0.05 --vibration.duration 0.1
+refuse 2 "at most" --in stick.h5 --amplitude 0.5
+refuse 2 "before the checkpoint's time" --in stick.h5 --amplitude 1e-6 --vibration.start 1
+refuse 2 "whole number of half periods" --in stick.h5 --amplitude 1e-6 --vibration.envelope flat --frequency 1234
+"$PYTHON" "$EXAMPLES/two_sphere_scene.py" --out two.h5 >/dev/null
+refuse 1 "no group 'substrate_base'" --in two.h5 --amplitude 1e-6
+refuse 1 "shaken.h5" --in stick.h5 --amplitude 1e-6 --modulus shaken.h5  # not a probe-modulus result
+
+# 5. clock-advance refuses series that are not perturb's, and NaN in mu.
+status=0; "$BIN/clock-advance" --reference shear-series.h5 --perturbed zero-series.h5 --out t.csv > ca.log 2>&1 || status=$?
+[ "$status" = 1 ] && grep -q "not a perturb series" ca.log || { echo "clock-advance took a shear series"; cat ca.log; exit 1; }
+"$PYTHON" - <<'PY'
+import h5py, shutil
+shutil.copy("zero-series.h5", "nan-series.h5")
+with h5py.File("nan-series.h5", "r+") as f:
+    f["observables/mu/value"][3] = float("nan")
+PY
+status=0; "$BIN/clock-advance" --reference nan-series.h5 --perturbed zero-series.h5 --out t.csv > ca.log 2>&1 || status=$?
+[ "$status" = 1 ] && grep -q "nan-series.h5: mu or time is not finite" ca.log || { echo "NaN in mu accepted"; cat ca.log; exit 1; }
+[ ! -e t.csv ]
+echo "clock-advance: a shear series and NaN in mu are refused, naming the file"

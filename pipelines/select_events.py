@@ -2,11 +2,12 @@
 """Chooses the reference events of the triggering figures from the stick-phase checkpoints of a
 reference run, and copies them as event1.h5, event2.h5, ... into --out with a table events.csv.
 
-usage: select_events.py SERIES.h5 STICK.h5... --out DIR [--count 3] [--release 0.8] [--margin 0.01]
+usage: select_events.py SERIES.h5 STICK.h5... --out DIR [--count 3] [--release 0.3] [--margin 0.01]
 
-An event qualifies when every microslip between its checkpoint and its onset ends at least
---margin above its match level (mu_peak - release * drop, perturb's default rule), so that no
-round-off perturbation can turn one of them into "the" slip; of those, the longest stick phases
+An event qualifies when every microslip between its checkpoint and its onset stays clear of
+the match rule (perturb's default: a drop of at least release * drop, down to mu_peak - release *
+drop) by --margin, either in the level it reaches or in its drop, so that no round-off
+perturbation can turn one of them into "the" slip; of those, the longest stick phases
 (recurrence) are kept, since the 30 % of the phase left after the checkpoint must stand well
 above the noise floor.
 """
@@ -23,17 +24,19 @@ def main():
     ap.add_argument("sticks", nargs="+")
     ap.add_argument("--out", required=True)
     ap.add_argument("--count", type=int, default=3)
-    ap.add_argument("--release", type=float, default=0.5)
-    ap.add_argument("--margin", type=float, default=0.02)
+    ap.add_argument("--release", type=float, default=0.3)
+    ap.add_argument("--margin", type=float, default=0.01)
     a = ap.parse_args()
     with h5py.File(a.series, "r") as f:
-        ev = {k: f["gouge/slip_events"][k][:] for k in ("t_start", "t_end", "mu_start", "mu_end")}
+        ev = {k: f["gouge/slip_events"][k][:] for k in ("t_start", "t_end", "mu_start", "mu_end", "drop")}
     rows = []
     for path in a.sticks:
         with h5py.File(path, "r") as f:
             g = {k: float(v) for k, v in f["gouge/stick"].attrs.items()}
         level = g["mu_peak"] - a.release * g["mu_drop"]
-        margins = [m1 - level for t0, m1 in zip(ev["t_start"], ev["mu_end"]) if g["time"] <= t0 < g["slip_onset"] - 1e-9]
+        min_drop = a.release * g["mu_drop"]
+        margins = [max(m1 - level, min_drop - d) for t0, m1, d in zip(ev["t_start"], ev["mu_end"], ev["drop"])
+                   if g["time"] <= t0 < g["slip_onset"] - 1e-9]
         worst = min(margins) if margins else float("inf")
         rows.append(dict(path=path, time=g["time"], onset=g["slip_onset"], recurrence=g["recurrence"],
                          drop=g["mu_drop"], level=level, microslips=len(margins), worst_margin=worst,

@@ -90,13 +90,15 @@ TEST(SlipMatch, FirstSlipThatReleasesTheShare) {
   ref.mu_peak = 0.37;
   ref.mu_drop = 0.09;
   ref.has_mu_levels = true;
-  SlipMatchSettings s;  // release 0.5: mu must reach 0.325
+  SlipMatchSettings s;  // release 0.3: a drop of 0.027 or more, down to mu 0.343 or below
   const SlipMatch m = match_for(ref, s, 10.0, "test");
-  EXPECT_NEAR(m.mu_level, 0.325, 1e-15);
+  EXPECT_NEAR(m.mu_level, 0.343, 1e-15);
+  EXPECT_NEAR(m.min_drop, 0.027, 1e-15);
   const std::vector<SlipEvent> events = {
       {9.5, 9.6, 0.36, 0.20, 0.16, 0, true, 0},    // before the vibration: not it
-      {10.2, 10.3, 0.36, 0.33, 0.03, 0, false, 0},  // a microslip that stays above the level
-      {11.0, 11.1, 0.37, 0.30, 0.07, 0, true, 0},   // this one
+      {10.2, 10.3, 0.36, 0.35, 0.01, 0, false, 0},  // a microslip that stays above the level
+      {10.5, 10.6, 0.355, 0.340, 0.015, 0, false, 0},  // below the level, but a small drop
+      {11.0, 11.1, 0.37, 0.33, 0.04, 0, true, 0},   // this one: the first step of the event
       {12.0, 12.1, 0.37, 0.28, 0.09, 0, true, 0}};
   const auto e = m.first(events);
   ASSERT_TRUE(e.has_value());

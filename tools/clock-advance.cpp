@@ -76,10 +76,15 @@ Outcome read_outcome(const std::string& path, const Invocation& inv, const SlipS
   const TimeSeries series = checked_series(f, path);
   const SlipSettings s = slip_settings_of(Provenance::read(f), inv, slip, path);
   const auto events = detect_slips(series.time, series.column("mu"), series.column("gouge_kinetic_energy"), s);
-  SlipMatch rule = o.record.match;
-  if (inv.given("match.release") || inv.given("match.mu_level"))
-    rule = match_for(o.record.reference, match, o.record.vibration_start, path);
+  // One rule for every run of the table (this command's match.* settings), not each run's own
+  // stopping rule: a run stopped at its first slip under its rule, so a rule at least as loose
+  // finds its slip in the series.
+  const SlipMatch rule = match_for(o.record.reference, match, o.record.vibration_start, path);
   o.slip = rule.first(events);
+  if (!o.slip && o.record.stop_reason == "slip")
+    std::fprintf(stderr, "clock-advance: warning: %s stopped at a slip its run accepted (mu %g, drop %g) that the "
+                 "rule here does not: its table row counts it as no slip\n",
+                 path.c_str(), o.record.match.mu_level, o.record.match.min_drop);
   o.end_time = series.time.empty() ? o.record.start_time : series.time.back();
   o.sha256 = o.record.start_sha256;
   return o;
@@ -210,6 +215,9 @@ int main(int argc, char** argv) {
     }
     csv << "# units: times in t0 (1 s), amplitude and wavelength in L0 (150 um), frequency in Hz, strain and "
            "clock advance dimensionless (advance in recurrence intervals; positive = earlier)\n";
+    csv << "# the slip of a run: the first from its vibration on that falls by at least " << format_double(match.release)
+        << " of the reference drop, down to mu_peak - " << format_double(match.release) << " drop or below"
+        << (match.mu_level > 0 ? " (here: down to mu " + format_double(match.mu_level) + ")" : std::string()) << "\n";
     csv << "# significant: advance or delay beyond the noise floor max(" << format_double(significance.sigmas)
         << " sd of the null ensemble, " << format_double(significance.min_advance)
         << "); threshold_strain: smallest strain of the group from which on every run is a significant advance\n";

@@ -24,10 +24,10 @@ std::optional<StickMetadata> read_stick_metadata(const h5::File& f) {
 
 void SlipMatchSettings::register_keys(ConfigSchema& s) {
   s.add("match.release", &release,
-        "the slip of the reference event is the first one from the vibration on that takes mu down to "
-        "mu_peak - release * drop of the reference event",
+        "the slip of the reference event is the first one from the vibration on that falls by at least "
+        "release * drop of the reference event, down to mu_peak - release * drop or below",
         Range{0.0, 1.5, true}, false);
-  s.add("match.mu_level", &mu_level, "> 0: match the first slip that takes mu down to this level instead",
+  s.add("match.mu_level", &mu_level, "> 0: match the first slip that takes mu down to this level instead (any drop)",
         Range::non_negative(), false);
 }
 
@@ -45,6 +45,7 @@ SlipMatch match_for(const std::optional<StickMetadata>& stick, const SlipMatchSe
     m.mu_level = s.mu_level;
   } else if (stick && stick->has_mu_levels) {
     m.mu_level = stick->mu_peak - s.release * stick->mu_drop;
+    m.min_drop = s.release * stick->mu_drop;
   } else {
     throw UsageError(origin + ": no reference event with mu levels in /gouge/stick; give --match.mu_level");
   }

@@ -1,8 +1,9 @@
 // Which slip of a continuation is "the" slip of a reference event. A drop threshold cannot
 // tell: a perturbation can swell a microslip of the stick phase past any fixed threshold
 // (docs/triggering.md). The match is by what the slip does: the first slip that begins at or
-// after the vibration and takes mu down to the reference event's trough, give or take a stated
-// share of that event's drop.
+// after the vibration and releases a stated share of the reference event's drop, both in its
+// own drop and in the level it takes mu down to (measured from the reference peak). The event
+// often fails in two steps; its first substantial step is its onset.
 #pragma once
 #include <optional>
 #include <string>
@@ -30,9 +31,9 @@ struct StickMetadata {
 std::optional<StickMetadata> read_stick_metadata(const h5::File& f);
 
 struct SlipMatchSettings {
-  // Share of the reference drop a slip must release, measured down from the reference peak:
-  // it matches when mu_end <= mu_peak - release * drop (1 = all the way to the trough).
-  double release = 0.5;
+  // Share of the reference drop a slip must release: it matches when its own drop is at least
+  // release * drop and it ends at mu_end <= mu_peak - release * drop.
+  double release = 0.3;
   double mu_level = 0.0;  // > 0: this mu level instead of the one from the reference event
   void register_keys(ConfigSchema& schema);
 };
@@ -40,7 +41,10 @@ struct SlipMatchSettings {
 struct SlipMatch {
   double after = 0;     // a slip must begin at or after this time
   double mu_level = 0;  // and take mu down to this level or below
-  bool matches(const SlipEvent& e) const { return e.t_start >= after && e.mu_end <= mu_level; }
+  double min_drop = 0;  // and fall by at least this much itself
+  bool matches(const SlipEvent& e) const {
+    return e.t_start >= after && e.mu_end <= mu_level && e.drop >= min_drop;
+  }
   // The first matching event, if any.
   std::optional<SlipEvent> first(const std::vector<SlipEvent>& events) const;
 };

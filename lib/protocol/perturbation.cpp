@@ -49,6 +49,7 @@ void PerturbationRecord::write(const h5::File& f) const {
   num("dt", dt);
   num("match_after", match.after);
   num("match_mu_level", match.mu_level);
+  num("match_min_drop", match.min_drop);
   if (reference) {
     const std::string g = std::string(kGroup) + "/reference";
     h5::create_group(f, g);
@@ -96,6 +97,7 @@ void PerturbationRecord::read(const h5::File& f) {
   dt = attr_or_nan(f, "dt");
   match.after = attr_or_nan(f, "match_after");
   match.mu_level = attr_or_nan(f, "match_mu_level");
+  match.min_drop = h5::has_attr(f, kGroup, "match_min_drop") ? attr_or_nan(f, "match_min_drop") : 0.0;
   stop_reason = text("stop_reason");
   const std::string r = std::string(kGroup) + "/reference";
   reference.reset();

@@ -20,7 +20,8 @@ TRIG_RUN     := runs/$(SCENE)/triggering
 # The three reference events of Fig. 3a: stick phases long enough (recurrence 6.5..8.7 t0) that
 # the 30 % left after the checkpoint is well above the noise floor (docs/triggering.md).
 FIG3_EVENTS  ?= $(patsubst $(EVENT_DIR)/%.h5,%,$(wildcard $(EVENT_DIR)/event*.h5))
-FIG3B_EVENT  ?= $(firstword $(FIG3_EVENTS))
+# Fig. 3b and the supplementary runs use the second event (event2: the quietest null ensemble, floor 0.05).
+FIG3B_EVENT  ?= $(word 2,$(FIG3_EVENTS) $(FIG3_EVENTS))
 AMPLITUDES   ?= 1e-7 1e-6 2e-6 3e-6 4e-6 5e-6 6e-6 7e-6 8e-6 9e-6 1e-5
 FREQUENCIES  ?= 250 500 800 1000 1500 2000
 NULL_SEEDS   ?= 1 2 3 4

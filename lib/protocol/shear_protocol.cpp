@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "cli/progress.hpp"
@@ -22,6 +23,13 @@ void ShearOutputSettings::register_keys(ConfigSchema& s) {
         "write STEM.stickNN.h5 at this fraction of every stick phase (0 = off)", Range::unit(), false);
   s.add("output.stick_snapshot_every", &stick_snapshot_every, "time resolution of stick-phase checkpoints",
         Range::positive(), false);
+  s.add("output.frame_every", &frame_every,
+        "write full checkpoints STEM.frameNNNNN.h5 at this interval (t0; 0 = none), for analyze-contacts and "
+        "probe-modulus through an interval",
+        Range::non_negative(), false);
+  s.add("output.frame_start", &frame_start, "frames from this absolute time on (t0)", {}, false);
+  s.add("output.frame_end", &frame_end, "frames up to this absolute time (t0; 0 = the end of the run)",
+        Range::non_negative(), false);
   s.add("output.stop_after_events", &stop_after_events, "stop after this many large slips (0 = never)",
         Range{0, 1e9}, false);
 }
@@ -230,18 +238,27 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
   const std::int64_t sample_every = steps_of(out_.series_every);
   const std::int64_t checkpoint_every = out_.checkpoint_every > 0 ? steps_of(out_.checkpoint_every) : 0;
   const std::int64_t snapshot_every = steps_of(out_.stick_snapshot_every);
-  std::vector<std::int64_t> scheduled;
+  // Scheduled checkpoints are named by the time as the user wrote it (STEM.t1.h5), and must
+  // fall inside the run: a time outside it would silently never be written.
+  std::vector<std::pair<std::int64_t, std::string>> scheduled;
   {
     std::string list = out_.checkpoint_times;
     std::replace(list.begin(), list.end(), ',', ' ');
     std::istringstream in(list);
+    const double run_start = sim_.state().time - resumed_at * dt;
     for (std::string word; in >> word;) {
       char* end = nullptr;
       const double t = std::strtod(word.c_str(), &end);
       if (*end != '\0' || !std::isfinite(t)) throw UsageError("bad time '" + word + "' in output.checkpoint_times");
-      scheduled.push_back(resumed_at + std::llround((t - sim_.state().time) / dt));
+      const std::int64_t k = resumed_at + std::llround((t - sim_.state().time) / dt);
+      if (k < 1 || k > total)
+        throw UsageError("output.checkpoint_times: " + word + " is outside the run (t = " + format_double(run_start) +
+                         " .. " + format_double(run_start + total * dt) + ")");
+      scheduled.emplace_back(k, word);
     }
   }
+  const std::int64_t frame_every = out_.frame_every > 0 ? steps_of(out_.frame_every) : 0;
+  const double frame_end = out_.frame_end > 0 ? out_.frame_end : std::numeric_limits<double>::infinity();
   install_stop_handlers();
   Progress progress(show_progress, first, first + total);
   double mu = 0.0;
@@ -291,12 +308,20 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
     }
     if (out_.stick_fraction > 0.0 && k % snapshot_every == 0) stick_snapshots_.push_back(take_snapshot());
     if (checkpoint_every && k % checkpoint_every == 0) write_restart(plan);
-    for (std::int64_t s : scheduled)
+    for (const auto& [s, word] : scheduled)
       if (s == k) {
-        const std::string path = stem_ + ".t" + format_double(sim_.state().time) + ".h5";
+        const std::string path = stem_ + ".t" + word + ".h5";
         write_state(path);
         result.written.push_back(path);
       }
+    // Frames: numbered by the step count of the run, so a resumed run names them the same.
+    if (frame_every && k % frame_every == 0 && sim_.state().time >= out_.frame_start - 0.5 * dt &&
+        sim_.state().time <= frame_end + 0.5 * dt) {
+      char name[32];
+      std::snprintf(name, sizeof name, ".frame%05lld.h5", static_cast<long long>(k / frame_every));
+      write_state(stem_ + name);
+      result.written.push_back(stem_ + name);
+    }
     progress.update(sim_.state().step, sim_.state().time, "mu", mu);
   }
   progress.finish();

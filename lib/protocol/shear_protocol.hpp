@@ -25,6 +25,8 @@ struct ShearOutputSettings {
   double stick_fraction = 0.0;       // >0: STEM.stickNN.h5 at this fraction of every stick phase
   double stick_snapshot_every = 0.01;  // resolution of the stick-phase checkpoints (time)
   long stop_after_events = 0;        // stop once this many large slips were seen (0 = never)
+  double frame_every = 0.0;          // full checkpoints STEM.frameNNNNN.h5 at this interval (0 = none)
+  double frame_start = 0.0, frame_end = 0.0;  // absolute window of the frames (end 0: the run's end)
   void register_keys(ConfigSchema& schema);
 };
 

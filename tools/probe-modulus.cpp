@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
               "relax probe.relax_steps steps and report the relative change of the mean normal and friction\n"
               "contact forces of the gouge; then, each from the relaxed state: a uniaxial compressive step\n"
               "(bulk modulus K = dp / e_v, P-wave modulus, layer density rho, sound speed sqrt(K / rho)); a\n"
-              "sinusoidal shear cycle of the top row in X of strain amplitude probe.shear_amplitude\n"
+              "load-unload shear cycle of the top row in X to strain probe.shear_amplitude\n"
               "(top-row displacement / gouge thickness), G = slope of the gouge's shear stress (contact\n"
               "virial) against the shear strain at the block faces on the initial unloading part; the same\n"
               "at probe.check_amplitude (linearity check); and a no-strain control (drift).\n"

@@ -31,10 +31,10 @@ void ModulusProbeSettings::register_keys(ConfigSchema& s) {
         false);
   s.add("probe.check_amplitude", &check_amplitude,
         "second shear amplitude for the linearity check (0: no check)", Range{0.0, 1e-3}, false);
-  s.add("probe.cycle_time", &cycle_time, "period of the sinusoidal shear cycle (t0; at least 200 steps)",
+  s.add("probe.cycle_time", &cycle_time, "duration of the load-unload shear cycle (t0; at least 200 steps)",
         Range::positive(), false);
   s.add("probe.unloading_fraction", &unloading_fraction,
-        "part of the unloading swing (from gamma_max toward -gamma_max) fitted for G", Range{0.0, 1.0, true}, false);
+        "part of the unloading swing (from gamma_max toward 0) fitted for G", Range{0.0, 1.0, true}, false);
   s.add("probe.relax_tolerance", &relax_tolerance,
         "warn when mean fn or mean |ft| change by more than this fraction over the relaxation", Range::positive(),
         false);
@@ -161,7 +161,7 @@ LayerAverages run_and_average(Simulation& sim, RowMotion& row, long n, const Ins
   return avg;
 }
 
-// One sinusoidal shear cycle of the top row in X from the relaxed state, amplitude gamma
+// One shear cycle of the top row in X from the relaxed state, amplitude gamma
 // (applied strain); gamma = 0 is the no-strain control.
 ProbeCurve shear_cycle(Simulation sim, double gamma, const ModulusProbeSettings& s, const Instruments& in,
                        Stepper& step) {
@@ -170,9 +170,11 @@ ProbeCurve shear_cycle(Simulation sim, double gamma, const ModulusProbeSettings&
   const double h = in.thickness(sim), area = in.area(sim);
   const long n = std::lround(s.cycle_time / dt);
   const double period = n * dt, u0 = gamma * h;
-  // Velocity over each step from the displacement at its two ends, so the row is exactly at
-  // u(t) after every step and back at 0 after the cycle.
-  auto u = [=](double t) { return u0 * std::sin(2.0 * M_PI * t / period); };
+  // One load-unload cycle 0 -> u0 -> 0 that starts and ends at rest: a velocity jump at the
+  // start (as sin(2 pi t / T) has) rings the layer at its own frequency, an acceleration jump
+  // rings it (2 pi / T) / omega times less. Velocity over each step from the displacement at
+  // its two ends, so the row is exactly at u(t) after every step and back at 0 at the end.
+  auto u = [=](double t) { return 0.5 * u0 * (1.0 - std::cos(2.0 * M_PI * t / period)); };
   const double t0 = st.time;
   RowMotion row(st, groups::kDriverTop, [=](double elapsed) {
     const double k = std::round(elapsed / dt);  // elapsed is a whole number of steps
@@ -187,7 +189,11 @@ ProbeCurve shear_cycle(Simulation sim, double gamma, const ModulusProbeSettings&
     c.time.push_back(st.time - t0);
     c.applied_strain.push_back(row.displacement()[0] / h);
     c.strain.push_back((mean_dx(st, in.driver_face, drv0) - mean_dx(st, in.substrate_face, sub0)) / h);
-    c.shear_stress.push_back(0.5 * (sigma(0, 1) + sigma(1, 0)));
+    // sigma_yx (arm along y, force along x): the traction in X on planes parallel to the
+    // layer, what the driving row feels. In a packing in rotational equilibrium the virial is
+    // symmetric and this equals sigma_xy; where orientations are held it is not, and only
+    // sigma_yx is the shear stress the layer transmits.
+    c.shear_stress.push_back(sigma(1, 0));
     c.boundary_shear_stress.push_back(-row.total_force(st)[0] / area);
   };
   record();

@@ -13,9 +13,10 @@
 //    isotropic medium any strain with volumetric part e_v changes the mean stress by K e_v, so
 //    K = dp / e_v (and the P-wave modulus M = d sigma_yy / e_yy); density rho = gouge mass /
 //    layer volume and sound speed sqrt(K / rho) as the paper defines them;
-//  * shear modulus G: one sinusoidal cycle of the top row's X displacement, u = gamma_max h
-//    sin(2 pi t / T); G is the slope of shear stress against shear strain on the initial
-//    unloading part of the loop (analysis/line_fit.hpp);
+//  * shear modulus G: one load-unload cycle of the top row's X displacement, u = gamma_max h
+//    (1 - cos(2 pi t / T)) / 2 (at rest at both ends); G is the slope of shear stress
+//    (sigma_yx) against shear strain on the initial unloading part of the loop, from
+//    gamma_max down to (1 - unloading_fraction) gamma_max (analysis/line_fit.hpp);
 //  * the same cycle at a second, smaller amplitude (linearity check: both below 9e-6, where
 //    the paper found G independent of the amplitude);
 //  * a control with no strain for the same time, whose stress drift is what the loop would
@@ -40,8 +41,8 @@ struct ModulusProbeSettings {
   double ramp_time = 0.005;    // the K step is applied at constant speed over this time
   double shear_amplitude = 8.6e-6;   // gamma_max of the shear cycle (the paper's)
   double check_amplitude = 4.3e-6;   // second amplitude for the linearity check (0: no check)
-  double cycle_time = 0.2;           // period T of the shear cycle
-  double unloading_fraction = 0.25;  // part of the unloading swing fitted (from gamma_max down)
+  double cycle_time = 0.2;           // duration T of the load-unload shear cycle
+  double unloading_fraction = 0.5;   // part of the unloading swing fitted (from gamma_max toward 0)
   // Stated bounds: above a tolerance the probe warns (and says so in its output); above a
   // limit the result is not a modulus of a relaxed, linear layer and the probe fails.
   double relax_tolerance = 0.02;     // |relative change| of mean fn and mean |ft| over the relaxation
@@ -70,7 +71,7 @@ struct ProbeCurve {
   std::vector<double> time;            // since the start of the branch
   std::vector<double> applied_strain;  // top-row displacement / thickness
   std::vector<double> strain;          // face rows' relative displacement / thickness
-  std::vector<double> shear_stress;    // gouge virial, (sigma_xy + sigma_yx) / 2
+  std::vector<double> shear_stress;    // gouge virial sigma_yx (traction in X on planes normal to Y)
   std::vector<double> boundary_shear_stress;  // -(force on the top row in X) / area
 };
 

@@ -41,7 +41,7 @@ struct ModulusProbeSettings {
   double ramp_time = 0.005;    // the K step is applied at constant speed over this time
   double shear_amplitude = 8.6e-6;   // gamma_max of the shear cycle (the paper's)
   double check_amplitude = 4.3e-6;   // second amplitude for the linearity check (0: no check)
-  double cycle_time = 0.2;           // duration T of the load-unload shear cycle
+  double cycle_time = 0.05;          // duration T of the load-unload shear cycle (docs/calibration.md)
   double unloading_fraction = 0.5;   // part of the unloading swing fitted (from gamma_max toward 0)
   // Stated bounds: above a tolerance the probe warns (and says so in its output); above a
   // limit the result is not a modulus of a relaxed, linear layer and the probe fails.

@@ -14,6 +14,7 @@
 #include "analysis/line_fit.hpp"
 #include "engine/simulation.hpp"
 #include "engine/state.hpp"
+#include "scene/gouge_scene.hpp"
 
 namespace gouge::test {
 
@@ -191,6 +192,45 @@ inline State jammed_packing(int n, double vscale, unsigned seed, double kt = 0.0
   }
   for (auto& v : out.particles.velocity) v -= p / m;
   return out;
+}
+
+// A gouge scene with a known elastic answer (test_modulus_probe.cpp, test_layer_probe.cpp): a
+// simple cubic lattice of equal spheres of radius r at spacing a = 2 r - delta (each contact
+// pre-loaded by kn delta), `cells` x `cells` in the periodic X-Z plane and layers along Y:
+// substrate_base (kinematic), substrate (face row), `gouge_layers` of gouge, driver (face row),
+// driver_top (kinematic). Every sphere keeps its orientation; linear law with absolute
+// stiffnesses kn, kt, friction 0.5, restitution 0.3 and a little background damping.
+inline State cubic_gouge_layer(int gouge_layers, int cells, double r, double delta, double kn, double kt) {
+  State s;
+  s.config = linear_config(kn, kt, 0.5, 0.3);
+  s.config.damping.viscous = 5.0;
+  const double a = 2 * r - delta;
+  const int layers = gouge_layers + 4;
+  s.box.edges = Vec3(cells * a, layers * a + 2.0, cells * a);
+  s.box.periodic = {true, false, true};
+  Particles& p = s.particles;
+  const int g_base = p.group_index(groups::kSubstrateBase), g_sub = p.group_index(groups::kSubstrate);
+  const int g_gouge = p.group_index(groups::kGouge), g_drv = p.group_index(groups::kDriver);
+  const int g_top = p.group_index(groups::kDriverTop);
+  ParticleId id = 0;
+  for (int ly = 0; ly < layers; ++ly) {
+    const int g = ly == 0 ? g_base : ly == 1 ? g_sub : ly == layers - 2 ? g_drv : ly == layers - 1 ? g_top : g_gouge;
+    std::uint8_t flags = kFixedOrientation;
+    if (ly == 0 || ly == layers - 1) flags |= kKinematic;
+    for (int ix = 0; ix < cells; ++ix)
+      for (int iz = 0; iz < cells; ++iz)
+        p.add(id++, g, r, sphere_mass(1.0, r), Vec3((ix + 0.5) * a, 1.0 + ly * a, (iz + 0.5) * a), flags);
+  }
+  return s;
+}
+
+// Scene settings that describe cubic_gouge_layer to the layer measurements: the face rows
+// are found by their radius, the blocks are two rows thick.
+inline GougeSceneSettings cubic_gouge_scene(double r) {
+  GougeSceneSettings g;
+  g.block_radius = r;
+  g.block_layers = 2;
+  return g;
 }
 
 }  // namespace gouge::test

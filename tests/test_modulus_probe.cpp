@@ -28,35 +28,8 @@ constexpr int kGougeLayers = 6, kCells = 4;
 constexpr double kR = 0.5, kDelta = 1e-4, kKn = 1e5, kKt = 6e4;
 constexpr double kA = 2 * kR - kDelta;
 
-State cubic_layer(bool frictional = true) {
-  State s;
-  s.config = linear_config(kKn, kKt, frictional ? 0.5 : 0.0, 0.3);
-  s.config.damping.viscous = 5.0;
-  const int layers = kGougeLayers + 4;  // base, substrate face, gouge..., driver face, top
-  s.box.edges = Vec3(kCells * kA, layers * kA + 2.0, kCells * kA);
-  s.box.periodic = {true, false, true};
-  Particles& p = s.particles;
-  const int g_base = p.group_index(groups::kSubstrateBase), g_sub = p.group_index(groups::kSubstrate);
-  const int g_gouge = p.group_index(groups::kGouge), g_drv = p.group_index(groups::kDriver);
-  const int g_top = p.group_index(groups::kDriverTop);
-  ParticleId id = 0;
-  for (int ly = 0; ly < layers; ++ly) {
-    const int g = ly == 0 ? g_base : ly == 1 ? g_sub : ly == layers - 2 ? g_drv : ly == layers - 1 ? g_top : g_gouge;
-    std::uint8_t flags = kFixedOrientation;
-    if (ly == 0 || ly == layers - 1) flags |= kKinematic;
-    for (int ix = 0; ix < kCells; ++ix)
-      for (int iz = 0; iz < kCells; ++iz)
-        p.add(id++, g, kR, sphere_mass(1.0, kR), Vec3((ix + 0.5) * kA, 1.0 + ly * kA, (iz + 0.5) * kA), flags);
-  }
-  return s;
-}
-
-GougeSceneSettings lattice_scene() {
-  GougeSceneSettings g;
-  g.block_radius = kR;  // the face rows are found by this radius
-  g.block_layers = 2;
-  return g;
-}
+State cubic_layer() { return cubic_gouge_layer(kGougeLayers, kCells, kR, kDelta, kKn, kKt); }
+GougeSceneSettings lattice_scene() { return cubic_gouge_scene(kR); }
 
 ModulusProbeSettings quick_settings() {
   ModulusProbeSettings s;

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "analysis/line_fit.hpp"
 #include "core/error.hpp"
@@ -74,6 +75,17 @@ TEST(ModulusProbe, CubicLatticeMatchesClosedForm) {
                      (kCells * kA * kCells * kA * (kGougeLayers * kA - kDelta));
   EXPECT_NEAR(r.density, rho, 1e-9 * rho);
   EXPECT_NEAR(r.sound_speed, std::sqrt(r.bulk_modulus / r.density), 1e-12 * r.sound_speed);
+  // RESULT.h5 round trip: what perturb --modulus reads is what the probe measured.
+  const std::string path = ::testing::TempDir() + "modulus_probe_result.h5";
+  Provenance prov;
+  prov.tool = "test";
+  write_modulus_result(path, r, quick_settings(), prov);
+  const ModulusSummary back = read_modulus_result(path);
+  EXPECT_EQ(back.bulk_modulus, r.bulk_modulus);
+  EXPECT_EQ(back.shear_modulus, r.shear_modulus());
+  EXPECT_EQ(back.density, r.density);
+  EXPECT_EQ(back.sound_speed, r.sound_speed);
+  std::remove(path.c_str());
   // The probe ran on its own copy.
   EXPECT_EQ(sim.state().step, before.step);
   EXPECT_EQ(sim.state().particles.position, before.particles.position);

@@ -417,6 +417,16 @@ void write_modulus_result(const std::string& path, const ModulusProbeResult& r, 
   });
 }
 
+ModulusSummary read_modulus_result(const std::string& path) {
+  const h5::File f = h5::File::open_read(path);
+  ModulusSummary m;
+  m.bulk_modulus = h5::attr_double(f, "/", "bulk_modulus");
+  m.shear_modulus = h5::attr_double(f, "/", "shear_modulus");
+  m.density = h5::attr_double(f, "/", "density");
+  m.sound_speed = h5::attr_double(f, "/", "sound_speed");
+  return m;
+}
+
 void write_modulus_csv(std::ostream& out, const ModulusProbeResult& r, const ModulusProbeSettings& s,
                        const Provenance& provenance) {
   std::istringstream prov(provenance.text());

@@ -141,6 +141,13 @@ std::vector<ProbeQuantity> probe_quantities(const ModulusProbeResult& r, const M
 // Atomic like every output.
 void write_modulus_result(const std::string& path, const ModulusProbeResult& r, const ModulusProbeSettings& s,
                           const Provenance& provenance);
+// The scalars a later tool needs from RESULT.h5 (perturb --modulus FILE), in model units;
+// a missing or non-finite attribute is an Error naming the file.
+struct ModulusSummary {
+  double bulk_modulus, shear_modulus, density, sound_speed;
+};
+ModulusSummary read_modulus_result(const std::string& path);
+
 // A CSV of the quantities (quantity,value,unit,value_si,unit_si) under a '#' header with the
 // provenance and the units.
 void write_modulus_csv(std::ostream& out, const ModulusProbeResult& r, const ModulusProbeSettings& s,

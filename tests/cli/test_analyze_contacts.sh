@@ -20,7 +20,9 @@ status=0
 "$BIN/analyze-contacts" --in state.h5 --network state.h5 2>/dev/null || status=$?
 [ "$status" = 2 ] || { echo "--network = --in: exit status $status, expected 2"; exit 1; }
 [ "$(ls | sort)" = "$before" ] || { echo "files changed: $(ls)"; exit 1; }
-"$BIN/analyze-contacts" --help | grep -q -- '--network' || { echo "--help does not list --network"; exit 1; }
+# Captured first: grep -q in a pipe may exit at the first match and kill the writer (pipefail).
+help=$("$BIN/analyze-contacts" --help)
+grep -q -- '--network' <<<"$help" || { echo "--help does not list --network"; exit 1; }
 
 DOC="$doc" "$PYTHON" - <<'EOF'
 import hashlib

@@ -109,7 +109,7 @@ void write_csv(const std::string& path, const std::vector<Frame>& frames, const 
         << " (maximum likelihood, 0 with fewer than 10 contacts there)\n";
     out << "# units:";
     for (const Column& c : columns()) out << " " << c.name << " [" << c.unit << "];";
-    out << " p_* [1]; model units L0 = 150e-6 m, t0 = 1 s, M0 = 1 kg\n";
+    out << " p_* [1]; " << units::kSystemName << "\n";
     std::istringstream text(prov.text());
     for (std::string line; std::getline(text, line);) out << "# " << line << "\n";
     out << "file";

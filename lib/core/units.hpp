@@ -17,6 +17,7 @@ inline constexpr double kDensity = kMass / (kLength * kLength * kLength);  // kg
 inline constexpr double kFrequency = 1.0 / kTime;                      // Hz
 
 // Unit names as written into file headers and HDF5 `unit` attributes.
+inline constexpr const char* kSystemName = "model units L0 = 150e-6 m, t0 = 1 s, M0 = 1 kg";
 inline constexpr const char* kLengthName = "L0 (150e-6 m)";
 inline constexpr const char* kTimeName = "t0 (1 s)";
 inline constexpr const char* kForceName = "M0 L0 / t0^2 (1.5e-4 N)";

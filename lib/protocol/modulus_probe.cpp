@@ -290,20 +290,18 @@ ModulusProbeResult run_modulus_probe(const Simulation& original, const GougeScen
 
 void judge_probe_result(ModulusProbeResult& r, const ModulusProbeSettings& s) {
   char msg[320];
-  auto positive = [&](double v, const char* what) {
+  const char* hint = "; the layer was not relaxed or not linear (try more probe.relax_steps or a smaller strain)";
+  auto positive = [&](double v, const char* what, const char* why) {
     if (std::isfinite(v) && v > 0) return;
-    std::snprintf(msg, sizeof msg, "unphysical probe result: %s = %.4g (must be positive and finite)%s", what, v,
-                  std::string(what).find("strain") != std::string::npos
-                      ? ""
-                      : "; the layer was not relaxed or not linear (try more probe.relax_steps or a smaller strain)");
+    std::snprintf(msg, sizeof msg, "unphysical probe result: %s = %.4g (must be positive and finite)%s", what, v, why);
     throw Error(msg);
   };
-  positive(r.strain, "measured volumetric strain");
-  positive(r.bulk_modulus, "bulk modulus K");
-  positive(r.p_wave_modulus, "P-wave modulus M");
-  positive(r.density, "layer density");
-  positive(r.cycle.shear_modulus, "shear modulus G");
-  if (r.check_cycle.amplitude > 0) positive(r.check_cycle.shear_modulus, "shear modulus G at the check amplitude");
+  positive(r.strain, "measured volumetric strain", "; the compressive step did not compress the layer");
+  positive(r.bulk_modulus, "bulk modulus K", hint);
+  positive(r.p_wave_modulus, "P-wave modulus M", hint);
+  positive(r.density, "layer density", "");
+  positive(r.cycle.shear_modulus, "shear modulus G", hint);
+  if (r.check_cycle.amplitude > 0) positive(r.check_cycle.shear_modulus, "shear modulus G at the check amplitude", hint);
   const double relax = std::max(std::abs(r.relax_fn_change), std::abs(r.relax_ft_change));
   if (relax > s.relax_limit) {
     std::snprintf(msg, sizeof msg,
@@ -430,7 +428,7 @@ ModulusSummary read_modulus_result(const std::string& path) {
 void write_modulus_csv(std::ostream& out, const ModulusProbeResult& r, const ModulusProbeSettings& s,
                        const Provenance& provenance) {
   std::istringstream prov(provenance.text());
-  out << "# probe-modulus result; model units L0 = 150e-6 m, t0 = 1 s, M0 = 1 kg (lib/core/units.hpp)\n";
+  out << "# probe-modulus result; " << units::kSystemName << " (lib/core/units.hpp)\n";
   for (std::string line; std::getline(prov, line);) out << "# " << line << "\n";
   for (const std::string& w : r.warnings) out << "# warning: " << w << "\n";
   out << "quantity,value,unit,value_si,unit_si\n";

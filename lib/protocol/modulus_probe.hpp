@@ -31,6 +31,7 @@
 
 #include "config/schema.hpp"
 #include "engine/simulation.hpp"
+#include "io/provenance.hpp"
 #include "scene/gouge_scene.hpp"
 
 namespace gouge {
@@ -119,12 +120,6 @@ ModulusProbeResult run_modulus_probe(const Simulation& sim, const GougeSceneSett
 
 // The checks that make a result an error (throws Error naming what is wrong) or a warning.
 void judge_probe_result(ModulusProbeResult& r, const ModulusProbeSettings& s);
-
-}  // namespace gouge
-
-#include "io/provenance.hpp"
-
-namespace gouge {
 
 // One scalar of the result, declared once for the HDF5 attributes, the CSV and the summary.
 struct ProbeQuantity {

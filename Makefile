@@ -26,6 +26,7 @@ PYTHON   := /usr/bin/python3
 include mk/deps.mk
 include pipelines/quick.mk
 include pipelines/triggering.mk
+include pipelines/fig2.mk
 include mk/viz.mk
 include mk/fuzz.mk
 include mk/accuracy.mk

@@ -1,0 +1,50 @@
+# Inside the layer (the paper's Fig. 2): one event (FIG2_EVENT) vibrated at 1000 Hz in Y over a
+# range of strains below and above its threshold (docs/triggering.md), plus its reference, each
+# run writing full checkpoints ("frames") every FIG2_FRAME t0 for FIG2_WINDOW t0 from the
+# vibration on. Contacts per frame come from analyze-contacts, the shear modulus G from
+# probe-modulus on every FIG2_PROBE_STRIDE-th frame (each probe its own target, so make -j
+# spreads them). A frame the run never reached (it stopped at its slip) is a probe target
+# that records that and nothing else.
+FIG2_EVENT        ?= $(FIG3B_EVENT)
+FIG2_AMPLITUDES   ?= 2e-6 4e-6 5e-6 1e-5
+FIG2_FRAME        ?= 0.01
+FIG2_WINDOW       ?= 0.4
+FIG2_PROBE_STRIDE ?= 5
+FIG2_RUN          := $(TRIG_RUN)/$(FIG2_EVENT)/fig2
+# Frame numbers probed: 0 (the start checkpoint itself, before the vibration), then every stride.
+FIG2_PROBES       := $(shell awk 'BEGIN { for (k = 0; k <= $(FIG2_WINDOW) / $(FIG2_FRAME) + 1e-9; k += $(FIG2_PROBE_STRIDE)) print k }')
+FIG2_CASES        := a0 $(addprefix a,$(FIG2_AMPLITUDES))
+# The checkpoint's time, read when a recipe runs (not every time make parses this file).
+stick_time = $$(/usr/bin/python3 -c "import h5py; print(float(h5py.File('$(1)', 'r')['gouge/stick'].attrs['time']))")
+
+$(FIG2_RUN)/a%.h5: $(EVENT_DIR)/$(FIG2_EVENT).h5 $(TRIG_RUN)/$(FIG2_EVENT)/modulus.h5 | bin/perturb
+	@mkdir -p $(@D)
+	t=$(call stick_time,$<); $(LAUNCH) $(PERTURB) --in $< --modulus $(TRIG_RUN)/$(FIG2_EVENT)/modulus.h5 \
+	  --amplitude $* --frequency 1000 --direction y --vibration.duration 0.1 \
+	  --output.frame_every $(FIG2_FRAME) --output.frame_end $$(awk "BEGIN { print $$t + $(FIG2_WINDOW) + 0.001 }") \
+	  --out $(@D)/a$*-end.h5 --series $@ > $(@D)/a$*.log
+
+# Contact statistics of every frame a run wrote.
+$(FIG2_RUN)/a%-contacts.csv: $(FIG2_RUN)/a%.h5 | bin/analyze-contacts
+	$(LAUNCH) bin/analyze-contacts -q --in $(EVENT_DIR)/$(FIG2_EVENT).h5 $$(ls $(FIG2_RUN)/a$*-end.frame*.h5) --out $@
+
+# G at one frame: $(FIG2_RUN)/aA-G/NNNNN.csv.
+define fig2_probe_rule
+$(FIG2_RUN)/$(1)-G/$(2).csv: $(FIG2_RUN)/$(1).h5 | bin/probe-modulus
+	@mkdir -p $$(@D)
+	f=$(if $(filter 0,$(2)),$(EVENT_DIR)/$(FIG2_EVENT).h5,$(FIG2_RUN)/$(1)-end.frame$$$$(printf %05d $(2)).h5); \
+	if [ -e $$$$f ]; then \
+	  $$(LAUNCH) bin/probe-modulus -q --in $$$$f --out $$(@D)/$(2).h5 --csv $$@; \
+	else echo "# no frame $(2): the run stopped at its slip before it" > $$@; fi
+endef
+$(foreach c,$(FIG2_CASES),$(foreach k,$(FIG2_PROBES),$(eval $(call fig2_probe_rule,$(c),$(k)))))
+
+FIG2_INPUTS := $(foreach c,$(FIG2_CASES),$(FIG2_RUN)/$(c).h5 $(FIG2_RUN)/$(c)-contacts.csv \
+                 $(foreach k,$(FIG2_PROBES),$(FIG2_RUN)/$(c)-G/$(k).csv))
+$(FIG_DIR)/fig2a.png: $(FIG2_INPUTS) pipelines/plot_fig2.py
+	@mkdir -p $(@D)
+	$(PYTHON) pipelines/plot_fig2.py --run $(FIG2_RUN) --cases $(FIG2_CASES) --probes $(FIG2_PROBES) --out $(FIG_DIR)
+
+.PHONY: fig2 figures
+fig2: $(FIG_DIR)/fig2a.png
+figures: fig1 fig2 fig3a fig3b figS-vibration

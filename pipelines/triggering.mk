@@ -2,7 +2,8 @@
 # continuations of stick-phase checkpoints, their references and null ensembles, clock advance
 # and threshold strain. Every simulation is its own target, so `make -j` runs them side by side
 # and `LAUNCH="srun -n1 -c1"` sends each to a Slurm cluster; a changed input reruns only what
-# depends on it. The tools are order-only prerequisites: rebuilding them (a refactoring, a
+# depends on it. The simulation tools are order-only prerequisites (the cheap tables are not):
+# rebuilding them (a refactoring, a
 # faster engine) does not throw away finished runs; after a change of physics, remove
 # runs/SCENE/triggering (or run make -B) to redo them.
 #

@@ -197,16 +197,16 @@ void ShearProtocol::write_restart(const ShearRunPlan& plan) const {
 void ShearProtocol::on_large_slip(const SlipEvent& e, ShearRunResult& result) {
   if (out_.stick_fraction > 0.0 && last_slip_end_ >= 0.0 && !stick_snapshots_.empty()) {
     const double target = last_slip_end_ + out_.stick_fraction * (e.t_start - last_slip_end_);
-    const Snapshot* best = nullptr;
+    const Snapshot* origin = nullptr;  // the latest snapshot at or before the target
     for (const auto& s : stick_snapshots_)
-      if (s.state.time <= e.t_start && (!best || std::abs(s.state.time - target) < std::abs(best->state.time - target)))
-        best = &s;
-    if (best) {
+      if (s.state.time <= target + 0.5 * sim_.dt() && (!origin || s.state.time > origin->state.time)) origin = &s;
+    if (origin) {
+      const Snapshot at = replay_to(*origin, target);
       char name[32];
       std::snprintf(name, sizeof name, ".stick%02d.h5", ++stick_count_);
       const std::string path = stem_ + name;
-      const double fraction = (best->state.time - last_slip_end_) / (e.t_start - last_slip_end_);
-      write_snapshot(*best, path,
+      const double fraction = (at.state.time - last_slip_end_) / (e.t_start - last_slip_end_);
+      write_snapshot(at, path,
                      {{"stick_start", format_double(last_slip_end_)},
                       {"slip_onset", format_double(e.t_start)},
                       {"slip_end", format_double(e.t_end)},
@@ -215,7 +215,7 @@ void ShearProtocol::on_large_slip(const SlipEvent& e, ShearRunResult& result) {
                       {"mu_trough", format_double(e.mu_end)},
                       {"recurrence", format_double(e.recurrence)},
                       {"fraction", format_double(fraction)},
-                      {"time", format_double(best->state.time)}});
+                      {"time", format_double(at.state.time)}});
       result.written.push_back(path);
     }
   }
@@ -223,6 +223,43 @@ void ShearProtocol::on_large_slip(const SlipEvent& e, ShearRunResult& result) {
   stick_snapshots_.erase(std::remove_if(stick_snapshots_.begin(), stick_snapshots_.end(),
                                         [&](const Snapshot& s) { return s.state.time <= e.t_end; }),
                          stick_snapshots_.end());
+}
+
+ShearProtocol::Snapshot ShearProtocol::replay_to(const Snapshot& origin, double target) const {
+  // The engine is deterministic and a Simulation built from a snapshot continues it bit for
+  // bit (tests/test_checkpoint_restart.cpp), so the state at the target step is recomputed
+  // from the snapshot before it instead of being kept in memory all along.
+  Simulation replay(origin.state);
+  std::vector<std::unique_ptr<CheckpointPart>> parts;
+  std::vector<Controller*> controllers;
+  for (const auto& p : origin.parts) {
+    parts.push_back(p->clone());
+    if (auto* c = dynamic_cast<Controller*>(parts.back().get())) controllers.push_back(c);
+  }
+  const std::int64_t steps = std::llround((target - origin.state.time) / replay.dt());
+  for (std::int64_t k = 0; k < steps; ++k) {
+    for (auto* c : controllers) c->before_step(replay);
+    replay.step();
+  }
+  return Snapshot{replay.snapshot(), std::move(parts)};
+}
+
+void ShearProtocol::keep_snapshot() {
+  // Memory bounded by the scene, not by the stick phase: at time t of a phase that began at
+  // t_s, the slip onset is later than t - latency (the detector confirms a slip after it
+  // ended), so no target lies before t_s + f (t - latency - t_s); only the latest snapshot
+  // before that bound is kept, and newer ones are kept at a spacing of 5 % of the phase so far
+  // (replay_to then recomputes at most that much).
+  const double t = sim_.state().time, phase = t - last_slip_end_;
+  const double latency = kSlipLatency;
+  if (!stick_snapshots_.empty() && t - stick_snapshots_.back().state.time < std::max(out_.stick_snapshot_every, 0.05 * phase))
+    return;
+  stick_snapshots_.push_back(take_snapshot());
+  const double bound = last_slip_end_ + out_.stick_fraction * (phase - latency);
+  std::size_t first_needed = 0;
+  for (std::size_t k = 0; k < stick_snapshots_.size(); ++k)
+    if (stick_snapshots_[k].state.time <= bound) first_needed = k;
+  stick_snapshots_.erase(stick_snapshots_.begin(), stick_snapshots_.begin() + first_needed);
 }
 
 ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) {
@@ -306,7 +343,7 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
         break;
       }
     }
-    if (out_.stick_fraction > 0.0 && k % snapshot_every == 0) stick_snapshots_.push_back(take_snapshot());
+    if (out_.stick_fraction > 0.0 && last_slip_end_ >= 0.0 && k % snapshot_every == 0) keep_snapshot();
     if (checkpoint_every && k % checkpoint_every == 0) write_restart(plan);
     for (const auto& [s, word] : scheduled)
       if (s == k) {

@@ -23,7 +23,7 @@ struct ShearOutputSettings {
   double checkpoint_every = 0.0;     // rolling restart file STEM.restart.h5 (0 = none)
   std::string checkpoint_times = ""; // comma-separated times: STEM.t<time>.h5
   double stick_fraction = 0.0;       // >0: STEM.stickNN.h5 at this fraction of every stick phase
-  double stick_snapshot_every = 0.01;  // resolution of the stick-phase checkpoints (time)
+  double stick_snapshot_every = 0.01;  // finest spacing of the kept stick-phase snapshots (time)
   long stop_after_events = 0;        // stop once this many large slips were seen (0 = never)
   double frame_every = 0.0;          // full checkpoints STEM.frameNNNNN.h5 at this interval (0 = none)
   double frame_start = 0.0, frame_end = 0.0;  // absolute window of the frames (end 0: the run's end)
@@ -79,6 +79,13 @@ class ShearProtocol {
     std::vector<std::unique_ptr<CheckpointPart>> parts;
   };
   Snapshot take_snapshot() const;
+  // Stick-phase snapshots: a few at a time, thinned as the phase grows; the checkpoint at the
+  // target time is replayed from the latest one before it.
+  void keep_snapshot();
+  Snapshot replay_to(const Snapshot& origin, double target) const;
+  // How long after a slip's onset the detector may still report it (its fall, merges and the
+  // merge window): snapshots that recent are never thinned out.
+  static constexpr double kSlipLatency = 1.0;
   void write_snapshot(const Snapshot& s, const std::string& path, const std::map<std::string, std::string>& extra) const;
   void on_large_slip(const SlipEvent& e, ShearRunResult& result);
   void write_restart(const ShearRunPlan& plan) const;

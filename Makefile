@@ -29,6 +29,7 @@ include pipelines/triggering.mk
 include mk/viz.mk
 include mk/fuzz.mk
 include mk/accuracy.mk
+include mk/slurm.mk
 
 .PHONY: all test help clean deps bench stress bench-regularity
 bench: all
@@ -49,6 +50,7 @@ help:
 	@echo "make check-paraview / check-mdanalysis  open a tiny state and its force network in ParaView (headless) / MDAnalysis; not in make test (installs paraview)"
 	@echo "make bench-accuracy  run time against error for dt = 1/5..1/80 of the critical step (and neighbour skins); runs/accuracy/, docs/accuracy.md"
 	@echo "make bench-regularity  stick-slip regularity of the quick preset under parameter and scene variants (~1.5 h); runs/regularity/, docs/calibration.md"
+	@echo "make check-slurm  reduced fig3a on a private one-node Slurm cluster (srun) and without it; tables must match; not in make test (installs slurm-wlm, munge)"
 	@echo "make stress     stability stress test (dt, stiffness, overlaps, shock, tiny radii); table as in docs/stability.md"
 	@echo "make fuzz       libFuzzer runs of the checkpoint reader and the config parser, FUZZ_TIME (60) s each (clang, build-fuzz/)"
 	@echo "make clean      remove build products"

@@ -8,6 +8,10 @@
 #include <map>
 #include <random>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "scene_builders.hpp"
 
 using namespace gouge;
@@ -138,29 +142,72 @@ TEST(PhysicsPermutation, ShuffledStorageOrderGivesSameTrajectory) {
 }
 
 // The OpenMP split must not matter either: every pair is evaluated by one thread and every
-// particle gathers its pair forces in a fixed order, so one and two threads give bit-identical
-// trajectories. (The runs are sequential: run.threads is applied process-wide when a
-// Simulation is constructed.) Only 50 steps: on a machine whose cores are busy with other
+// particle gathers its pair forces in a fixed order, so one, two and three threads give
+// bit-identical trajectories. Only 50 steps: on a machine whose cores are busy with other
 // work, libgomp's default spinning barriers make each 2-thread step cost milliseconds
 // (OMP_WAIT_POLICY=passive avoids that), and bit-identity does not need a long run.
-TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectory) {
+namespace {
+
+Particles run_packing(long threads, int steps) {
   const int n = 4;
   const double a = 0.92, L = n * a * std::sqrt(2.0);
   const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.5, 1.0, 5);
-  auto run = [&](long threads) {
-    State s = frictional_packing(specs, identity_order(specs.size()), L);
-    s.config.threads = threads;
-    Simulation sim(std::move(s));
-    sim.run(50);
-    return sim.state().particles;
-  };
-  const Particles one = run(1), two = run(2);
+  State s = frictional_packing(specs, identity_order(specs.size()), L);
+  s.config.threads = threads;
+  Simulation sim(std::move(s));
+  sim.run(steps);
+  return sim.state().particles;
+}
+
+std::size_t count_differing(const Particles& one, const Particles& other) {
   std::size_t differing = 0;
   for (std::size_t i = 0; i < one.size(); ++i)
-    if (one.position[i] != two.position[i] || one.velocity[i] != two.velocity[i] ||
-        one.angular_velocity[i] != two.angular_velocity[i])
+    if (one.position[i] != other.position[i] || one.velocity[i] != other.velocity[i] ||
+        one.angular_velocity[i] != other.angular_velocity[i] || one.force[i] != other.force[i] ||
+        one.torque[i] != other.torque[i])
       ++differing;
-  std::cout << "[threads] " << one.size() << " spheres, 50 steps: " << differing
-            << " particles differ between 1 and 2 threads\n";
+  return differing;
+}
+
+}  // namespace
+
+TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectory) {
+  const Particles one = run_packing(1, 50), two = run_packing(2, 50), three = run_packing(3, 50);
+  const std::size_t differing = count_differing(one, two), differing3 = count_differing(one, three);
+  std::cout << "[threads] " << one.size() << " spheres, 50 steps: " << differing << " (2 threads) and "
+            << differing3 << " (3 threads) particles differ from 1 thread\n";
   EXPECT_EQ(differing, 0u);
+  EXPECT_EQ(differing3, 0u);
+}
+
+// A simulation asked for 2 threads may get fewer: inside an enclosing parallel region (nested
+// parallelism off) or under OMP_THREAD_LIMIT the runtime starts a team of one. Every row block
+// must still receive its forces, with the same bits as a 1-thread run; and the simulation must
+// not change the caller's process-wide thread count.
+TEST(PhysicsPermutation, SmallerTeamThanRequestedGivesSameForces) {
+  const Particles one = run_packing(1, 20);
+#ifdef _OPENMP
+  const int levels = omp_get_max_active_levels(), default_threads = omp_get_max_threads();
+  omp_set_max_active_levels(1);
+  Particles inner_two, inner_three;
+  int team = 0;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    {
+      team = omp_get_num_threads();
+      inner_two = run_packing(2, 20);
+      inner_three = run_packing(3, 20);
+    }
+  }
+  omp_set_max_active_levels(levels);
+  EXPECT_EQ(omp_get_max_threads(), default_threads) << "run.threads must stay local to the simulation";
+  std::cout << "[threads] inside an outer team of " << team << ": " << count_differing(one, inner_two)
+            << " (2 requested) and " << count_differing(one, inner_three)
+            << " (3 requested) particles differ from 1 thread\n";
+  EXPECT_EQ(count_differing(one, inner_two), 0u);
+  EXPECT_EQ(count_differing(one, inner_three), 0u);
+#else
+  GTEST_SKIP() << "built without OpenMP";
+#endif
 }

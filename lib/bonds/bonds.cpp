@@ -36,7 +36,8 @@ bool BondTable::bonded(Index a, Index b) const {
                             partners_.begin() + partner_start_[a + 1], b);
 }
 
-void BondTable::accumulate(Particles& p, const Box& box, bool parallel) const {
+void BondTable::accumulate(Particles& p, const Box& box, int threads) const {
+  const bool parallel = threads > 1;
   // Energy of bond k, with d = x_b - x_a, s = |d| - |rest| and ref_c = q_c rest (the rest
   // vector carried by particle c's orientation):
   //   E = (kn - ks)/2 s^2 + ks/4 (|d - ref_a|^2 + |d - ref_b|^2).
@@ -47,7 +48,7 @@ void BondTable::accumulate(Particles& p, const Box& box, bool parallel) const {
   // each particle then sums over its bonds in the same (ascending) order: identical results.
   const std::size_t n = active_.size();
   const Index np = static_cast<Index>(particle_bond_start_.size()) - 1;
-#pragma omp parallel for schedule(static) if (parallel)
+#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
   for (std::size_t n_k = 0; n_k < n; ++n_k) {
     const std::size_t k = active_[n_k];
     const Index a = i[k], b = j[k];
@@ -76,7 +77,7 @@ void BondTable::accumulate(Particles& p, const Box& box, bool parallel) const {
     }
   }
   if (!parallel) return;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (Index x = 0; x < np; ++x) {
     for (Index r = particle_bond_start_[x]; r < particle_bond_start_[x + 1]; ++r) {
       const std::uint32_t n_k = particle_bonds_[r];

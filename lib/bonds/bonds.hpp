@@ -26,7 +26,8 @@ struct BondTable {
   // so a rigidly rotating pair stores no energy; forces and torques derive from one energy,
   // conserving energy and angular momentum (details in bonds.cpp).
   // select_active must have been called for the current particle order.
-  void accumulate(Particles& p, const Box& box, bool parallel) const;
+  // threads > 1 runs it on that many threads (a local count; identical results either way).
+  void accumulate(Particles& p, const Box& box, int threads) const;
   // The same energy without touching forces (all bonds, for diagnostics).
   double energy(const Particles& p, const Box& box) const;
 

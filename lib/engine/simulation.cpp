@@ -64,11 +64,10 @@ struct PairContact {
 
 Simulation::Simulation(State state) : s_(std::move(state)) {
   law_ = make_contact_model(s_.config.contact);
-  threads_ = static_cast<int>(s_.config.threads);
+  // The thread count stays local: every parallel region names it (num_threads), so a
+  // Simulation never changes the process-wide default another one (or the caller) relies on.
 #ifdef _OPENMP
-  omp_set_num_threads(threads_);
-#else
-  threads_ = 1;
+  threads_ = static_cast<int>(s_.config.threads);
 #endif
   validate_scene();
   Particles& p = s_.particles;
@@ -329,84 +328,93 @@ template <class Law>
   return true;
 }
 
-// Each thread owns a contiguous block of rows (threads_ blocks balanced by pair count, fixed at
-// the neighbour build). A pair whose partner lies in a later block is evaluated first into the
-// pair buffers; then each thread starts its particles from those earlier-block contributions
+// The rows are split into blocks() contiguous blocks (balanced by pair count, fixed at the
+// neighbour build). A pair whose partner lies in a later block is evaluated first into the
+// pair buffers; then each block starts its particles from those earlier-block contributions
 // and scatters its own pairs in row order. Every particle thereby receives its contributions in
 // the serial order (pairs where it is the partner by ascending row, then its own row), so the
 // result is identical bit for bit whatever the thread count.
+// The blocks are dealt round-robin over the team that actually started, which may be smaller
+// than threads_ (OMP_THREAD_LIMIT, an enclosing parallel region): the block split, and with it
+// the result, depends only on threads_, never on how many threads the runtime granted.
 template <class Law>
 void Simulation::pair_pass(const Law& law, double spring_dt) {
   Particles& p = s_.particles;
+  const int blocks = static_cast<int>(row_block_.size()) - 1;
   double best = 0.0;
   Index best_pair = -1;
 #pragma omp parallel num_threads(threads_) if (threads_ > 1)
   {
 #ifdef _OPENMP
-    const int t = omp_get_thread_num();
+    const int member = omp_get_thread_num(), team = omp_get_num_threads();
 #else
-    const int t = 0;
+    const int member = 0, team = 1;
 #endif
-    const Index a = row_block_[t], b = row_block_[t + 1];
     double local_best = 0.0;
     Index local_pair = -1;
     const auto track = [&](const PairContribution& c, Index k) {
-      if (c.overlap_fraction > local_best) {
+      if (c.overlap_fraction > local_best || (c.overlap_fraction == local_best && k < local_pair)) {
         local_best = c.overlap_fraction;
         local_pair = k;
       }
     };
     PairContribution c;
-    const bool alone = threads_ == 1;  // one block: no pair has its partner in a later block
-    for (Index i = a; i < b && !alone; ++i) {
-      const RowParticle row = row_particle(i);
-      for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-        if (pairs_.partner[k] < b) continue;
-        if (!evaluate_pair(law, row, k, spring_dt, c)) continue;
-        pairs_.torque_on_i[k] = c.torque_on_i;
-        pairs_.torque_on_j[k] = c.torque_on_j;
-        track(c, k);
+    const bool alone = blocks == 1;  // one block: no pair has its partner in a later block
+    for (int blk = member; blk < blocks && !alone; blk += team) {
+      const Index a = row_block_[blk], b = row_block_[blk + 1];
+      for (Index i = a; i < b; ++i) {
+        const RowParticle row = row_particle(i);
+        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+          if (pairs_.partner[k] < b) continue;
+          if (!evaluate_pair(law, row, k, spring_dt, c)) continue;
+          pairs_.torque_on_i[k] = c.torque_on_i;
+          pairs_.torque_on_j[k] = c.torque_on_j;
+          track(c, k);
+        }
       }
     }
 #pragma omp barrier
-    const Index first_own_pair = pairs_.first(a);
-    for (Index i = a; i < b; ++i) {
-      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-      if (alone) {
-        p.force[i] = f;
-        p.torque[i] = tq;
-        continue;
-      }
-      for (Index r = pairs_.reverse_start[i]; r < pairs_.reverse_start[i + 1]; ++r) {
-        const Index k = pairs_.reverse_pair[r];
-        if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
-        if (!pairs_.touching[k]) continue;
-        f -= pairs_.force_on_i[k];
-        tq += pairs_.torque_on_j[k];
-      }
-      p.force[i] = f;
-      p.torque[i] = tq;
-    }
-    for (Index i = a; i < b; ++i) {
-      const RowParticle row = row_particle(i);
-      for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-        const Index j = pairs_.partner[k];
-        if (j >= b) {  // evaluated above
-          if (!pairs_.touching[k]) continue;
-          p.force[i] += pairs_.force_on_i[k];
-          p.torque[i] += pairs_.torque_on_i[k];
+    for (int blk = member; blk < blocks; blk += team) {
+      const Index a = row_block_[blk], b = row_block_[blk + 1];
+      const Index first_own_pair = pairs_.first(a);
+      for (Index i = a; i < b; ++i) {
+        Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+        if (alone) {
+          p.force[i] = f;
+          p.torque[i] = tq;
           continue;
         }
-        if (!evaluate_pair(law, row, k, spring_dt, c)) continue;
-        p.force[i] += c.force_on_i;
-        p.torque[i] += c.torque_on_i;
-        p.force[j] -= c.force_on_i;
-        p.torque[j] += c.torque_on_j;
-        track(c, k);
+        for (Index r = pairs_.reverse_start[i]; r < pairs_.reverse_start[i + 1]; ++r) {
+          const Index k = pairs_.reverse_pair[r];
+          if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
+          if (!pairs_.touching[k]) continue;
+          f -= pairs_.force_on_i[k];
+          tq += pairs_.torque_on_j[k];
+        }
+        p.force[i] = f;
+        p.torque[i] = tq;
+      }
+      for (Index i = a; i < b; ++i) {
+        const RowParticle row = row_particle(i);
+        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+          const Index j = pairs_.partner[k];
+          if (j >= b) {  // evaluated above
+            if (!pairs_.touching[k]) continue;
+            p.force[i] += pairs_.force_on_i[k];
+            p.torque[i] += pairs_.torque_on_i[k];
+            continue;
+          }
+          if (!evaluate_pair(law, row, k, spring_dt, c)) continue;
+          p.force[i] += c.force_on_i;
+          p.torque[i] += c.torque_on_i;
+          p.force[j] -= c.force_on_i;
+          p.torque[j] += c.torque_on_j;
+          track(c, k);
+        }
       }
     }
 #pragma omp critical
-    if (local_best > best || (local_best == best && local_pair >= 0 && local_pair < best_pair)) {
+    if (local_best > best || (local_best == best && local_pair >= 0 && (best_pair < 0 || local_pair < best_pair))) {
       best = local_best;
       best_pair = local_pair;
     }
@@ -470,13 +478,13 @@ void Simulation::compute_forces(double spring_dt) {
       },
       law_);
   Particles& p = s_.particles;
-  s_.bonds.accumulate(p, s_.box, threads_ > 1);
+  s_.bonds.accumulate(p, s_.box, threads_);
   const Vec3 g = s_.config.gravity;
   const double nu = s_.config.damping.viscous;
   const bool has_gravity = g.squaredNorm() > 0.0;
   if (has_gravity || nu > 0.0) {
     const Index n = static_cast<Index>(p.size());
-#pragma omp parallel for schedule(static) if (threads_ > 1)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1)
     for (Index i = 0; i < n; ++i) {
       if (p.is_kinematic(i)) continue;
       if (has_gravity) p.force[i] += p.mass[i] * g;
@@ -543,7 +551,7 @@ void Simulation::step() {
   double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const std::vector<Vec3>& reference = pairs_.reference_positions();
   const bool have_reference = reference.size() == p.size();
-#pragma omp parallel for schedule(static) reduction(max : escaped, moved2) if (threads_ > 1)
+#pragma omp parallel for schedule(static) reduction(max : escaped, moved2) num_threads(threads_) if (threads_ > 1)
   for (Index i = 0; i < n; ++i) {
     if (!p.is_kinematic(i)) {
       p.velocity[i] += (half * inv_mass_[i]) * p.force[i];
@@ -569,7 +577,7 @@ void Simulation::step() {
   compute_forces(dt);
   check_overlap();
 
-#pragma omp parallel for schedule(static) if (threads_ > 1)
+#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1)
   for (Index i = 0; i < n; ++i) {
     if (p.is_kinematic(i)) continue;
     p.velocity[i] += (half * inv_mass_[i]) * p.force[i];

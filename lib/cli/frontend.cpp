@@ -1,6 +1,7 @@
 #include "cli/frontend.hpp"
 
 #include <boost/program_options.hpp>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -9,6 +10,19 @@
 #include "core/error.hpp"
 
 namespace po = boost::program_options;
+
+namespace {
+// libgomp's idle threads spin (GOMP_SPINCOUNT, 300,000 rounds by default) before they sleep; on
+// cores shared with other jobs the spinner takes the core its partner needs, and 2 threads ran
+// 4x slower than 1. libgomp reads the policy once, while it is loaded, before main: a function
+// in the executable's .preinit_array runs before any shared library's initialiser, the one
+// place early enough. An explicit OMP_WAIT_POLICY or GOMP_SPINCOUNT from the user wins.
+void prefer_passive_waiting(int, char**, char**) {
+  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) setenv("OMP_WAIT_POLICY", "passive", 0);
+}
+[[gnu::used, gnu::section(".preinit_array")]] void (*const passive_waiting_at_start)(int, char**, char**) =
+    prefer_passive_waiting;
+}  // namespace
 
 namespace gouge {
 

@@ -23,14 +23,15 @@ struct ContactLaw {
     const NormalResponse nr = normal.evaluate(g);
     const double fn =
         nr.force - damping.coefficient(nr.tangent_stiffness, g.inverse_mass_sum) * g.normal_velocity;
-    const auto tr = tangential.evaluate(g, std::max(fn, 0.0), h);
-    return {tr.force_on_i - fn * g.normal, fn, nr.energy + tr.energy, tr.force_on_i};
+    const auto tr = tangential.evaluate(g, nr, std::max(fn, 0.0), h);
+    return {tr.force_on_i - fn * g.normal, fn, tr.force_on_i};
   }
 
   // Elastic energy held by a contact in this geometry with this history (normal spring plus
   // tangential spring, 1/2 kt |s|^2, which equals 1/2 |F_t|^2 / kt after the Coulomb cap).
+  // Computed on demand (energy budgets), never in the force pass.
   double stored_energy(const ContactGeometry& g, const History& h) const {
-    return normal.evaluate(g).energy + 0.5 * tangential.stiffness(g) * h.spring.squaredNorm();
+    return normal.energy(g) + 0.5 * tangential.stiffness(g, normal.evaluate(g)) * h.spring.squaredNorm();
   }
 
   // Largest stiffness (normal or tangential) a pair of these radii can present, for the

@@ -20,7 +20,6 @@ struct ContactGeometry {
 struct ContactForce {
   Vec3 force_on_i;
   double normal_force;  // elastic plus damping, along -n on i; positive is repulsive
-  double energy;        // elastic energy stored in the normal and tangential springs
   // The tangential part of force_on_i on its own: torques come from it alone, so that a
   // frictionless contact exerts exactly none (n x (fn n) is not exactly zero in floating point).
   Vec3 tangential_force;

@@ -1,6 +1,7 @@
 // Normal elastic parts of the contact laws; stateless, so they declare no history.
 #pragma once
 #include <cmath>
+#include <limits>
 
 #include "contact/geometry.hpp"
 
@@ -9,7 +10,9 @@ namespace gouge {
 struct NormalResponse {
   double force;              // elastic repulsion, >= 0
   double tangent_stiffness;  // d force / d overlap, used by damping and the time-step bound
-  double energy;
+  // sqrt(R* overlap), the Hertz contact radius, computed once for the Mindlin shear stiffness
+  // too; NaN from laws that do not need it, so a shear part that does cannot pass unnoticed.
+  double contact_radius;
 };
 
 // Linear spring. With scale_by_radius the configured value is a modulus E and the pair
@@ -25,7 +28,11 @@ struct LinearNormal {
   }
   NormalResponse evaluate(const ContactGeometry& g) const {
     const double k = stiffness(g.radius_i, g.radius_j);
-    return {k * g.overlap, k, 0.5 * k * g.overlap * g.overlap};
+    return {k * g.overlap, k, std::numeric_limits<double>::quiet_NaN()};
+  }
+  // Elastic energy, on demand only (the force pass does not need it).
+  double energy(const ContactGeometry& g) const {
+    return 0.5 * stiffness(g.radius_i, g.radius_j) * g.overlap * g.overlap;
   }
   double stiffness_bound(double r_i, double r_j, double /*max_overlap*/) const {
     return stiffness(r_i, r_j);
@@ -41,8 +48,9 @@ struct HertzNormal {
   NormalResponse evaluate(const ContactGeometry& g) const {
     const double root = std::sqrt(g.effective_radius * g.overlap);
     const double force = 4.0 / 3.0 * effective_modulus * root * g.overlap;
-    return {force, 2.0 * effective_modulus * root, 0.4 * force * g.overlap};
+    return {force, 2.0 * effective_modulus * root, root};
   }
+  double energy(const ContactGeometry& g) const { return 0.4 * evaluate(g).force * g.overlap; }
   double stiffness_bound(double r_i, double r_j, double max_overlap) const {
     const double reff = r_i * r_j / (r_i + r_j);
     return 2.0 * effective_modulus * std::sqrt(reff * max_overlap);

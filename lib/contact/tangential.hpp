@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contact/geometry.hpp"
+#include "contact/normal.hpp"
 #include "core/small_angle.hpp"
 
 namespace gouge {
@@ -12,7 +13,7 @@ namespace gouge {
 struct LinearShear {
   double kt = 1e6;
   bool scale_by_radius = true;
-  double operator()(const ContactGeometry& g) const {
+  double operator()(const ContactGeometry& g, const NormalResponse&) const {
     return scale_by_radius ? kt * (g.radius_i + g.radius_j) * 0.25 : kt;
   }
   double bound(double r_i, double r_j, double) const {
@@ -24,8 +25,9 @@ struct LinearShear {
 // material (Johnson 1985, eq. 7.29 with Mindlin 1949).
 struct MindlinShear {
   double effective_shear_modulus = 1e6;  // G*
-  double operator()(const ContactGeometry& g) const {
-    return 8.0 * effective_shear_modulus * std::sqrt(g.effective_radius * g.overlap);
+  // The normal part has taken sqrt(R* d) already (HertzNormal::evaluate).
+  double operator()(const ContactGeometry&, const NormalResponse& nr) const {
+    return 8.0 * effective_shear_modulus * nr.contact_radius;
   }
   double bound(double r_i, double r_j, double max_overlap) const {
     return 8.0 * effective_shear_modulus * std::sqrt(r_i * r_j / (r_i + r_j) * max_overlap);
@@ -41,11 +43,12 @@ struct TangentialSpring {
 
   struct Response {
     Vec3 force_on_i;
-    double energy;
   };
 
-  // normal_force is the (non-negative) normal force that sets the Coulomb limit.
-  [[gnu::always_inline]] Response evaluate(const ContactGeometry& g, double normal_force, History& h) const {
+  // normal_force is the (non-negative) normal force that sets the Coulomb limit; nr is the
+  // normal part's response, which a shear stiffness may reuse.
+  [[gnu::always_inline]] Response evaluate(const ContactGeometry& g, const NormalResponse& nr, double normal_force,
+                                           History& h) const {
     const Vec3& n = g.normal;
     Vec3 s = h.spring;
     // Keep the spring in the current tangent plane as the contact rotates: remove the normal
@@ -73,7 +76,7 @@ struct TangentialSpring {
     }
     s += g.tangential_velocity * g.dt;
 
-    const double kt = stiffness(g);
+    const double kt = stiffness(g, nr);
     Vec3 f = kt * s;  // pulls i along with the tangential displacement of j
     const double limit = (h.sliding ? mu_dynamic : mu_static) * normal_force;
     const double f2 = f.squaredNorm();
@@ -86,7 +89,7 @@ struct TangentialSpring {
       h.sliding = 0;
     }
     h.spring = s;
-    return {f, kt > 0.0 ? 0.5 * f.squaredNorm() / kt : 0.0};
+    return {f};
   }
 };
 

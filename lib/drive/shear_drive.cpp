@@ -29,8 +29,20 @@ void DriveSettings::register_keys(ConfigSchema& s) {
   s.add("servo.max_speed", &servo_max_speed, "servo speed limit", Range::positive());
 }
 
+namespace {
+
+// The schema admits only these three values (register_keys).
+ShearDrive::Mode parse_mode(const std::string& mode) {
+  if (mode == "kinematic") return ShearDrive::Mode::kinematic;
+  if (mode == "spring") return ShearDrive::Mode::spring;
+  if (mode == "off") return ShearDrive::Mode::off;
+  throw Error("drive.mode '" + mode + "' is none of kinematic, spring, off");
+}
+
+}  // namespace
+
 ShearDrive::ShearDrive(const DriveSettings& settings, const State& state)
-    : settings_(settings), members_(group_members(state.particles, settings.group)) {
+    : settings_(settings), mode_(parse_mode(settings.mode)), members_(group_members(state.particles, settings.group)) {
   for (Index i : members_) {
     if (!state.particles.is_kinematic(i))
       throw Error("drive group '" + settings.group + "' holds particles that are not kinematic");
@@ -52,9 +64,9 @@ void ShearDrive::before_step(Simulation& sim) {
   measure(s);
   const double dt = sim.dt();
   double vx = 0.0, vy = 0.0;
-  if (settings_.mode == "kinematic") {
+  if (mode_ == Mode::kinematic) {
     vx = settings_.velocity;
-  } else if (settings_.mode == "spring") {
+  } else if (mode_ == Mode::spring) {
     // The row moves as one body in X: M a = k (x_load - x_row) + F_x (symplectic Euler).
     const double fx = -shear_stress_ * area_;
     load_point_ += settings_.velocity * dt;
@@ -97,7 +109,7 @@ void ShearDrive::read(const h5::File& f) {
   if (h5::has_attr(f, "/gouge/drive", "error_integral"))
     error_integral_ = h5::attr_double(f, "/gouge/drive", "error_integral");
   const std::string stored_mode = h5::has_attr(f, "/gouge/drive", "mode") ? h5::attr_text(f, "/gouge/drive", "mode") : "";
-  if (settings_.mode == "spring" && stored_mode != "spring") {
+  if (mode_ == Mode::spring && stored_mode != "spring") {
     // Switching to the spring: pre-stretch it to carry the present shear force, moving at V.
     load_point_ = displacement_ + shear_stress_ * area_ / settings_.spring_stiffness;
     row_velocity_x_ = settings_.velocity;

@@ -33,6 +33,7 @@ struct DriveSettings {
 
 class ShearDrive : public Controller {
  public:
+  enum class Mode { kinematic, spring, off };  // DriveSettings::mode
   ShearDrive(const DriveSettings& settings, const State& state);
 
   void before_step(Simulation& sim) override;
@@ -46,11 +47,12 @@ class ShearDrive : public Controller {
   double displacement() const { return displacement_; }  // travel of the driven row in X
   double area() const { return area_; }
   const std::vector<Index>& members() const { return members_; }
-  double shear_velocity() const { return settings_.mode == "off" ? 0.0 : settings_.velocity; }
+  double shear_velocity() const { return mode_ == Mode::off ? 0.0 : settings_.velocity; }
 
  private:
   void measure(const State& s);
   DriveSettings settings_;
+  Mode mode_;  // settings_.mode, parsed once: before_step runs every step
   std::vector<Index> members_;
   double area_ = 1.0, row_mass_ = 0.0;
   double normal_stress_ = 0.0, shear_stress_ = 0.0;

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   scene.register_keys(s);
   drive.register_keys(s);
   slip.register_keys(s);
-  s.add("out", &out, "output checkpoint (HDF5)", {}, false);
+  s.add_output("out", &out, "output checkpoint (HDF5), with its sidecar OUT.xdmf", xdmf_sidecar_of);
   s.add("seed", &seed, "random seed of the scene", Range{0, 9.2e18}, false);
   s.add("pack.damping", &pack_damping, "background damping of all moving particles while compacting", Range::non_negative(), false);
   s.add("pack.max_duration", &max_duration, "give up compacting after this time", Range::positive(), false);

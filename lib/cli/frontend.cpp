@@ -1,6 +1,10 @@
 #include "cli/frontend.hpp"
 
+#include <sys/stat.h>
+
 #include <boost/program_options.hpp>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -13,14 +17,24 @@ namespace po = boost::program_options;
 namespace gouge {
 
 Invocation::Invocation(std::string tool, ConfigSchema& schema, std::vector<std::string> argv,
-                       std::map<std::string, std::string> explicit_values, bool quiet, bool print_config)
+                       std::map<std::string, std::string> explicit_values, bool quiet, bool print_config,
+                       std::string config_path)
     : tool_(std::move(tool)),
       schema_(schema),
       argv_(std::move(argv)),
       explicit_(std::move(explicit_values)),
       quiet_(quiet),
-      print_config_(print_config) {
+      print_config_(print_config),
+      config_path_(std::move(config_path)) {
   schema_.apply(explicit_, "command line");
+}
+
+void Invocation::check_files(const std::vector<FileUse>& extra_outputs) const {
+  std::vector<FileUse> inputs, outputs;
+  if (!config_path_.empty()) inputs.push_back({"--config", config_path_});
+  declared_file_uses(schema_, inputs, outputs);
+  outputs.insert(outputs.end(), extra_outputs.begin(), extra_outputs.end());
+  check_file_uses(inputs, outputs);
 }
 
 void Invocation::apply_base(const std::map<std::string, std::string>& stored, const std::string& origin) {
@@ -36,6 +50,17 @@ void Invocation::apply_base(const std::map<std::string, std::string>& stored, co
     throw Error(origin + ": " + e.what());  // a bad stored value is a bad file, not bad usage
   }
   schema_.apply(explicit_, "command line");
+  // A rule broken by stored values alone is the file's fault; with a key of the rule given
+  // by the user, it is a usage error.
+  for (const auto& rule : schema_.rules()) {
+    try {
+      rule.check();
+    } catch (const UsageError& e) {
+      for (const auto& key : rule.keys)
+        if (explicit_.count(key)) throw;
+      throw Error(origin + ": /parameters: " + e.what());
+    }
+  }
 }
 
 void Invocation::apply_base_known(const std::map<std::string, std::string>& stored, const std::string& origin) {
@@ -82,6 +107,48 @@ std::map<std::string, std::string> parse_ini_text(const std::string& text, const
   return values;
 }
 
+namespace {
+
+// A configuration file is a few kilobytes of text; the bound keeps /dev/zero or a wrong file
+// from filling the memory, and a directory or a fifo is refused before it is opened.
+constexpr long kMaxConfigBytes = 1 << 20;
+
+std::string read_config_file(const std::string& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0)
+    throw UsageError(path + ": cannot open configuration file (" + std::strerror(errno) + ")");
+  if (!S_ISREG(info.st_mode)) throw UsageError(path + ": the configuration file is not a regular file");
+  if (info.st_size > kMaxConfigBytes)
+    throw UsageError(path + ": the configuration file is larger than " + std::to_string(kMaxConfigBytes) +
+                     " bytes (not an INI file?)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError(path + ": cannot open configuration file");
+  std::string text(static_cast<std::size_t>(kMaxConfigBytes) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (static_cast<long>(text.size()) > kMaxConfigBytes)
+    throw UsageError(path + ": the configuration file is larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+  return text;
+}
+
+// One line of at most kMaxMessage characters: a message can quote a value from a file.
+constexpr std::size_t kMaxMessage = 400;
+std::string one_line(std::string m) {
+  for (char& c : m)
+    if (c == '\n' || c == '\r') c = ' ';
+  if (m.size() > kMaxMessage) m = m.substr(0, kMaxMessage) + "... (" + std::to_string(m.size()) + " characters)";
+  return m;
+}
+
+// The --help line of a key: its default and unit, or what kind of file it names.
+std::string describe(const ConfigSchema::Entry& e) {
+  if (e.role == FileRole::input) return e.help + " [input file]";
+  if (e.role == FileRole::output) return e.help + " [output file]";
+  return e.help + " [" + e.get() + (e.unit.empty() ? "" : " " + e.unit) + "]";
+}
+
+}  // namespace
+
 Frontend::Frontend(std::string tool, std::string summary) : tool_(std::move(tool)), summary_(std::move(summary)) {}
 
 int Frontend::run(int argc, char** argv, const std::function<void(Invocation&)>& body) {
@@ -97,34 +164,50 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
     generic.add_options()("help,h", "show this help and exit")("version", "show the version and exit")(
         "config", po::value<std::string>(), "read settings from an INI file ([section] key = value)")(
         "print-config", "print the effective configuration as INI and exit")("quiet,q", "no progress output");
+    for (const auto& f : flags_) generic.add_options()(f.name.c_str(), f.help.c_str());
     po::options_description settings("Settings (also valid in --config files as [section] key = value)");
     for (const auto& e : schema_.entries())
       settings.add_options()(e.key.c_str(), po::value<std::string>(),
-                             (e.help + " [" + e.get() + "]").c_str());
+                             describe(e).c_str());
     po::options_description all;
     all.add(generic).add(settings);
 
     po::variables_map cli;
     try {
-      po::store(po::command_line_parser(argc, argv).options(all).run(), cli);
+      // No guessing: an abbreviation (--dur) that means --duration today would silently mean
+      // another option once one with the same prefix is added.
+      const auto style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
+      po::positional_options_description bare;
+      if (!positional_key_.empty()) bare.add(positional_key_.c_str(), 1);
+      const po::parsed_options parsed =
+          po::command_line_parser(argc, argv).options(all).style(style).positional(bare).run();
+      // Boost keeps words that belong to no option aside; each is a mistake (a list written
+      // with spaces, "--output.checkpoint_times 0.2, 0.3", or a file name without its option).
+      for (const auto& o : parsed.options)
+        if (o.string_key.empty())
+          throw UsageError("unexpected argument '" + shorten_value(o.original_tokens.empty() ? std::string() : o.original_tokens.front()) +
+                           "' (every value follows its --option; lists are written without spaces: 1,2.5)");
+      po::store(parsed, cli);
     } catch (const po::error& e) {
       throw UsageError(e.what());
     }
     if (cli.count("help")) {
-      std::cout << "Usage: " << tool_ << " [options]\n\n" << summary_ << "\n\n" << generic << "\n" << settings;
+      std::cout << "Usage: " << tool_ << " [options]" << (positional_key_.empty() ? "" : " [" + positional_key_ + "]")
+                << "\n\n" << summary_ << "\n\n" << generic << "\n" << settings;
       return 0;
     }
     if (cli.count("version")) {
       std::cout << tool_ << " (gouge-dem) " << version_string() << "\n";
       return 0;
     }
+    for (const auto& f : flags_) *f.target = cli.count(f.name) > 0;
     std::map<std::string, std::string> values;
     for (const auto& e : schema_.entries())
       if (cli.count(e.key)) values[e.key] = cli[e.key].as<std::string>();
+    std::string config_path;
     if (cli.count("config")) {
-      const std::string path = cli["config"].as<std::string>();
-      std::ifstream in(path);
-      if (!in) throw UsageError(path + ": cannot open configuration file");
+      const std::string path = config_path = cli["config"].as<std::string>();
+      std::istringstream in(read_config_file(path));
       po::variables_map file_values;
       try {
         po::store(po::parse_config_file(in, settings, false), file_values);
@@ -144,12 +227,14 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
       }
     }
     std::vector<std::string> args(argv, argv + argc);
-    Invocation inv(tool_, schema_, args, values, cli.count("quiet") > 0, cli.count("print-config") > 0);
+    const bool print_config = cli.count("print-config") > 0;
+    Invocation inv(tool_, schema_, args, values, cli.count("quiet") > 0, print_config, config_path);
+    if (!print_config) inv.check_files();
     body(inv);
     return 0;
   } catch (const UsageError& e) {
     if (rethrow_) throw;
-    std::cerr << tool_ << ": error: " << e.what() << " (see " << tool_ << " --help)\n";
+    std::cerr << tool_ << ": error: " << one_line(e.what()) << " (see " << tool_ << " --help)\n";
     return 2;
   } catch (const std::bad_alloc&) {
     if (rethrow_) throw;
@@ -157,7 +242,7 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
     return 1;
   } catch (const std::exception& e) {
     if (rethrow_) throw;
-    std::cerr << tool_ << ": error: " << e.what() << "\n";
+    std::cerr << tool_ << ": error: " << one_line(e.what()) << "\n";
     return 1;
   }
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/file_guard.hpp"
 #include "config/schema.hpp"
 #include "io/provenance.hpp"
 
@@ -15,7 +16,13 @@ namespace gouge {
 class Invocation {
  public:
   Invocation(std::string tool, ConfigSchema& schema, std::vector<std::string> argv,
-             std::map<std::string, std::string> explicit_values, bool quiet, bool print_config);
+             std::map<std::string, std::string> explicit_values, bool quiet, bool print_config,
+             std::string config_path = "");
+
+  // The file check (lib/cli/file_guard.hpp) on every input and output the schema declares,
+  // --config included, plus `extra_outputs` (names a tool learns only after reading its input).
+  // Frontend::main runs it before the tool's body; a tool calls it again for late names.
+  void check_files(const std::vector<FileUse>& extra_outputs = {}) const;
 
   // Applies the configuration stored in an input file, then the user's explicit values again,
   // so that the command line and --config win over the checkpoint.
@@ -35,6 +42,7 @@ class Invocation {
   std::vector<std::string> argv_;
   std::map<std::string, std::string> explicit_;
   bool quiet_, print_config_;
+  std::string config_path_;
 };
 
 // The key = value pairs of INI text (as stored in a file's provenance), keys "section.key";
@@ -46,15 +54,27 @@ class Frontend {
   // summary: one paragraph saying what the tool reads and writes (shown by --help).
   Frontend(std::string tool, std::string summary);
   ConfigSchema& schema() { return schema_; }
-  // Parses argv, then runs body; returns the exit status (0 ok, 2 usage, 1 other failure).
+  // One bare word on the command line stands for this key (bin/inspect FILE); any other bare
+  // word stays a usage error.
+  void positional(const std::string& key) { positional_key_ = key; }
+  // A switch without a value (--json), not a configuration key: absent false, given true.
+  void add_flag(const std::string& name, bool* target, const std::string& help) { flags_.push_back({name, target, help}); }
+  // Parses argv, checks the files (Invocation::check_files), then runs body; returns the exit
+  // status (0 ok, 2 usage, 1 other failure).
   int main(int argc, char** argv, const std::function<void(Invocation&)>& body);
   // The same without signal handlers, letting every exception out instead of mapping it to a
   // status, so that a fuzz target can tell gouge errors from the rest. 0 after --help/--version.
   int run(int argc, char** argv, const std::function<void(Invocation&)>& body);
 
  private:
-  std::string tool_, summary_;
+  std::string tool_, summary_, positional_key_;
   ConfigSchema schema_;
+  struct Flag {
+    std::string name;
+    bool* target;
+    std::string help;
+  };
+  std::vector<Flag> flags_;
   bool rethrow_ = false;  // set by run()
 };
 

@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
+#include "config/units.hpp"
 #include "core/error.hpp"
 
 namespace gouge {
@@ -18,10 +20,16 @@ std::string format_double(double v) {
   return buf;
 }
 
+std::string shorten_value(const std::string& text) {
+  constexpr std::size_t kMax = 60;
+  if (text.size() <= kMax) return text;
+  return text.substr(0, kMax) + "...(" + std::to_string(text.size()) + " characters)";
+}
+
 namespace {
 
 [[noreturn]] void bad_value(const std::string& key, const std::string& text, const std::string& why) {
-  throw UsageError("bad value '" + text + "' for " + key + ": " + why);
+  throw UsageError("bad value '" + shorten_value(text) + "' for " + key + ": " + why);
 }
 
 double parse_double(const std::string& key, const std::string& text) {
@@ -44,18 +52,18 @@ void check_range(const std::string& key, const std::string& text, double v, cons
 
 void ConfigSchema::add(const std::string& key, double* target, const std::string& help, Range range,
                        bool persistent) {
-  entries_.push_back({key, help, persistent,
+  push(key, help, persistent,
                       [=](const std::string& t) {
                         const double v = parse_double(key, t);
                         check_range(key, t, v, range);
                         *target = v;
                       },
-                      [=] { return format_double(*target); }});
+                      [=] { return format_double(*target); });
 }
 
 void ConfigSchema::add(const std::string& key, long* target, const std::string& help, Range range,
                        bool persistent) {
-  entries_.push_back({key, help, persistent,
+  push(key, help, persistent,
                       [=](const std::string& t) {
                         char* end = nullptr;
                         const long v = std::strtol(t.c_str(), &end, 10);
@@ -63,11 +71,11 @@ void ConfigSchema::add(const std::string& key, long* target, const std::string& 
                         check_range(key, t, static_cast<double>(v), range);
                         *target = v;
                       },
-                      [=] { return std::to_string(*target); }});
+                      [=] { return std::to_string(*target); });
 }
 
 void ConfigSchema::add(const std::string& key, bool* target, const std::string& help, bool persistent) {
-  entries_.push_back({key, help, persistent,
+  push(key, help, persistent,
                       [=](const std::string& t) {
                         if (t == "true" || t == "1" || t == "yes" || t == "on")
                           *target = true;
@@ -76,11 +84,11 @@ void ConfigSchema::add(const std::string& key, bool* target, const std::string& 
                         else
                           bad_value(key, t, "expected true or false");
                       },
-                      [=] { return std::string(*target ? "true" : "false"); }});
+                      [=] { return std::string(*target ? "true" : "false"); });
 }
 
 void ConfigSchema::add(const std::string& key, Vec3* target, const std::string& help, bool persistent) {
-  entries_.push_back({key, help, persistent,
+  push(key, help, persistent,
                       [=](const std::string& t) {
                         std::string s = t;
                         for (char& c : s)
@@ -94,7 +102,7 @@ void ConfigSchema::add(const std::string& key, Vec3* target, const std::string& 
                       [=] {
                         return format_double((*target)[0]) + "," + format_double((*target)[1]) + "," +
                                format_double((*target)[2]);
-                      }});
+                      });
 }
 
 void ConfigSchema::add(const std::string& key, std::string* target, const std::string& help,
@@ -105,7 +113,7 @@ void ConfigSchema::add(const std::string& key, std::string* target, const std::s
     for (std::size_t k = 0; k < choices.size(); ++k) full_help += (k ? "|" : "") + choices[k];
     full_help += ")";
   }
-  entries_.push_back({key, full_help, persistent,
+  push(key, full_help, persistent,
                       [=](const std::string& t) {
                         if (!choices.empty()) {
                           bool ok = false;
@@ -114,7 +122,44 @@ void ConfigSchema::add(const std::string& key, std::string* target, const std::s
                         }
                         *target = t;
                       },
-                      [=] { return *target; }});
+                      [=] { return *target; });
+}
+
+void ConfigSchema::push(const std::string& key, const std::string& help, bool persistent,
+                        std::function<void(const std::string&)> set, std::function<std::string()> get) {
+  Entry e;
+  e.key = key;
+  e.help = help;
+  e.persistent = persistent;
+  e.set = std::move(set);
+  e.get = std::move(get);
+  e.unit = unit_of_key(key);
+  entries_.push_back(std::move(e));
+}
+
+void ConfigSchema::add_rule(std::vector<std::string> keys, std::function<void()> check) {
+  rules_.push_back({std::move(keys), std::move(check)});
+}
+
+void ConfigSchema::add_input(const std::string& key, std::string* target, const std::string& help) {
+  add(key, target, help, {}, false);
+  entries_.back().role = FileRole::input;
+}
+
+void ConfigSchema::add_output(const std::string& key, std::string* target, const std::string& help,
+                              DeriveOutputs derived) {
+  add(key, target, help, {}, false);
+  entries_.back().role = FileRole::output;
+  if (derived) entries_.back().derived.push_back(std::move(derived));
+}
+
+void ConfigSchema::add_derived_outputs(const std::string& key, DeriveOutputs derived) {
+  for (auto& e : entries_)
+    if (e.key == key && e.role == FileRole::output) {
+      e.derived.push_back(std::move(derived));
+      return;
+    }
+  throw std::logic_error("add_derived_outputs: no output key " + key);
 }
 
 const ConfigSchema::Entry* ConfigSchema::find(const std::string& key) const {
@@ -149,7 +194,7 @@ std::string ConfigSchema::to_ini() const {
     if (!section.empty()) out << "[" << section << "]\n";
     for (const Entry* e : list) {
       const std::string name = section.empty() ? e->key : e->key.substr(section.size() + 1);
-      out << "# " << e->help << "\n" << name << " = " << e->get() << "\n";
+      out << "# " << e->help << (e->unit.empty() ? "" : " (" + e->unit + ")") << "\n" << name << " = " << e->get() << "\n";
     }
     out << "\n";
   }

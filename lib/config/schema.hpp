@@ -20,6 +20,19 @@ struct Range {
   static Range unit() { return {0.0, 1.0, false}; }
 };
 
+// What a string key names, for the check Frontend::main makes before a tool starts
+// (lib/cli/file_guard.hpp): a file the tool reads, or one it writes.
+enum class FileRole { none, input, output };
+
+// A file a tool writes besides an output, named after it: its XDMF sidecar, a rolling restart,
+// or a numbered family ("END.stick[0-9][0-9].h5" with pattern = true: the file name is an
+// fnmatch(3) pattern, the directory is literal).
+struct DerivedOutput {
+  std::string path;
+  bool pattern = false;
+};
+using DeriveOutputs = std::function<std::vector<DerivedOutput>(const std::string& output_path)>;
+
 class ConfigSchema {
  public:
   struct Entry {
@@ -27,6 +40,9 @@ class ConfigSchema {
     bool persistent;  // stored with the simulation state (physics), not a per-run option
     std::function<void(const std::string&)> set;  // throws UsageError naming key and value
     std::function<std::string()> get;
+    FileRole role = FileRole::none;
+    std::vector<DeriveOutputs> derived;  // outputs only: further files named after this one
+    std::string unit;                    // model unit of the value ("" for none), from config/units
   };
 
   void add(const std::string& key, double* target, const std::string& help, Range range = {},
@@ -39,6 +55,25 @@ class ConfigSchema {
   void add(const std::string& key, std::string* target, const std::string& help,
            std::vector<std::string> choices = {}, bool persistent = true);
 
+  // A file the tool reads (never written over by any output of the same command).
+  void add_input(const std::string& key, std::string* target, const std::string& help);
+  // A file the tool writes; `derived` names the files written beside it (evaluated after the
+  // command line and --config are applied, so it may read other settings).
+  void add_output(const std::string& key, std::string* target, const std::string& help,
+                  DeriveOutputs derived = {});
+  // More files derived from an output key registered elsewhere (a protocol's checkpoints).
+  void add_derived_outputs(const std::string& key, DeriveOutputs derived);
+
+  // A rule between keys (contact.mu_dynamic <= contact.mu_static); `check` throws UsageError.
+  // Invocation::apply_base runs the rules once a stored configuration is in place, so that a
+  // file breaking one is named as the culprit.
+  struct Rule {
+    std::vector<std::string> keys;
+    std::function<void()> check;
+  };
+  void add_rule(std::vector<std::string> keys, std::function<void()> check);
+  const std::vector<Rule>& rules() const { return rules_; }
+
   const std::vector<Entry>& entries() const { return entries_; }
   const Entry* find(const std::string& key) const;
   // Applies key=value pairs; an unknown key is a UsageError naming `origin`.
@@ -48,8 +83,15 @@ class ConfigSchema {
   std::string to_ini() const;
 
  private:
+  void push(const std::string& key, const std::string& help, bool persistent,
+            std::function<void(const std::string&)> set, std::function<std::string()> get);
   std::vector<Entry> entries_;
+  std::vector<Rule> rules_;
 };
+
+// A value as error messages quote it: at most 60 characters, longer ones cut with their length
+// said (a 10 MB value in an INI file must not become a 10 MB error line).
+std::string shorten_value(const std::string& text);
 
 // Number formatting that round-trips a double exactly (17 significant digits when needed).
 std::string format_double(double v);

@@ -5,17 +5,24 @@
 
 namespace gouge {
 
+namespace {
+// Plausibility bounds, far outside any physical scene in any sensible unit system, that keep
+// values such as kn = 1e300 or dt_fraction = 1e-300 (a step count beyond 2^63) from
+// reaching the engine.
+constexpr Range kStiffnessRange{0.0, 1e20, true};
+}  // namespace
+
 void SimConfig::register_keys(ConfigSchema& s) {
   s.add("contact.model", &contact.model, "contact law", {"linear", "hertz"});
   s.add("contact.kn", &contact.kn,
         "linear law normal stiffness; a modulus E (k = E (ri+rj)/4) if scale_by_radius",
-        Range::positive());
+        kStiffnessRange);
   s.add("contact.kt", &contact.kt, "linear law tangential stiffness, scaled like kn",
-        Range::non_negative());
+        Range{0.0, kStiffnessRange.max});
   s.add("contact.scale_by_radius", &contact.scale_by_radius,
         "linear law: kn and kt are moduli scaled by the mean radius (ESyS-Particle convention)");
   s.add("contact.youngs_modulus", &contact.youngs_modulus, "hertz law: Young's modulus",
-        Range::positive());
+        kStiffnessRange);
   s.add("contact.poisson_ratio", &contact.poisson_ratio, "hertz law: Poisson ratio",
         Range{-1.0, 0.5, true});
   s.add("contact.mu_static", &contact.mu_static, "static friction coefficient", Range::non_negative());
@@ -26,9 +33,9 @@ void SimConfig::register_keys(ConfigSchema& s) {
   s.add("time.dt", &time.dt, "time step; 0 = dt_fraction of the critical step",
         Range::non_negative());
   s.add("time.dt_fraction", &time.dt_fraction, "time step as a fraction of the critical step",
-        Range{0.0, 10.0, true});
+        Range{1e-6, 10.0});
   s.add("time.safety_fraction", &time.safety_fraction,
-        "largest accepted dt as a fraction of the critical step", Range{0.0, 10.0, true});
+        "largest accepted dt as a fraction of the critical step", Range{1e-6, 10.0});
   s.add("time.allow_unstable", &time.allow_unstable,
         "accept a dt above the safety fraction (for stress tests)");
   s.add("neighbor.skin", &neighbor.skin, "Verlet list skin distance", Range::positive());
@@ -40,6 +47,11 @@ void SimConfig::register_keys(ConfigSchema& s) {
   s.add("body.gravity", &gravity, "body acceleration 'gx,gy,gz'");
   s.add("guard.max_overlap", &guard.max_overlap,
         "stop when an overlap exceeds this fraction of the smaller radius", Range{0.0, 1.0, true});
+  s.add_rule({"contact.mu_static", "contact.mu_dynamic"}, [this] {
+    if (contact.mu_dynamic > contact.mu_static)
+      throw UsageError("contact.mu_dynamic = " + format_double(contact.mu_dynamic) +
+                       " must not exceed contact.mu_static = " + format_double(contact.mu_static));
+  });
   s.add("run.threads", &threads, "OpenMP threads", Range{1, 256}, false);
   s.add("run.skip_idle_rotations", &skip_idle_rotations,
         "do not advance spin and orientation of spheres nothing can turn (frictionless, unbonded, not spinning)",

@@ -1,13 +1,13 @@
 #include "io/checkpoint.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <set>
+#include <utility>
 
+#include "config/units.hpp"
 #include "core/error.hpp"
 #include "io/temporary_file.hpp"
 #include "io/xdmf.hpp"
@@ -25,14 +25,22 @@ std::vector<double> flatten(const std::vector<Vec3>& v) {
   return out;
 }
 
-// An H5MD time-dependent element holding one frame.
+// The H5MD clock of a time-dependent element holding one frame (time in t0).
+void write_frame_clock(const h5::File& f, const std::string& g, const State& s) {
+  h5::write(f, g + "/step", std::vector<std::int64_t>{s.step}, {{1}});
+  h5::write(f, g + "/time", std::vector<double>{s.time}, {{1}});
+  h5::set_attr(f, g + "/time", "unit", std::string(units::kTime));
+}
+
+// An H5MD time-dependent element holding one frame; `unit` (H5MD's attribute on the value
+// dataset) is left out for dimensionless data.
 void write_element(const h5::File& f, const std::string& name, const std::vector<double>& value,
-                   hsize_t width, const State& s) {
+                   hsize_t width, const State& s, const char* unit) {
   const std::string g = kParticles + "/" + name;
   const hsize_t n = s.particles.size();
   h5::write(f, g + "/value", value, {{1, n, width}});
-  h5::write(f, g + "/step", std::vector<std::int64_t>{s.step}, {{1}});
-  h5::write(f, g + "/time", std::vector<double>{s.time}, {{1}});
+  if (unit) h5::set_attr(f, g + "/value", "unit", std::string(unit));
+  write_frame_clock(f, g, s);
 }
 
 }  // namespace
@@ -64,11 +72,13 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   h5::set_attr(f, kParticles + "/box", "boundary", boundary);
   h5::write(f, kParticles + "/box/edges", std::vector<double>(s.box.edges.data(), s.box.edges.data() + 3), {{3}});
 
-  write_element(f, "position", flatten(p.position), 3, s);
-  write_element(f, "velocity", flatten(p.velocity), 3, s);
-  write_element(f, "force", flatten(p.force), 3, s);
-  write_element(f, "angular_velocity", flatten(p.angular_velocity), 3, s);
-  write_element(f, "torque", flatten(p.torque), 3, s);
+  h5::set_attr(f, kParticles + "/box/edges", "unit", std::string(units::kLength));
+
+  write_element(f, "position", flatten(p.position), 3, s, units::kLength);
+  write_element(f, "velocity", flatten(p.velocity), 3, s, units::kVelocity);
+  write_element(f, "force", flatten(p.force), 3, s, units::kForce);
+  write_element(f, "angular_velocity", flatten(p.angular_velocity), 3, s, units::kRate);
+  write_element(f, "torque", flatten(p.torque), 3, s, units::kTorque);
   std::vector<double> q(4 * n), image(3 * n);
   for (std::size_t k = 0; k < n; ++k) {
     q[4 * k] = p.orientation[k].w();
@@ -77,17 +87,14 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
     q[4 * k + 3] = p.orientation[k].z();
     for (int a = 0; a < 3; ++a) image[3 * k + a] = p.image[k][a];
   }
-  write_element(f, "orientation", q, 4, s);
-  {
-    std::vector<std::int64_t> img(image.begin(), image.end());
-    const std::string g = kParticles + "/image";
-    h5::write(f, g + "/value", img, {{1, n, 3}});
-    h5::write(f, g + "/step", std::vector<std::int64_t>{s.step}, {{1}});
-    h5::write(f, g + "/time", std::vector<double>{s.time}, {{1}});
-  }
+  write_element(f, "orientation", q, 4, s, nullptr);
+  h5::write(f, kParticles + "/image/value", std::vector<std::int64_t>(image.begin(), image.end()), {{1, n, 3}});
+  write_frame_clock(f, kParticles + "/image", s);
   h5::write(f, kParticles + "/id", std::vector<std::int64_t>(p.id.begin(), p.id.end()), {{n}});
   h5::write(f, kParticles + "/mass", p.mass, {{n}});
+  h5::set_attr(f, kParticles + "/mass", "unit", std::string(units::kMass));
   h5::write(f, kParticles + "/radius", p.radius, {{n}});
+  h5::set_attr(f, kParticles + "/radius", "unit", std::string(units::kLength));
   h5::write(f, kParticles + "/group", std::vector<std::int32_t>(p.group.begin(), p.group.end()), {{n}});
   h5::set_attr(f, kParticles + "/group", "names", p.group_names);
   std::vector<std::int8_t> kin(n), fixed(n), bond_only(n);
@@ -161,6 +168,14 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   h5::set_attr(f, "/gouge/state", "time", s.time);
   h5::set_attr(f, "/gouge/state", "forces_valid", std::int64_t{s.forces_valid ? 1 : 0});
 
+  using namespace units;
+  const std::pair<const char*, const char*> extension_units[] = {
+      {"/gouge/bonds/rest_vector", kLength},      {"/gouge/bonds/normal_stiffness", kStiffness},
+      {"/gouge/bonds/shear_stiffness", kStiffness}, {"/gouge/contacts/spring", kLength},
+      {"/gouge/wall_contacts/spring", kLength},   {"/gouge/walls/point", kLength},
+      {"/gouge/walls/velocity", kVelocity}};
+  for (const auto& [path, unit] : extension_units) h5::set_attr(f, path, "unit", std::string(unit));
+
   h5::create_group(f, "/parameters");
   for (const auto& [key, value] : parameters) h5::set_attr(f, "/parameters", key, value);
   provenance.write(f);
@@ -198,10 +213,20 @@ std::vector<Vec3> to_vec3(const std::vector<double>& d) {
   return out;
 }
 
+// A 0/1 flag per row; any other value is a damaged or mistaken file, not "true".
+void require_flags(const h5::File& f, const std::string& path, const std::vector<std::int64_t>& v) {
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (v[k] != 0 && v[k] != 1)
+      throw Error(f.path() + ": " + path + " holds " + std::to_string(v[k]) + " at element " + std::to_string(k) +
+                  " (a flag is 0 or 1)");
+}
+
 std::vector<std::int64_t> read_flag(const h5::File& f, const std::string& name, hsize_t n) {
   const std::string path = kParticles + "/" + name;
   if (!h5::exists(f, path)) return std::vector<std::int64_t>(n, 0);
-  return h5::read_ints(f, path, {n});
+  auto v = h5::read_ints(f, path, {n});
+  require_flags(f, path, v);
+  return v;
 }
 
 State read_state(const h5::File& f) {
@@ -347,9 +372,14 @@ State read_state(const h5::File& f) {
     auto spring = h5::read_doubles(f, "/gouge/contacts/spring", {c, 3});
     auto sliding = h5::read_ints(f, "/gouge/contacts/sliding", {c});
     require_finite(f, "/gouge/contacts/spring", spring);
+    require_flags(f, "/gouge/contacts/sliding", sliding);
+    std::set<std::pair<std::int64_t, std::int64_t>> pairs;
     for (std::size_t k = 0; k < c; ++k) {
       lookup(ids[2 * k], "/gouge/contacts/ids");
       lookup(ids[2 * k + 1], "/gouge/contacts/ids");
+      if (!pairs.insert(std::minmax(ids[2 * k], ids[2 * k + 1])).second)
+        throw Error(f.path() + ": /gouge/contacts/ids lists the pair " + std::to_string(ids[2 * k]) + ", " +
+                    std::to_string(ids[2 * k + 1]) + " twice (row " + std::to_string(k) + ")");
       s.contacts.push_back({ids[2 * k], ids[2 * k + 1],
                             {Vec3(spring[3 * k], spring[3 * k + 1], spring[3 * k + 2]),
                              static_cast<std::uint8_t>(sliding[k] ? 1 : 0)}});
@@ -385,7 +415,12 @@ State read_state(const h5::File& f) {
     auto spring = h5::read_doubles(f, "/gouge/wall_contacts/spring", {c, 3});
     auto sliding = h5::read_ints(f, "/gouge/wall_contacts/sliding", {c});
     require_finite(f, "/gouge/wall_contacts/spring", spring);
+    require_flags(f, "/gouge/wall_contacts/sliding", sliding);
+    std::set<std::pair<std::int64_t, std::int64_t>> seen;
     for (std::size_t k = 0; k < c; ++k) {
+      if (!seen.insert({wall[k], particle[k]}).second)
+        throw Error(f.path() + ": /gouge/wall_contacts lists wall " + std::to_string(wall[k]) + " and particle id " +
+                    std::to_string(particle[k]) + " twice (row " + std::to_string(k) + ")");
       if (wall[k] < 0 || wall[k] >= static_cast<std::int64_t>(s.walls.size()))
         throw Error(f.path() + ": wall contact " + std::to_string(k) + " names a wall that does not exist");
       lookup(particle[k], "/gouge/wall_contacts/particle_id");
@@ -406,34 +441,31 @@ State read_state(const h5::File& f) {
 
 }  // namespace
 
+std::string h5_image(const std::string& path, const std::function<void(const h5::File&)>& write_body) {
+  h5::File f = h5::File::create_in_memory(path);
+  write_body(f);
+  std::string bytes = f.image();
+  f.close();
+  return bytes;
+}
+
 void write_atomically(const std::string& path, const std::function<void(const h5::File&)>& write_body) {
-  remove_stale_parts(path);
-  const std::string tmp = temporary_path(path);
-  try {
-    h5::File f = h5::File::create(tmp);
-    write_body(f);
-    f.close();
-    // Make the data durable before the rename publishes it.
-    const int fd = ::open(tmp.c_str(), O_RDONLY);
-    if (fd >= 0) {
-      ::fsync(fd);
-      ::close(fd);
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw Error(path + ": cannot move the finished file into place");
-  } catch (...) {
-    std::remove(tmp.c_str());
-    throw;
-  }
+  PendingOutputs out;
+  out.add(path, h5_image(path, write_body));
+  out.publish();
 }
 
 void write_checkpoint(const std::string& path, const State& state,
                       const std::map<std::string, std::string>& parameters, const Provenance& provenance,
                       const std::vector<const CheckpointPart*>& parts) {
-  write_atomically(path, [&](const h5::File& f) {
-    write_state(f, state, parameters, provenance);
-    for (const auto* part : parts) part->write(f);
-  });
-  write_xdmf_sidecar(path, state);
+  // The checkpoint and its sidecar appear together or not at all.
+  PendingOutputs out;
+  out.add(path, h5_image(path, [&](const h5::File& f) {
+            write_state(f, state, parameters, provenance);
+            for (const auto* part : parts) part->write(f);
+          }));
+  out.add(xdmf_path_for(path), xdmf_sidecar_text(path, state));
+  out.publish();
 }
 
 LoadedCheckpoint read_checkpoint(const std::string& path, const std::vector<CheckpointPart*>& parts) {

@@ -38,15 +38,20 @@ LoadedCheckpoint read_checkpoint(const std::string& path,
                                  const std::vector<CheckpointPart*>& parts = {});
 
 // `parameters` are the persistent configuration values to record (SimConfig and scene keys).
+// The checkpoint and its sidecar PATH.xdmf are published together.
 void write_checkpoint(const std::string& path, const State& state,
                       const std::map<std::string, std::string>& parameters, const Provenance& provenance,
                       const std::vector<const CheckpointPart*>& parts = {});
 
-// Runs write_body on a file created under a temporary name, then renames it to path; on any
-// failure the temporary file is removed and path is left as it was.
 // The H5MD root group (/h5md: version, author, creator, the gouge module) of every output.
 void write_h5md_header(const h5::File& f, const Provenance& provenance);
 
+// The bytes of an HDF5 file built in memory by write_body (errors name `path`).
+std::string h5_image(const std::string& path, const std::function<void(const h5::File&)>& write_body);
+
+// Runs write_body on a file built in memory and writes it to path through a temporary name
+// (PendingOutputs, lib/io/temporary_file.hpp); on any failure, a full disk included, the
+// temporary file is removed and path is left as it was.
 void write_atomically(const std::string& path, const std::function<void(const h5::File&)>& write_body);
 
 }  // namespace gouge

@@ -112,6 +112,12 @@ Handle open_dataset_checked(const File& f, const std::string& path, H5T_class_t 
 
 }  // namespace
 
+hid_t Handle::release() && {
+  const hid_t id = id_;
+  id_ = -1;
+  return id;
+}
+
 Handle& Handle::operator=(Handle&& o) noexcept {
   if (this != &o) {
     this->~Handle();
@@ -151,6 +157,30 @@ File File::create(const std::string& path) {
   return f;
 }
 
+File File::create_in_memory(const std::string& path) {
+  File f;
+  f.path_ = path;
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_fapl_core(fapl.id(), 1 << 20, false);  // grow in 1 MB steps; no backing file
+  // The name only has to be unique among open files: an input of the same name may be open.
+  static long counter = 0;
+  const std::string name = "gouge-memory-" + std::to_string(++counter);
+  f.handle_ = Handle(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()));
+  if (!f.handle_.valid()) throw Error(path + ": cannot create file (in memory)");
+  return f;
+}
+
+std::string File::image() {
+  if (H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL) < 0) throw Error(path_ + ": cannot complete the file");
+  const ssize_t size = H5Fget_file_image(handle_.id(), nullptr, 0);
+  if (size < 0) throw Error(path_ + ": cannot complete the file");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  if (H5Fget_file_image(handle_.id(), bytes.data(), bytes.size()) != size)
+    throw Error(path_ + ": cannot complete the file");
+  return bytes;
+}
+
 File File::open_read(const std::string& path) {
   File f;
   f.path_ = path;
@@ -167,8 +197,11 @@ File File::open_read(const std::string& path) {
 
 void File::flush() { H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL); }
 void File::close() {
-  if (handle_.valid() && H5Fclose(handle_.id()) < 0) throw Error(path_ + ": error while closing");
-  handle_ = Handle(H5I_INVALID_HID);
+  if (!handle_.valid()) return;
+  // The handle is given up first: after a failed H5Fclose the id is not closed again (that
+  // crashed libhdf5 on a full disk).
+  const hid_t id = std::move(handle_).release();
+  if (H5Fclose(id) < 0) throw Error(path_ + ": error while closing");
 }
 
 Handle create_group(const File& f, const std::string& path) {

@@ -21,6 +21,7 @@ class Handle {
   ~Handle();
   hid_t id() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  hid_t release() &&;  // gives up ownership without closing
 
  private:
   hid_t id_ = -1;
@@ -35,7 +36,13 @@ struct Shape {
 class File {
  public:
   static File create(const std::string& path);
+  // A file built in memory (HDF5's core driver, nothing touches the disk); `path` names it in
+  // errors. image() gives its bytes, for lib/io's atomic writers to put on disk themselves:
+  // a disk that fills up then fails in one write(2) with ENOSPC instead of deep inside
+  // HDF5's flush and close.
+  static File create_in_memory(const std::string& path);
   static File open_read(const std::string& path);
+  std::string image();
   const std::string& path() const { return path_; }
   hid_t id() const { return handle_.id(); }
   void flush();

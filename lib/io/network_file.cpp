@@ -1,6 +1,8 @@
 #include "io/network_file.hpp"
 
+#include "config/units.hpp"
 #include "io/checkpoint.hpp"
+#include "io/temporary_file.hpp"
 #include "io/xdmf.hpp"
 
 namespace gouge {
@@ -35,7 +37,8 @@ void write_contact_network(const std::string& path, const ContactNetwork& net, c
   for (const auto& g : net.groups) groups += (groups.empty() ? "" : ",") + g;
 
   const std::string g = "/contact_network";
-  write_atomically(path, [&](const h5::File& f) {
+  PendingOutputs out;  // the network and its sidecar appear together
+  out.add(path, h5_image(path, [&](const h5::File& f) {
     write_h5md_header(f, provenance);
 
     h5::write(f, g + "/points", points, {{2 * c, 3}});
@@ -47,14 +50,19 @@ void write_contact_network(const std::string& path, const ContactNetwork& net, c
     h5::write(f, g + "/strong", strong, {{c}});
     h5::write(f, g + "/branch", branch, {{c, 3}});
     h5::write(f, g + "/contact_point", contact_point, {{c, 3}});
+    using namespace units;
+    const std::pair<const char*, const char*> dataset_units[] = {
+        {"/points", kLength}, {"/fn", kForce}, {"/ft", kForce}, {"/branch", kLength}, {"/contact_point", kLength}};
+    for (const auto& [name, unit] : dataset_units) h5::set_attr(f, g + name, "unit", std::string(unit));
     h5::set_attr(f, g, "step", std::int64_t{net.step});
     h5::set_attr(f, g, "time", net.time);
     h5::set_attr(f, g, "groups", groups);
     h5::set_attr(f, g, "mean_fn", net.mean_fn);
     h5::set_attr(f, g, "strong_fraction", net.strong_fraction());
     provenance.write(f);
-  });
-  write_network_xdmf(path, c, net.time);
+  }));
+  out.add(xdmf_path_for(path), network_xdmf_text(path, c, net.time));
+  out.publish();
 }
 
 }  // namespace gouge

@@ -1,12 +1,8 @@
 #include "io/xdmf.hpp"
 
-#include <cstdio>
-#include <fstream>
 #include <sstream>
 
 #include "config/schema.hpp"
-#include "core/error.hpp"
-#include "io/temporary_file.hpp"
 
 namespace gouge {
 
@@ -33,23 +29,6 @@ std::string base_name(const std::string& path) {
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-void write_text_atomically(const std::string& path, const std::string& text) {
-  remove_stale_parts(path);
-  const std::string tmp = temporary_path(path);
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out.flush()) {
-      std::remove(tmp.c_str());
-      throw Error(path + ": cannot write the XDMF sidecar");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw Error(path + ": cannot move the XDMF sidecar into place");
-  }
-}
-
 struct GridWriter {
   std::ostringstream x;
   GridWriter(const std::string& file, const char* grid, double time) {
@@ -69,7 +48,7 @@ struct GridWriter {
 
 }  // namespace
 
-void write_xdmf_sidecar(const std::string& h5_path, const State& state) {
+std::string xdmf_sidecar_text(const std::string& h5_path, const State& state) {
   const std::size_t n = state.particles.size();
   const std::string file = base_name(h5_path);
   // Time-dependent elements hold one frame (F = 1) in every file the tools write, so the whole
@@ -92,10 +71,10 @@ void write_xdmf_sidecar(const std::string& h5_path, const State& state) {
   g.attribute("force", "Vector", "Node", item(file, "/particles/all/force/value", frame, "Float", 8));
   g.attribute("group", "Scalar", "Node", item(file, "/particles/all/group", nn, "Int", 4));
   g.attribute("id", "Scalar", "Node", item(file, "/particles/all/id", nn, "Int", 8));
-  write_text_atomically(xdmf_path_for(h5_path), g.finish());
+  return g.finish();
 }
 
-void write_network_xdmf(const std::string& h5_path, std::size_t contacts, double time) {
+std::string network_xdmf_text(const std::string& h5_path, std::size_t contacts, double time) {
   const std::string file = base_name(h5_path);
   const std::string c = std::to_string(contacts);
   GridWriter g(file, "contact_network", time);
@@ -107,7 +86,7 @@ void write_network_xdmf(const std::string& h5_path, std::size_t contacts, double
   g.attribute("fn", "Scalar", "Cell", item(file, "/contact_network/fn", c, "Float", 8));
   g.attribute("ft", "Scalar", "Cell", item(file, "/contact_network/ft", c, "Float", 8));
   g.attribute("strong", "Scalar", "Cell", item(file, "/contact_network/strong", c, "Char", 1));
-  write_text_atomically(xdmf_path_for(h5_path), g.finish());
+  return g.finish();
 }
 
 }  // namespace gouge

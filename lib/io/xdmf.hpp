@@ -12,9 +12,9 @@ namespace gouge {
 
 // Path of the sidecar of an HDF5 file: FILE.h5 -> FILE.xdmf.
 std::string xdmf_path_for(const std::string& h5_path);
-// Writes it atomically (temporary name, then rename).
-void write_xdmf_sidecar(const std::string& h5_path, const State& state);
+// The sidecar's text (the writers publish it together with the HDF5 file).
+std::string xdmf_sidecar_text(const std::string& h5_path, const State& state);
 // Sidecar of a contact network file (lib/io/network_file.hpp) holding `contacts` segments.
-void write_network_xdmf(const std::string& h5_path, std::size_t contacts, double time);
+std::string network_xdmf_text(const std::string& h5_path, std::size_t contacts, double time);
 
 }  // namespace gouge

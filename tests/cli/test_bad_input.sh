@@ -10,16 +10,8 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 # An engine-written checkpoint (H5MD time-dependent elements, contact and bond tables).
 "$BIN/shear" -q --in good.h5 --out checkpoint.h5 --duration 0.1 || { echo "cannot run the good scene"; exit 1; }
 
-# edit SOURCE TARGET PYTHON-STATEMENTS: copies SOURCE to TARGET and runs the statements with
-# the file open as f (h5py, mode r+) and numpy as np.
-edit() {
-  cp "$1" "$2"
-  "$PYTHON" -c "
-import h5py, numpy as np
-with h5py.File('$2', 'r+') as f:
-$(printf '%s\n' "$3" | sed 's/^/    /')
-" || { echo "cannot prepare $2"; exit 1; }
-}
+# edit SOURCE TARGET PYTHON-STATEMENTS (h5py file f, numpy np)
+source "$(dirname "${BASH_SOURCE[0]}")/h5_edit.sh"
 
 printf 'precious output\n' >precious.ref
 

@@ -1,0 +1,32 @@
+// The check every tool makes before it starts work: no output is an input (however the path
+// is spelled: ./x.h5, $PWD/x.h5, a/../x.h5, a hard or symbolic link), no two outputs of one
+// command are the same file (derived names such as OUT.xdmf and OUT.restart.h5 included), an
+// output that exists is a regular file, and every output's directory exists and is writable.
+// Frontend::main runs it on the files the schema declares (ConfigSchema::add_input,
+// add_output) before the tool's body; a tool can run it again on names it learns later.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "config/schema.hpp"
+
+namespace gouge {
+
+// One file a command reads or writes; `option` names it in errors ("--out", "--out (sidecar)").
+struct FileUse {
+  std::string option;
+  std::string path;
+  bool pattern = false;  // path's file name is an fnmatch(3) pattern (a numbered family)
+};
+
+// Throws UsageError (exit status 2) with one line naming the file and the problem.
+void check_file_uses(const std::vector<FileUse>& inputs, const std::vector<FileUse>& outputs);
+
+// The inputs and outputs (with their derived names) the schema declares, empty values left out.
+void declared_file_uses(const ConfigSchema& schema, std::vector<FileUse>& inputs, std::vector<FileUse>& outputs);
+
+// The derived output of every checkpoint and network file: its XDMF sidecar (FILE.xdmf). Pass
+// it to ConfigSchema::add_output.
+std::vector<DerivedOutput> xdmf_sidecar_of(const std::string& path);
+
+}  // namespace gouge

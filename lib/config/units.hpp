@@ -1,0 +1,33 @@
+// Model units of the configuration keys and of the quantities the files store, in one place.
+// The engine has no unit system of its own; the gouge scenes use L0 = 150 um, t0 = 1 s,
+// M0 = 1 kg (docs/physics.md), and every dimensional value is in those units.
+#pragma once
+#include <string>
+
+namespace gouge::units {
+
+inline constexpr const char* kLength = "L0";
+inline constexpr const char* kTime = "t0";
+inline constexpr const char* kMass = "M0";
+inline constexpr const char* kVelocity = "L0/t0";
+inline constexpr const char* kAcceleration = "L0/t0^2";
+inline constexpr const char* kRate = "1/t0";
+inline constexpr const char* kForce = "M0 L0/t0^2";
+inline constexpr const char* kTorque = "M0 L0^2/t0^2";
+inline constexpr const char* kStress = "M0/(L0 t0^2)";
+inline constexpr const char* kStiffness = "M0/t0^2";  // force per length
+inline constexpr const char* kDensity = "M0/L0^3";
+inline constexpr const char* kEnergy = "M0 L0^2/t0^2";
+inline constexpr const char* kMomentum = "M0 L0/t0";
+
+}  // namespace gouge::units
+
+namespace gouge {
+
+// The unit of a configuration key ("drive.velocity" -> "L0/t0"); "" for a dimensionless or
+// non-numeric key. Keys are listed in units.cpp.
+std::string unit_of_key(const std::string& key);
+// The unit of a time-series column ("normal_stress" -> stress unit); "" for dimensionless ones.
+std::string unit_of_observable(const std::string& name);
+
+}  // namespace gouge

@@ -1,0 +1,253 @@
+#include "io/inspect.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "config/schema.hpp"
+#include "core/error.hpp"
+#include "io/checkpoint.hpp"
+
+namespace gouge {
+
+namespace {
+
+std::string unit_attr(const h5::File& f, const std::string& path) {
+  return h5::has_attr(f, path, "unit") ? h5::attr_text(f, path, "unit") : "";
+}
+
+// Every dataset of a group as a column of the same length (the slip-event table).
+std::vector<Column> read_table(const h5::File& f, const std::string& group) {
+  std::vector<Column> out;
+  for (const auto& name : h5::member_names(f, group)) {
+    const std::string path = group + "/" + name;
+    out.push_back({name, unit_attr(f, path), h5::read_doubles(f, path, {0})});
+    if (out.back().values.size() != out.front().values.size())
+      throw Error(f.path() + ": " + path + " has a different length from " + group + "/" + out.front().name);
+  }
+  return out;
+}
+
+void read_series(const h5::File& f, FileReport& r) {
+  const auto names = h5::member_names(f, "/observables");
+  if (names.empty()) throw Error(f.path() + ": /observables is empty");
+  for (const auto& name : names) {
+    const std::string g = "/observables/" + name;
+    Column c{name, unit_attr(f, g + "/value"), h5::read_doubles(f, g + "/value", {0})};
+    if (r.series.empty()) {
+      r.series_time = h5::read_doubles(f, g + "/time", {c.values.size()});
+    } else if (c.values.size() != r.series_time.size()) {
+      throw Error(f.path() + ": observable " + name + " has a different length");
+    }
+    r.series.push_back(std::move(c));
+  }
+}
+
+// Stored and default values are written by the same formatter; numbers are compared as
+// numbers all the same, so that a hand-written "6e7" equals "60000000".
+bool same_value(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  char *ea = nullptr, *eb = nullptr;
+  const double x = std::strtod(a.c_str(), &ea), y = std::strtod(b.c_str(), &eb);
+  return !a.empty() && !b.empty() && *ea == '\0' && *eb == '\0' && x == y;
+}
+
+void read_checkpoint_part(const std::string& path, const std::map<std::string, std::string>& defaults, FileReport& r) {
+  const LoadedCheckpoint c = read_checkpoint(path);
+  const Particles& p = c.state.particles;
+  r.has_clock = true;
+  r.step = c.state.step;
+  r.time = c.state.time;
+  r.particles = p.size();
+  r.contacts = c.state.contacts.size();
+  r.bonds = c.state.bonds.size();
+  r.walls = c.state.walls.size();
+  std::vector<std::size_t> count(p.group_names.size(), 0);
+  for (std::size_t k = 0; k < p.size(); ++k) ++count[p.group[k]];
+  for (std::size_t g = 0; g < count.size(); ++g) r.groups.push_back({p.group_names[g], count[g]});
+  for (int a = 0; a < 3; ++a) {
+    r.edges[a] = c.state.box.edges[a];
+    r.boundary.push_back(c.state.box.periodic[a] ? "periodic" : "none");
+  }
+  for (const auto& [key, value] : c.parameters) {
+    const auto it = defaults.find(key);
+    if (it == defaults.end())
+      r.unknown.push_back(key);
+    else if (!same_value(value, it->second))
+      r.changed[key] = {value, it->second};
+  }
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char ch : s) {
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += static_cast<char>(ch);
+    } else if (ch < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", ch);
+      out += buf;
+    } else {
+      out += static_cast<char>(ch);
+    }
+  }
+  return out + "\"";
+}
+
+std::string json_number(double v) { return std::isfinite(v) ? format_double(v) : "null"; }
+
+std::pair<double, double> range_of(const std::vector<double>& v) {
+  if (v.empty()) return {NAN, NAN};
+  double lo = v.front(), hi = v.front();
+  for (double x : v) {
+    if (std::isnan(x)) return {NAN, NAN};
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  return {lo, hi};
+}
+
+}  // namespace
+
+FileReport inspect_file(const std::string& path, const std::map<std::string, std::string>& defaults) {
+  FileReport r;
+  r.path = path;
+  {
+    const h5::File f = h5::File::open_read(path);
+    if (h5::exists(f, "/contact_network")) {
+      r.kind = "network";
+      const std::string g = "/contact_network";
+      r.network_contacts = h5::read_doubles(f, g + "/fn", {0}).size();
+      r.has_clock = true;
+      r.step = h5::attr_int(f, g, "step");
+      r.time = h5::attr_double(f, g, "time");
+      r.network_groups = h5::has_attr(f, g, "groups") ? h5::attr_text(f, g, "groups") : "";
+      r.mean_fn = h5::attr_double(f, g, "mean_fn");
+      r.strong_fraction = h5::attr_double(f, g, "strong_fraction");
+    } else if (h5::exists(f, "/particles")) {
+      r.kind = h5::exists(f, "/gouge/run") ? "restart checkpoint" : "checkpoint";
+    } else if (h5::exists(f, "/observables")) {
+      r.kind = "series";
+    } else {
+      throw Error(path + ": neither a checkpoint, a series nor a contact network (no /particles, /observables or "
+                         "/contact_network)");
+    }
+    if (h5::exists(f, "/observables")) read_series(f, r);
+    if (h5::exists(f, "/gouge/slip_events")) r.events = read_table(f, "/gouge/slip_events");
+    r.has_provenance = h5::exists(f, "/gouge/provenance");
+    if (r.has_provenance) r.provenance = Provenance::read(f);
+  }
+  if (r.kind == "checkpoint" || r.kind == "restart checkpoint") read_checkpoint_part(path, defaults, r);
+  return r;
+}
+
+std::string report_text(const FileReport& r) {
+  std::ostringstream out;
+  out << "file: " << r.path << "\nkind: " << r.kind << "\n";
+  if (r.has_clock) out << "step: " << r.step << "\ntime: " << format_double(r.time) << " t0\n";
+  if (r.particles) {
+    out << "particles: " << r.particles << " (";
+    for (std::size_t g = 0; g < r.groups.size(); ++g)
+      out << (g ? ", " : "") << r.groups[g].first << " " << r.groups[g].second;
+    out << ")\nbox: " << format_double(r.edges[0]) << " x " << format_double(r.edges[1]) << " x "
+        << format_double(r.edges[2]) << " L0 (" << r.boundary[0] << ", " << r.boundary[1] << ", " << r.boundary[2]
+        << ")\ncontacts: " << r.contacts << ", bonds: " << r.bonds << ", walls: " << r.walls << "\n";
+    out << "parameters that differ from the defaults: " << r.changed.size() << "\n";
+    for (const auto& [key, v] : r.changed) out << "  " << key << " = " << v.first << " (default " << v.second << ")\n";
+    for (const auto& key : r.unknown) out << "  " << key << ": no built-in default (another tool's key)\n";
+  }
+  if (r.kind == "network")
+    out << "network contacts: " << r.network_contacts << " (groups: " << (r.network_groups.empty() ? "all" : r.network_groups)
+        << ")\nmean normal force: " << format_double(r.mean_fn) << " M0 L0/t0^2\nstrong fraction: "
+        << format_double(r.strong_fraction) << "\n";
+  if (!r.series.empty()) {
+    const auto t = range_of(r.series_time);
+    out << "series: " << r.series_time.size() << " rows, t = " << format_double(t.first) << " .. "
+        << format_double(t.second) << " t0\n";
+    for (const auto& c : r.series) {
+      const auto range = range_of(c.values);
+      out << "  " << c.name << (c.unit.empty() ? "" : " [" + c.unit + "]") << ": " << format_double(range.first)
+          << " .. " << format_double(range.second) << "\n";
+    }
+  }
+  if (!r.events.empty()) {
+    const std::size_t rows = r.events.front().values.size();
+    out << "slip events: " << rows << "\n ";
+    for (const auto& c : r.events) out << " " << c.name << (c.unit.empty() ? "" : " [" + c.unit + "]");
+    out << "\n";
+    for (std::size_t k = 0; k < rows; ++k) {
+      out << " ";
+      for (const auto& c : r.events) out << " " << format_double(c.values[k]);
+      out << "\n";
+    }
+  }
+  if (r.has_provenance) {
+    out << "provenance:\n";
+    std::istringstream lines(r.provenance.text());
+    for (std::string line; std::getline(lines, line);) out << "  " << line << "\n";
+  }
+  return out.str();
+}
+
+std::string report_json(const FileReport& r) {
+  std::ostringstream o;
+  o << "{\n  \"file\": " << json_string(r.path) << ",\n  \"kind\": " << json_string(r.kind);
+  if (r.has_clock) o << ",\n  \"step\": " << r.step << ",\n  \"time\": " << json_number(r.time);
+  if (r.particles) {
+    o << ",\n  \"particles\": " << r.particles << ",\n  \"groups\": {";
+    for (std::size_t g = 0; g < r.groups.size(); ++g)
+      o << (g ? ", " : "") << json_string(r.groups[g].first) << ": " << r.groups[g].second;
+    o << "},\n  \"box\": {\"edges\": [" << json_number(r.edges[0]) << ", " << json_number(r.edges[1]) << ", "
+      << json_number(r.edges[2]) << "], \"boundary\": [" << json_string(r.boundary[0]) << ", "
+      << json_string(r.boundary[1]) << ", " << json_string(r.boundary[2]) << "], \"unit\": \"L0\"}";
+    o << ",\n  \"contacts\": " << r.contacts << ",\n  \"bonds\": " << r.bonds << ",\n  \"walls\": " << r.walls;
+    o << ",\n  \"changed_parameters\": {";
+    bool first = true;
+    for (const auto& [key, v] : r.changed) {
+      o << (first ? "" : ", ") << "\n    " << json_string(key) << ": {\"value\": " << json_string(v.first)
+        << ", \"default\": " << json_string(v.second) << "}";
+      first = false;
+    }
+    o << "}";
+  }
+  if (r.kind == "network")
+    o << ",\n  \"network\": {\"contacts\": " << r.network_contacts << ", \"groups\": " << json_string(r.network_groups)
+      << ", \"mean_fn\": " << json_number(r.mean_fn) << ", \"strong_fraction\": " << json_number(r.strong_fraction) << "}";
+  if (!r.series.empty()) {
+    const auto t = range_of(r.series_time);
+    o << ",\n  \"series\": {\"rows\": " << r.series_time.size() << ", \"time\": [" << json_number(t.first) << ", "
+      << json_number(t.second) << "], \"columns\": {";
+    for (std::size_t k = 0; k < r.series.size(); ++k) {
+      const auto range = range_of(r.series[k].values);
+      o << (k ? ", " : "") << "\n    " << json_string(r.series[k].name) << ": {\"unit\": " << json_string(r.series[k].unit)
+        << ", \"min\": " << json_number(range.first) << ", \"max\": " << json_number(range.second) << "}";
+    }
+    o << "}}";
+  }
+  if (!r.events.empty()) {
+    o << ",\n  \"slip_events\": {";
+    for (std::size_t k = 0; k < r.events.size(); ++k) {
+      o << (k ? ", " : "") << "\n    " << json_string(r.events[k].name) << ": [";
+      for (std::size_t i = 0; i < r.events[k].values.size(); ++i) o << (i ? ", " : "") << json_number(r.events[k].values[i]);
+      o << "]";
+    }
+    o << "}";
+  }
+  if (r.has_provenance) {
+    const Provenance& p = r.provenance;
+    o << ",\n  \"provenance\": {\"tool\": " << json_string(p.tool) << ", \"version\": " << json_string(p.version)
+      << ", \"command_line\": " << json_string(p.command_line) << ", \"seed\": " << json_string(p.seed)
+      << ", \"parents\": [";
+    for (std::size_t k = 0; k < p.parents.size(); ++k)
+      o << (k ? ", " : "") << "{\"path\": " << json_string(p.parents[k].path) << ", \"sha256\": "
+        << json_string(p.parents[k].sha256) << ", \"provenance\": " << json_string(p.parents[k].provenance_text) << "}";
+    o << "]}";
+  }
+  o << "\n}\n";
+  return o.str();
+}
+
+}  // namespace gouge

@@ -1,0 +1,48 @@
+// What a file the tools wrote holds, for bin/inspect: its kind (checkpoint, series, contact
+// network), clock, particles and groups, box, the parameters that differ from the defaults,
+// the provenance chain, the series columns with their ranges and the slip-event table; as
+// text for people or as JSON for scripts. Reading checks the file as every tool does (a
+// damaged file is an Error naming it).
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "io/provenance.hpp"
+
+namespace gouge {
+
+struct Column {
+  std::string name, unit;
+  std::vector<double> values;
+};
+
+struct FileReport {
+  std::string path, kind;  // kind: "checkpoint", "restart checkpoint", "series", "network"
+  bool has_clock = false;
+  std::int64_t step = 0;
+  double time = 0.0;
+  // checkpoints
+  std::size_t particles = 0, contacts = 0, bonds = 0, walls = 0;
+  std::vector<std::pair<std::string, std::size_t>> groups;  // name, members
+  double edges[3] = {0, 0, 0};
+  std::vector<std::string> boundary;
+  std::map<std::string, std::pair<std::string, std::string>> changed;  // key -> (value, default)
+  std::vector<std::string> unknown;                                  // stored keys without a default
+  // series: one column per observable (rows share the time of the first); slip events
+  std::vector<double> series_time;
+  std::vector<Column> series, events;
+  // network
+  std::size_t network_contacts = 0;
+  std::string network_groups;
+  double mean_fn = 0.0, strong_fraction = 0.0;
+  bool has_provenance = false;
+  Provenance provenance;
+};
+
+// `defaults`: the persistent keys at their built-in values (a schema of every tool's keys).
+FileReport inspect_file(const std::string& path, const std::map<std::string, std::string>& defaults);
+std::string report_text(const FileReport& r);
+std::string report_json(const FileReport& r);
+
+}  // namespace gouge

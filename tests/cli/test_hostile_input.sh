@@ -1,0 +1,76 @@
+#!/bin/bash
+# Issue 11: options and files that used to be accepted, echoed at length or mis-reported.
+# Each case: the exit status (2 usage, 1 bad file), one line on stderr matching a pattern
+# (naming the file where a file is at fault), and no output written.
+set -uo pipefail
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+data="$EXAMPLES/../data"
+
+"$PYTHON" "$EXAMPLES/two_sphere_scene.py" --out good.h5 >/dev/null || { echo "cannot build the scene"; exit 1; }
+cp "$data/prepared/quick-sheared.h5" sheared.h5
+
+# expect NAME STATUS PATTERN COMMAND...: runs COMMAND in a fresh directory holding the *.h5
+# and *.ini files made so far (under 5 s), then checks status, one line, pattern, no output.
+expect() {
+  local name=$1 want=$2 pattern=$3
+  shift 3
+  local dir="case-$name"
+  mkdir "$dir" && cp ./*.h5 ./*.ini "$dir/" 2>/dev/null
+  local before status=0
+  before=$(cd "$dir" && ls -A | sort)
+  (cd "$dir" && timeout 5 "$@" >"../$name.stdout" 2>"../$name.stderr") || status=$?
+  [ "$status" = "$want" ] || fail "$name: exit status $status, expected $want: $(head -c 300 "$name.stderr")"
+  [ "$(awk 'END { print NR }' "$name.stderr")" = 1 ] || fail "$name: stderr is not one line: $(head -c 600 "$name.stderr")"
+  [ "$(wc -c <"$name.stderr")" -lt 1000 ] || fail "$name: stderr is $(wc -c <"$name.stderr") bytes long"
+  grep -Eq -- "$pattern" "$name.stderr" || fail "$name: stderr does not match /$pattern/: $(head -c 600 "$name.stderr")"
+  [ "$(cd "$dir" && ls -A | sort)" = "$before" ] || fail "$name: files appeared: $(cd "$dir" && ls -A)"
+  rm -rf "$dir"
+}
+shear=("$BIN/shear" -q --in good.h5 --out out.h5 --duration 0.01)
+
+# edit SOURCE TARGET PYTHON-STATEMENTS (h5py file f, numpy np)
+source "$(dirname "${BASH_SOURCE[0]}")/h5_edit.sh"
+
+# --- Defect 12: words that belong to no option, and abbreviations.
+expect stray-file 2 "unexpected argument 'extra\.h5'" "${shear[@]}" extra.h5
+expect spaced-list 2 "unexpected argument '0\.206'" "${shear[@]}" --output.checkpoint_times 0.203, 0.206
+expect abbreviation 2 "'--dur'" "$BIN/shear" -q --in good.h5 --out out.h5 --dur 0.01
+
+# --- --config that is not a small regular file.
+mkdir somedir
+expect config-directory 2 'somedir.*not a regular file' "${shear[@]}" --config ../somedir
+expect config-device 2 '/dev/zero.*not a regular file' "${shear[@]}" --config /dev/zero
+head -c 2000000 /dev/zero | tr '\0' '#' >huge.ini
+expect config-too-large 2 'huge\.ini.*larger than' "${shear[@]}" --config huge.ini
+rm huge.ini
+# A bad value of 500 kB (under the bound) is quoted in part only.
+{ printf '[contact]\nkn = '; head -c 500000 /dev/zero | tr '\0' 'a'; printf '\n'; } >long_value.ini
+expect long-bad-value 2 "long_value\.ini.*'a+\.\.\..*500000 characters.*contact\.kn" "${shear[@]}" --config long_value.ini
+rm long_value.ini
+
+# --- Implausible physics values (defect 8, configuration half).
+expect huge-kn 2 'contact\.kn.*1e300|1e300.*contact\.kn' "${shear[@]}" --contact.kn 1e300
+expect tiny-dt-fraction 2 'time\.dt_fraction' "${shear[@]}" --time.dt_fraction 1e-300
+
+# --- Bad checkpoints: exit 1, naming the file.
+edit good.h5 kinematic5.h5 "f['particles/all/kinematic'] = np.array([5, 0], dtype=np.int8)"
+expect flag-kinematic-5 1 'kinematic5\.h5.*kinematic.*5' "$BIN/shear" -q --in kinematic5.h5 --out out.h5 --duration 0.01
+edit sheared.h5 sliding7.h5 "f['gouge/contacts/sliding'][0] = 7"
+expect flag-sliding-7 1 'sliding7\.h5.*sliding.*7' "$BIN/shear" -q --in sliding7.h5 --out out.h5 --duration 0.002
+edit sheared.h5 duplicate_contact.h5 "
+ids = f['gouge/contacts/ids'][()]; spring = f['gouge/contacts/spring'][()]; sl = f['gouge/contacts/sliding'][()]
+for name, v in (('ids', ids), ('spring', spring), ('sliding', sl)):
+    del f['gouge/contacts/' + name]
+    f['gouge/contacts/' + name] = np.concatenate([v, v[:1]])"
+expect duplicate-contact 1 'duplicate_contact\.h5.*twice' "$BIN/shear" -q --in duplicate_contact.h5 --out out.h5 --duration 0.002
+edit good.h5 mu_pair.h5 "f['parameters'].attrs['contact.mu_dynamic'] = '0.9'; f['parameters'].attrs['contact.mu_static'] = '0.5'"
+expect stored-mu-pair 1 'mu_pair\.h5.*mu_dynamic' "$BIN/shear" -q --in mu_pair.h5 --out out.h5 --duration 0.01
+# The same pair given on the command line stays a usage error.
+expect given-mu-pair 2 'mu_dynamic' "${shear[@]}" --contact.mu_dynamic 0.9 --contact.mu_static 0.5
+
+# The good scene still runs through the same harness' commands.
+"${shear[@]}" >/dev/null 2>good.stderr || fail "the good scene fails: $(cat good.stderr)"
+
+echo "hostile-input checks: $failures failed"
+[ "$failures" = 0 ]

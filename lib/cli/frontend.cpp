@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <iostream>
 #include <sstream>
 
@@ -173,20 +174,25 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
     all.add(generic).add(settings);
 
     po::variables_map cli;
+    std::optional<std::string> bare_word;
     try {
       // No guessing: an abbreviation (--dur) that means --duration today would silently mean
       // another option once one with the same prefix is added.
       const auto style = po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
-      po::positional_options_description bare;
-      if (!positional_key_.empty()) bare.add(positional_key_.c_str(), 1);
-      const po::parsed_options parsed =
-          po::command_line_parser(argc, argv).options(all).style(style).positional(bare).run();
-      // Boost keeps words that belong to no option aside; each is a mistake (a list written
-      // with spaces, "--output.checkpoint_times 0.2, 0.3", or a file name without its option).
-      for (const auto& o : parsed.options)
-        if (o.string_key.empty())
-          throw UsageError("unexpected argument '" + shorten_value(o.original_tokens.empty() ? std::string() : o.original_tokens.front()) +
-                           "' (every value follows its --option; lists are written without spaces: 1,2.5)");
+      const po::parsed_options parsed = po::command_line_parser(argc, argv).options(all).style(style).run();
+      // Boost keeps words that belong to no option aside. Except for the one a tool declares
+      // (Frontend::positional), each is a mistake: a list written with spaces
+      // ("--output.checkpoint_times 0.2, 0.3") or a file name without its option.
+      for (const auto& o : parsed.options) {
+        if (!o.string_key.empty()) continue;
+        const std::string word = o.original_tokens.empty() ? std::string() : o.original_tokens.front();
+        if (!positional_key_.empty() && !bare_word) {
+          bare_word = word;
+          continue;
+        }
+        throw UsageError("unexpected argument '" + shorten_value(word) +
+                         "' (every value follows its --option; lists are written without spaces: 1,2.5)");
+      }
       po::store(parsed, cli);
     } catch (const po::error& e) {
       throw UsageError(e.what());
@@ -204,6 +210,11 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
     std::map<std::string, std::string> values;
     for (const auto& e : schema_.entries())
       if (cli.count(e.key)) values[e.key] = cli[e.key].as<std::string>();
+    if (bare_word) {
+      if (values.count(positional_key_))
+        throw UsageError("unexpected argument '" + shorten_value(*bare_word) + "' (--" + positional_key_ + " is given)");
+      values[positional_key_] = *bare_word;
+    }
     std::string config_path;
     if (cli.count("config")) {
       const std::string path = config_path = cli["config"].as<std::string>();

@@ -29,7 +29,7 @@ std::vector<double> flatten(const std::vector<Vec3>& v) {
 void write_frame_clock(const h5::File& f, const std::string& g, const State& s) {
   h5::write(f, g + "/step", std::vector<std::int64_t>{s.step}, {{1}});
   h5::write(f, g + "/time", std::vector<double>{s.time}, {{1}});
-  h5::set_attr(f, g + "/time", "unit", std::string(units::kTime));
+  h5::set_unit(f, g + "/time", units::kTime);
 }
 
 // An H5MD time-dependent element holding one frame; `unit` (H5MD's attribute on the value
@@ -39,7 +39,7 @@ void write_element(const h5::File& f, const std::string& name, const std::vector
   const std::string g = kParticles + "/" + name;
   const hsize_t n = s.particles.size();
   h5::write(f, g + "/value", value, {{1, n, width}});
-  if (unit) h5::set_attr(f, g + "/value", "unit", std::string(unit));
+  if (unit) h5::set_unit(f, g + "/value", unit);
   write_frame_clock(f, g, s);
 }
 
@@ -70,9 +70,15 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   std::vector<std::string> boundary;
   for (bool per : s.box.periodic) boundary.push_back(per ? "periodic" : "none");
   h5::set_attr(f, kParticles + "/box", "boundary", boundary);
-  h5::write(f, kParticles + "/box/edges", std::vector<double>(s.box.edges.data(), s.box.edges.data() + 3), {{3}});
+  // The box as a time-dependent element holding the edge matrix diag(L_x, L_y, L_z): H5MD's
+  // triclinic form of a cuboid, which MDAnalysis's H5MD reader needs (a fixed edge vector
+  // gives it no box). read_state takes both forms.
+  std::vector<double> edge_matrix(9, 0.0);
+  for (int a = 0; a < 3; ++a) edge_matrix[4 * a] = s.box.edges[a];
+  h5::write(f, kParticles + "/box/edges/value", edge_matrix, {{1, 3, 3}});
+  h5::set_unit(f, kParticles + "/box/edges/value", units::kLength);
+  write_frame_clock(f, kParticles + "/box/edges", s);
 
-  h5::set_attr(f, kParticles + "/box/edges", "unit", std::string(units::kLength));
 
   write_element(f, "position", flatten(p.position), 3, s, units::kLength);
   write_element(f, "velocity", flatten(p.velocity), 3, s, units::kVelocity);
@@ -92,9 +98,9 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   write_frame_clock(f, kParticles + "/image", s);
   h5::write(f, kParticles + "/id", std::vector<std::int64_t>(p.id.begin(), p.id.end()), {{n}});
   h5::write(f, kParticles + "/mass", p.mass, {{n}});
-  h5::set_attr(f, kParticles + "/mass", "unit", std::string(units::kMass));
+  h5::set_unit(f, kParticles + "/mass", units::kMass);
   h5::write(f, kParticles + "/radius", p.radius, {{n}});
-  h5::set_attr(f, kParticles + "/radius", "unit", std::string(units::kLength));
+  h5::set_unit(f, kParticles + "/radius", units::kLength);
   h5::write(f, kParticles + "/group", std::vector<std::int32_t>(p.group.begin(), p.group.end()), {{n}});
   h5::set_attr(f, kParticles + "/group", "names", p.group_names);
   std::vector<std::int8_t> kin(n), fixed(n), bond_only(n);
@@ -174,7 +180,7 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
       {"/gouge/bonds/shear_stiffness", kStiffness}, {"/gouge/contacts/spring", kLength},
       {"/gouge/wall_contacts/spring", kLength},   {"/gouge/walls/point", kLength},
       {"/gouge/walls/velocity", kVelocity}};
-  for (const auto& [path, unit] : extension_units) h5::set_attr(f, path, "unit", std::string(unit));
+  for (const auto& [path, unit] : extension_units) h5::set_unit(f, path, unit);
 
   h5::create_group(f, "/parameters");
   for (const auto& [key, value] : parameters) h5::set_attr(f, "/parameters", key, value);
@@ -229,6 +235,27 @@ std::vector<std::int64_t> read_flag(const h5::File& f, const std::string& name, 
   return v;
 }
 
+// box/edges: the fixed vector (L_x, L_y, L_z) of H5MD 1.1 (hand-written scenes, files of
+// earlier versions), or a time-dependent element whose last frame is the 3 x 3 edge matrix;
+// that must be diagonal, as the engine's box is a cuboid.
+std::vector<double> read_box_edges(const h5::File& f) {
+  const std::string path = kParticles + "/box/edges";
+  if (!h5::exists(f, path + "/value")) {
+    auto v = h5::read_doubles(f, path, {3});
+    require_finite(f, path, v);
+    return v;
+  }
+  auto m = h5::read_doubles(f, path + "/value", {0, 3, 3});
+  if (m.size() < 9) throw Error(f.path() + ": " + path + "/value holds no frame");
+  m.erase(m.begin(), m.end() - 9);
+  require_finite(f, path + "/value", m);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      if (a != b && m[3 * a + b] != 0.0)
+        throw Error(f.path() + ": " + path + "/value is not a diagonal matrix (only cuboid boxes are supported)");
+  return {m[0], m[4], m[8]};
+}
+
 State read_state(const h5::File& f) {
   if (!h5::exists(f, "/h5md")) throw Error(f.path() + ": not an H5MD file (no /h5md group)");
   if (!h5::has_attr(f, "/h5md/modules/gouge", "version"))
@@ -253,8 +280,7 @@ State read_state(const h5::File& f) {
   Particles& p = s.particles;
   p.resize(n);
 
-  auto box_edges = h5::read_doubles(f, kParticles + "/box/edges", {3});
-  require_finite(f, kParticles + "/box/edges", box_edges);
+  const std::vector<double> box_edges = read_box_edges(f);
   for (int a = 0; a < 3; ++a) {
     if (!(box_edges[a] > 0.0)) throw Error(f.path() + ": box edges must be positive");
     s.box.edges[a] = box_edges[a];

@@ -265,6 +265,15 @@ void set_attr(const File& f, const std::string& object, const std::string& name,
   write_attr(f, object, name, t.id(), space.id(), padded.data());
 }
 
+void set_unit(const File& f, const std::string& object, const std::string& unit) {
+  Handle t(H5Tcopy(H5T_C_S1));
+  H5Tset_size(t.id(), H5T_VARIABLE);
+  H5Tset_cset(t.id(), H5T_CSET_UTF8);
+  Handle space(H5Screate(H5S_SCALAR));
+  const char* text = unit.c_str();
+  write_attr(f, object, "unit", t.id(), space.id(), &text);
+}
+
 void set_attr(const File& f, const std::string& object, const std::string& name, double value) {
   Handle space(H5Screate(H5S_SCALAR));
   write_attr(f, object, name, H5T_NATIVE_DOUBLE, space.id(), &value);

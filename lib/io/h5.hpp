@@ -62,6 +62,9 @@ void write(const File& f, const std::string& path, const std::vector<std::int8_t
 void write_string(const File& f, const std::string& path, const std::string& text);
 void set_attr(const File& f, const std::string& object, const std::string& name, const std::string& value);
 void set_attr(const File& f, const std::string& object, const std::string& name, double value);
+// H5MD's `unit` attribute: a variable-length UTF-8 string, which h5py hands to Python readers
+// as str (MDAnalysis looks units up by str; a fixed-length string arrives as bytes).
+void set_unit(const File& f, const std::string& object, const std::string& unit);
 void set_attr(const File& f, const std::string& object, const std::string& name, std::int64_t value);
 void set_attr(const File& f, const std::string& object, const std::string& name,
               const std::vector<std::string>& values);

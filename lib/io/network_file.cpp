@@ -53,7 +53,7 @@ void write_contact_network(const std::string& path, const ContactNetwork& net, c
     using namespace units;
     const std::pair<const char*, const char*> dataset_units[] = {
         {"/points", kLength}, {"/fn", kForce}, {"/ft", kForce}, {"/branch", kLength}, {"/contact_point", kLength}};
-    for (const auto& [name, unit] : dataset_units) h5::set_attr(f, g + name, "unit", std::string(unit));
+    for (const auto& [name, unit] : dataset_units) h5::set_unit(f, g + name, unit);
     h5::set_attr(f, g, "step", std::int64_t{net.step});
     h5::set_attr(f, g, "time", net.time);
     h5::set_attr(f, g, "groups", groups);

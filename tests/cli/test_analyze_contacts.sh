@@ -45,7 +45,7 @@ with h5py.File("state.h5", "r") as f:
     r, m, ids, group = p["radius"][()], p["mass"][()], p["id"][()], p["group"][()]
     kinematic = p["kinematic"][()].astype(bool)
     grains = [text(n) for n in p["group"].attrs["names"]].index("grains")
-    edges = p["box/edges"][()]
+    edges = np.diag(p["box/edges/value"][-1])
     periodic = np.array([text(b) == "periodic" for b in p["box"].attrs["boundary"]])
     par = {k: text(val) for k, val in f["parameters"].attrs.items()}
     history = {(int(a), int(b)): (s, int(sl)) for (a, b), s, sl in

@@ -52,7 +52,15 @@ with h5py.File("out.h5", "r") as f:
     box = p["box"]
     check(int(box.attrs["dimension"]) == 3, "box@dimension should be 3")
     check([text(b) for b in box.attrs["boundary"]] == ["periodic", "none", "periodic"], "box@boundary")
-    check(box["edges"].shape == (3,) and box["edges"].dtype == np.float64, "box/edges should be float64 (3)")
+    # A time-dependent element holding diag(edges), with its unit (MDAnalysis reads this form).
+    e = box["edges"]
+    check(isinstance(e, h5py.Group) and e["value"].shape == (1, 3, 3) and e["value"].dtype == np.float64,
+          "box/edges/value should be float64 (1, 3, 3)")
+    check(np.count_nonzero(e["value"][0] - np.diag(np.diag(e["value"][0]))) == 0, "box/edges/value should be diagonal")
+    check(text(e["value"].attrs["unit"]) == "L0" and text(p["position/value"].attrs["unit"]) == "L0",
+          "box and position should carry the unit L0")
+    check(text(p["velocity/value"].attrs["unit"]) == "L0/t0" and text(p["position/time"].attrs["unit"]) == "t0",
+          "velocity and time units")
 
     step = int(f["gouge/state"].attrs["step"])
     time = float(f["gouge/state"].attrs["time"])
@@ -104,7 +112,7 @@ with h5py.File("out.h5", "r") as f:
     row = {int(i): k for k, i in enumerate(ids)}
     x = p["position/value"][-1]
     r = p["radius"][()]
-    edges = box["edges"][()]
+    edges = np.diag(box["edges/value"][-1])
     periodic = np.array([True, False, True])
     for (a, b), s in zip(c["ids"][()], c["spring"][()]):
         d = x[row[b]] - x[row[a]]

@@ -37,7 +37,7 @@ with h5py.File("end.h5") as f:
     n = len(p["radius"])
     names = [x.decode() if isinstance(x, bytes) else x for x in p["group"].attrs["names"]]
     counts = {name: int(np.sum(p["group"][()] == k)) for k, name in enumerate(names)}
-    edges = list(p["box/edges"][()])
+    edges = [float(e) for e in np.diag(p["box/edges/value"][-1])]
     step = int(f["gouge/state"].attrs["step"])
     contacts = len(f["gouge/contacts/ids"])
     tool = f["gouge/provenance"].attrs["tool"]

@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
     for (Index i : servo.members()) result.particles.velocity[i] = Vec3::Zero();
     Provenance prov = inv.provenance();
     prov.seed = std::to_string(seed);
-    write_checkpoint(out, result, s.persistent_values(), prov);
+    const TimeStepRecord step_record(sim.dt());
+    write_checkpoint(out, result, s.persistent_values(), prov, {&step_record});
     std::printf("particles: %zu (gouge %zu)\nbox: %g x %g x %g\ncompaction time: %g (%lld steps, dt %g)\n",
                 result.particles.size(), gouge_members.size(), result.box.edges[0], result.box.edges[1],
                 result.box.edges[2], k * sim.dt(), static_cast<long long>(k), sim.dt());

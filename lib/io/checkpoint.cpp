@@ -45,6 +45,11 @@ void write_element(const h5::File& f, const std::string& name, const std::vector
 
 }  // namespace
 
+void TimeStepRecord::write(const h5::File& f) const {
+  h5::create_group(f, "/gouge/state");
+  h5::set_attr(f, "/gouge/state", "dt", dt);
+}
+
 void write_h5md_header(const h5::File& f, const Provenance& provenance) {
   h5::create_group(f, "/h5md");
   h5::set_attr(f, "/h5md", "version", std::vector<std::int32_t>{1, 1});

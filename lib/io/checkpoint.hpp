@@ -25,6 +25,17 @@ struct CheckpointPart {
   virtual std::unique_ptr<CheckpointPart> clone() const = 0;
 };
 
+// The time step the writer integrated with, as /gouge/state@dt (/parameters keeps
+// time.dt = 0 when the step follows from time.dt_fraction, so the step itself is recorded
+// here). Informational: a reader computes its own step from the configuration.
+struct TimeStepRecord : CheckpointPart {
+  explicit TimeStepRecord(double step_length) : dt(step_length) {}
+  double dt;
+  void write(const h5::File& f) const override;
+  void read(const h5::File&) override {}
+  std::unique_ptr<CheckpointPart> clone() const override { return std::make_unique<TimeStepRecord>(*this); }
+};
+
 // Reads the saved state of each part from a checkpoint file.
 void read_parts(const std::string& path, const std::vector<CheckpointPart*>& parts);
 

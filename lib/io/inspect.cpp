@@ -129,6 +129,7 @@ FileReport inspect_file(const std::string& path, const std::map<std::string, std
       r.strong_fraction = h5::attr_double(f, g, "strong_fraction");
     } else if (h5::exists(f, "/particles")) {
       r.kind = h5::exists(f, "/gouge/run") ? "restart checkpoint" : "checkpoint";
+      if (h5::has_attr(f, "/gouge/state", "dt")) r.dt = h5::attr_double(f, "/gouge/state", "dt");
     } else if (h5::exists(f, "/observables")) {
       r.kind = "series";
     } else {
@@ -148,6 +149,7 @@ std::string report_text(const FileReport& r) {
   std::ostringstream out;
   out << "file: " << r.path << "\nkind: " << r.kind << "\n";
   if (r.has_clock) out << "step: " << r.step << "\ntime: " << format_double(r.time) << " t0\n";
+  if (r.dt > 0) out << "time step: " << format_double(r.dt) << " t0\n";
   if (r.particles) {
     out << "particles: " << r.particles << " (";
     for (std::size_t g = 0; g < r.groups.size(); ++g)
@@ -196,6 +198,7 @@ std::string report_json(const FileReport& r) {
   std::ostringstream o;
   o << "{\n  \"file\": " << json_string(r.path) << ",\n  \"kind\": " << json_string(r.kind);
   if (r.has_clock) o << ",\n  \"step\": " << r.step << ",\n  \"time\": " << json_number(r.time);
+  if (r.dt > 0) o << ",\n  \"dt\": " << json_number(r.dt);
   if (r.particles) {
     o << ",\n  \"particles\": " << r.particles << ",\n  \"groups\": {";
     for (std::size_t g = 0; g < r.groups.size(); ++g)

@@ -22,6 +22,7 @@ struct FileReport {
   bool has_clock = false;
   std::int64_t step = 0;
   double time = 0.0;
+  double dt = 0.0;  // /gouge/state@dt, 0 when the writer did not record it
   // checkpoints
   std::size_t particles = 0, contacts = 0, bonds = 0, walls = 0;
   std::vector<std::pair<std::string, std::size_t>> groups;  // name, members

@@ -68,6 +68,15 @@ if w["kind"] != "network" or w["network"]["contacts"] != nc: fail("network conta
 print("inspect JSON agrees with h5py")
 PY
 
+# pack records the time step it integrated with (/parameters keeps time.dt = 0).
+"$BIN/pack" -q --config "$data/scenes/tiny.ini" --seed 5 --scene.gouge_particles 40 --out small.h5 >pack.txt
+dt=$(sed -n 's/.*dt \([0-9.e+-]*\)).*/\1/p' pack.txt)
+"$BIN/inspect" small.h5 --json >small.json
+"$PYTHON" -c "
+import json, sys
+r = json.load(open('small.json'))
+sys.exit(0 if abs(r.get('dt', 0) - float('$dt')) <= 1e-5 * float('$dt') else 'inspect dt %s, pack printed $dt' % r.get('dt'))"
+
 # Failures: one line, the right status.
 printf 'not hdf5\n' >notes.h5
 status=0; "$BIN/inspect" notes.h5 2>err.txt >/dev/null || status=$?

@@ -4,6 +4,17 @@
 // output that exists is a regular file, and every output's directory exists and is writable.
 // Frontend::main runs it on the files the schema declares (ConfigSchema::add_input,
 // add_output) before the tool's body; a tool can run it again on names it learns later.
+//
+// A tool declares its files once, where it registers its keys:
+//   s.add_input("in", &in, "input checkpoint (HDF5)");
+//   s.add_output("out", &out, "output checkpoint (HDF5)", [&](const std::string& p) {
+//     std::vector<DerivedOutput> d = xdmf_sidecar_of(p);              // OUT.xdmf
+//     if (output.checkpoint_every > 0) d.push_back({restart_path(p)});  // OUT.restart.h5
+//     d.push_back({stem + ".stick[0-9][0-9].h5", true});               // a numbered family
+//     return d;
+//   });
+//   s.add_output("series", &series_path, "time series (HDF5)");
+// and Invocation::check_files({{"--probe", late_path}}) checks a name known only later.
 #pragma once
 #include <string>
 #include <vector>

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   scene.register_keys(s);
   drive.register_keys(s);
   slip.register_keys(s);
-  s.add("out", &out, "output checkpoint (HDF5)", {}, false);
+  s.add_output("out", &out, "output checkpoint (HDF5), with its sidecar OUT.xdmf", xdmf_sidecar_of);
   s.add("seed", &seed, "random seed of the scene", Range{0, 9.2e18}, false);
   s.add("pack.damping", &pack_damping, "background damping of all moving particles while compacting", Range::non_negative(), false);
   s.add("pack.max_duration", &max_duration, "give up compacting after this time", Range::positive(), false);
@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
     for (Index i : servo.members()) result.particles.velocity[i] = Vec3::Zero();
     Provenance prov = inv.provenance();
     prov.seed = std::to_string(seed);
-    write_checkpoint(out, result, s.persistent_values(), prov);
+    const TimeStepRecord step_record(sim.dt());
+    write_checkpoint(out, result, s.persistent_values(), prov, {&step_record});
     std::printf("particles: %zu (gouge %zu)\nbox: %g x %g x %g\ncompaction time: %g (%lld steps, dt %g)\n",
                 result.particles.size(), gouge_members.size(), result.box.edges[0], result.box.edges[1],
                 result.box.edges[2], k * sim.dt(), static_cast<long long>(k), sim.dt());

@@ -21,6 +21,7 @@ class Handle {
   ~Handle();
   hid_t id() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  hid_t release() &&;  // gives up ownership without closing
 
  private:
   hid_t id_ = -1;
@@ -35,7 +36,13 @@ struct Shape {
 class File {
  public:
   static File create(const std::string& path);
+  // A file built in memory (HDF5's core driver, nothing touches the disk); `path` names it in
+  // errors. image() gives its bytes, for lib/io's atomic writers to put on disk themselves:
+  // a disk that fills up then fails in one write(2) with ENOSPC instead of deep inside
+  // HDF5's flush and close.
+  static File create_in_memory(const std::string& path);
   static File open_read(const std::string& path);
+  std::string image();
   const std::string& path() const { return path_; }
   hid_t id() const { return handle_.id(); }
   void flush();
@@ -55,6 +62,9 @@ void write(const File& f, const std::string& path, const std::vector<std::int8_t
 void write_string(const File& f, const std::string& path, const std::string& text);
 void set_attr(const File& f, const std::string& object, const std::string& name, const std::string& value);
 void set_attr(const File& f, const std::string& object, const std::string& name, double value);
+// H5MD's `unit` attribute: a variable-length UTF-8 string, which h5py hands to Python readers
+// as str (MDAnalysis looks units up by str; a fixed-length string arrives as bytes).
+void set_unit(const File& f, const std::string& object, const std::string& unit);
 void set_attr(const File& f, const std::string& object, const std::string& name, std::int64_t value);
 void set_attr(const File& f, const std::string& object, const std::string& name,
               const std::vector<std::string>& values);

@@ -47,6 +47,7 @@ help:
 	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
 	@echo "make fig3a      Fig. 3a: clock advance against strain for three events (1000 Hz, Y); runs/quick/figures/ (SCENE=paper for the paper preset)"
 	@echo "make fig3b      Fig. 3b: one event at 250..2000 Hz, inset threshold strain against frequency"
+	@echo "make fig1       Fig. 1: the model (driving block, gouge, substrate) rendered from the prepared quick state with pvpython, headless; runs/quick/figures/fig1.{png,pdf} (installs paraview)"
 	@echo "make figS-vibration  one event vibrated along X, Y, Z and for 0.05, 0.1, 0.2 t0"
 	@echo "make prepare-events  stick-phase checkpoints of the prepared state: data/prepared/events (LAUNCH='srun -n1 -c1' for Slurm)"
 	@echo "make bench      throughput vs LAMMPS and LIGGGHTS (installs them), 1 and 2 threads"

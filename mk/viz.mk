@@ -31,3 +31,21 @@ check-paraview: viz-deps $(VIZ_RUN)/network.h5 tests/paraview/check_xdmf.py test
 
 check-mdanalysis: mda-deps $(VIZ_RUN)/sheared.h5 examples/mdanalysis_open.py
 	$(PYTHON) examples/mdanalysis_open.py $(VIZ_RUN)/sheared.h5
+
+# Fig. 1, the model itself: the prepared quick state rendered with pvpython (headless), the three
+# parts in three colours. Its own target, not part of `make test` (it installs ParaView).
+# The prepared state ships without an XDMF sidecar; shear writes one beside every checkpoint it
+# writes, and --duration 0 makes it write the loaded state unchanged (no step taken).
+FIG1_RUN     := runs/fig1
+FIG1_DIR     := runs/quick/figures
+.PHONY: fig1
+fig1: $(FIG1_DIR)/fig1.png $(FIG1_DIR)/fig1.pdf
+$(FIG1_RUN)/state.h5: $(PREPARED) | bin/shear
+	@mkdir -p $(@D)
+	bin/shear --in $< --out $@ --duration 0 -q
+# The PDF wraps the PNG (pipelines/png_to_pdf.py says why not ParaView's own PDF export).
+$(FIG1_DIR)/fig1.png: $(FIG1_RUN)/state.h5 pipelines/render_model.py tests/paraview/headless.sh | viz-deps
+	@mkdir -p $(@D)
+	$(PVPYTHON) pipelines/render_model.py $(FIG1_RUN)/state.xdmf --png $@
+$(FIG1_DIR)/fig1.pdf: $(FIG1_DIR)/fig1.png pipelines/png_to_pdf.py
+	$(PYTHON) pipelines/png_to_pdf.py $< $@ --title "Fig. 1: 3D DEM model, driving block, gouge layer, substrate block"

@@ -8,6 +8,7 @@
 
 #include "analysis/contact_network.hpp"
 #include "analysis/contact_statistics.hpp"
+#include "cli/file_guard.hpp"
 #include "cli/frontend.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -188,8 +189,9 @@ int main(int argc, char** argv) {
   auto& s = fe.schema();
   config.register_keys(s);
   s.add("in", &in, "input checkpoints (HDF5), one or more: --in A.h5 B.h5 ...", {}, false);
-  s.add("out", &out, "statistics table per frame: .csv or .h5", {}, false);
-  s.add("network", &network, "contact network output of a single frame (HDF5, with an .xdmf sidecar)", {}, false);
+  s.add_output("out", &out, "statistics table per frame: .csv or .h5");
+  s.add_output("network", &network, "contact network output of a single frame (HDF5, with an .xdmf sidecar)",
+               xdmf_sidecar_of);
   s.add("groups", &groups, "comma-separated groups; a contact is listed if either sphere is in one (empty: all)", {},
         false);
   s.add("stats.histogram_bins", &bins, "bins of the fn / mean fn histogram", Range{1, 1000}, false);

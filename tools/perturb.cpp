@@ -39,10 +39,8 @@ int main(int argc, char** argv) {
   settings.register_keys(s);
   vibration.register_keys(s);
   match.register_keys(s);
-  s.add("in", &files.in, "stick-phase checkpoint to start from (HDF5)", {}, false);
-  s.add("out", &files.out, "end state (HDF5); written only on success", {}, false);
-  s.add("series", &files.series, "time series (HDF5), with /gouge/perturbation", {}, false);
-  s.add("modulus", &modulus, "probe-modulus result of --in (its K and rho give the strain)", {}, false);
+  register_shear_files(s, files, settings.output);
+  s.add_input("modulus", &modulus, "probe-modulus result of --in (its K and rho give the strain)");
   s.add("max-duration", &max_duration,
         "longest run (t0); 0: twice the reference's remaining stick time plus the vibration, at least 1",
         Range::non_negative(), false);
@@ -55,8 +53,6 @@ int main(int argc, char** argv) {
     if (files.in.empty()) throw UsageError("--in is required");
     if (files.out.empty()) throw UsageError("--out is required");
     if (files.series.empty()) throw UsageError("--series is required (it holds the slip time clock-advance reads)");
-    if (files.in == files.out || files.in == files.series || (!modulus.empty() && (modulus == files.out || modulus == files.series)))
-      throw UsageError("outputs must differ from the inputs (inputs are never overwritten)");
     LoadedCheckpoint loaded = load_configured(inv, files.in);
     if (inv.stop_after_print_config()) return;
     if (loaded.state.particles.find_group(vibration.group) < 0)

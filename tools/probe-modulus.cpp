@@ -37,9 +37,9 @@ int main(int argc, char** argv) {
   config.register_keys(s);
   scene.register_keys(s);
   probe.register_keys(s);
-  s.add("in", &in, "input checkpoint (HDF5)", {}, false);
-  s.add("out", &out, "result file (HDF5; root attributes in model units)", {}, false);
-  s.add("csv", &csv, "result as CSV (quantity, value, unit, SI value, SI unit)", {}, false);
+  s.add_input("in", &in, "input checkpoint (HDF5)");
+  s.add_output("out", &out, "result file (HDF5; root attributes in model units)");
+  s.add_output("csv", &csv, "result as CSV (quantity, value, unit, SI value, SI unit)");
   return fe.main(argc, argv, [&](Invocation& inv) {
     if (in.empty()) throw UsageError("--in is required");
     check_outputs({in}, {{"out", out}, {"csv", csv}});

@@ -57,9 +57,7 @@ int main(int argc, char** argv) {
   bool resume = false;
   auto& s = fe.schema();
   settings.register_keys(s);
-  s.add("in", &files.in, "input checkpoint (HDF5)", {}, false);
-  s.add("out", &files.out, "output checkpoint (HDF5); written only on success", {}, false);
-  s.add("series", &files.series, "time-series output (HDF5, H5MD observables)", {}, false);
+  register_shear_files(s, files, settings.output);
   s.add("duration", &duration, "simulated time to run", Range::non_negative(), false);
   s.add("steps", &steps, "number of steps (instead of --duration)", Range{0, 1e15}, false);
   s.add("resume", &resume,
@@ -70,8 +68,6 @@ int main(int argc, char** argv) {
   return fe.main(argc, argv, [&](Invocation& inv) {
     if (files.in.empty()) throw UsageError("--in is required");
     if (files.out.empty()) throw UsageError("--out is required");
-    if (files.in == files.out || files.in == files.series)
-      throw UsageError("outputs must differ from --in (inputs are never overwritten)");
     LoadedCheckpoint loaded = load_configured(inv, files.in);
     if (inv.stop_after_print_config()) return;
     if (!inv.given("duration") && !inv.given("steps")) throw UsageError("give --duration (or --steps)");

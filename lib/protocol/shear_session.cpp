@@ -7,6 +7,7 @@
 
 #include "analysis/layer_observables.hpp"
 #include "core/error.hpp"
+#include "cli/file_guard.hpp"
 #include "io/xdmf.hpp"
 
 namespace gouge {
@@ -17,6 +18,27 @@ void ShearSettings::register_keys(ConfigSchema& s) {
   drive.register_keys(s);
   slip.register_keys(s);
   output.register_keys(s);
+}
+
+std::vector<DerivedOutput> shear_outputs_of(const std::string& out, const ShearOutputSettings& output) {
+  std::vector<DerivedOutput> d = xdmf_sidecar_of(out);
+  std::string stem = out;
+  if (stem.size() > 3 && stem.compare(stem.size() - 3, 3, ".h5") == 0) stem.resize(stem.size() - 3);
+  if (output.checkpoint_every > 0) {
+    d.push_back({ShearProtocol::restart_path(out)});
+    d.push_back({stem + ".restart.xdmf"});
+  }
+  if (output.stick_fraction > 0) d.push_back({stem + ".stick[0-9][0-9]*", true});
+  if (!output.checkpoint_times.empty()) d.push_back({stem + ".t*", true});
+  if (output.frame_every > 0) d.push_back({stem + ".frame[0-9]*", true});
+  return d;
+}
+
+void register_shear_files(ConfigSchema& s, ShearFiles& files, const ShearOutputSettings& output) {
+  s.add_input("in", &files.in, "input checkpoint (HDF5)");
+  s.add_output("out", &files.out, "end state (HDF5); written only on success",
+               [&output](const std::string& p) { return shear_outputs_of(p, output); });
+  s.add_output("series", &files.series, "time series (HDF5, H5MD observables)");
 }
 
 LoadedCheckpoint load_configured(Invocation& inv, const std::string& path) {

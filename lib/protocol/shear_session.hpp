@@ -33,6 +33,12 @@ struct ShearSettings {
   void register_keys(ConfigSchema& schema);
 };
 
+// The files a shearing run writes beside OUT (its XDMF sidecar, the rolling restart, the
+// stick-phase, scheduled and frame checkpoints), for the front-end's file guard.
+std::vector<DerivedOutput> shear_outputs_of(const std::string& out, const ShearOutputSettings& output);
+// Registers --in, --out and --series of a shearing tool with the file guard.
+void register_shear_files(ConfigSchema& schema, ShearFiles& files, const ShearOutputSettings& output);
+
 // Reads `path` and makes its /parameters the base of the configuration (command line wins).
 LoadedCheckpoint load_configured(Invocation& inv, const std::string& path);
 

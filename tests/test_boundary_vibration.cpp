@@ -96,7 +96,9 @@ TEST_P(RowFollowsFormula, EveryStepToRoundOff) {
       worst = std::max(worst, std::abs(u - expect));
       largest = std::max(largest, std::abs(u));
       for (int b = 0; b < 3; ++b)
-        if (b != a) EXPECT_EQ(sim.state().particles.position[i][b], rest[m][b]) << "off-axis motion";
+        if (b != a) {
+          EXPECT_EQ(sim.state().particles.position[i][b], rest[m][b]) << "off-axis motion";
+        }
     }
     if (std::abs(expect) > 0) ++moved_steps;
   }

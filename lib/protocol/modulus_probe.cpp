@@ -235,7 +235,11 @@ ModulusProbeResult run_modulus_probe(const Simulation& original, const GougeScen
   Stepper step{progress, 0};
   ModulusProbeResult r;
 
-  // Stop: the top row held at rest (drive velocity 0, servo off), then relax.
+  // Stop: every prescribed motion ends (a checkpoint keeps the last velocity of its kinematic
+  // rows: the drive's, or a vibration's chord velocity in a perturbed run's frame), the top
+  // row is held at rest (drive velocity 0, servo off), then the layer relaxes.
+  for (std::size_t i = 0; i < sim.state().particles.size(); ++i)
+    if (sim.state().particles.is_kinematic(static_cast<Index>(i))) sim.state().particles.velocity[i].setZero();
   RowMotion hold(sim.state(), groups::kDriverTop, [](double) { return Vec3::Zero(); });
   r.relax_start = in.force_means(sim);
   const long record_every = std::max<long>(1, s.relax_steps / 50);

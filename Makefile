@@ -47,6 +47,8 @@ help:
 	@echo "make test       build and run the test suite (SAN=address,undefined for sanitizers)"
 	@echo "make demo       shear the prepared quick scene for DEMO_TIME (13) t0 and plot mu(t) to runs/demo/mu.png"
 	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
+	@echo "make fig2       Fig. 2: mu, G, CN and contacts through the vibration for one event; runs/quick/figures/fig2[a-f]"
+	@echo "make figures    every figure target (fig1 fig2 fig3a fig3b figS-vibration)"
 	@echo "make fig3a      Fig. 3a: clock advance against strain for three events (1000 Hz, Y); runs/quick/figures/ (SCENE=paper for the paper preset)"
 	@echo "make fig3b      Fig. 3b: one event at 250..2000 Hz, inset threshold strain against frequency"
 	@echo "make fig1       Fig. 1: the model (driving block, gouge, substrate) rendered from the prepared quick state with pvpython, headless; runs/quick/figures/fig1.{png,pdf} (installs paraview)"

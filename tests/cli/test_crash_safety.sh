@@ -25,7 +25,9 @@ done
 # run.restart.h5 and their .xdmf sidecars), so it removes every temporary part a killed
 # writer left behind.
 before=$(find . -maxdepth 1 -name '*.part-*' | wc -l)
-"$BIN/shear" --in run.restart.h5 --out run.h5 --duration 0.01 --output.checkpoint_every 0.005 -q > /dev/null
+# (The restart is an output of its run and never an input of one writing it: continue a copy.)
+cp run.restart.h5 newest.h5
+"$BIN/shear" --in newest.h5 --out run.h5 --duration 0.01 --output.checkpoint_every 0.005 -q > /dev/null
 leftovers=$(find . -maxdepth 1 -name '*.part-*' | wc -l)
 [ "$leftovers" = 0 ] || { echo "$leftovers stale .part files: a new run should have removed them"; ls *.part-*; exit 1; }
 echo "20 kills: every .h5 in place loaded; $before temporary part(s) of killed runs, none after a new run"

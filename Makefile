@@ -84,9 +84,11 @@ $(BUILD)/lib/io/provenance.o: CXXFLAGS += -DGOUGE_VERSION='"$(VERSION)"'
 $(BUILD)/libgouge.a: $(LIB_OBJ)
 	ar rcs $@ $^
 
+# Linked under a temporary name and renamed: a sweep running the tool while it is rebuilt
+# starts either the old or the new binary, never a half-written one ("Permission denied").
 $(BINDIR)/%: $(BUILD)/tools/%.o $(BUILD)/libgouge.a
 	@mkdir -p $(BINDIR)
-	$(CXX) $(LDFLAGS) $^ -o $@ $(LDLIBS)
+	$(CXX) $(LDFLAGS) $^ -o $@.part-$$$$ $(LDLIBS) && mv -f $@.part-$$$$ $@
 
 $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/libgouge.a
 	$(CXX) $(LDFLAGS) $^ -o $@ $(LDLIBS) -lgtest -lgtest_main -pthread

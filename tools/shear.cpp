@@ -71,6 +71,10 @@ int main(int argc, char** argv) {
     LoadedCheckpoint loaded = load_configured(inv, files.in);
     if (inv.stop_after_print_config()) return;
     if (!inv.given("duration") && !inv.given("steps")) throw UsageError("give --duration (or --steps)");
+    // A drive group asked for by name must exist: silently integrating freely instead would
+    // drop the series and the drive the user asked for.
+    if (inv.given("drive.group") && loaded.state.particles.find_group(settings.drive.group) < 0)
+      throw Error(files.in + ": no group '" + settings.drive.group + "' to drive (--drive.group)");
     const bool driven = loaded.state.particles.find_group(settings.drive.group) >= 0 &&
                         (settings.drive.mode != "off" || settings.drive.servo);
     if (!driven) return integrate_free(inv, s, std::move(loaded), settings, files.in, files.out, duration, steps);

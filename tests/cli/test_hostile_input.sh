@@ -68,6 +68,8 @@ edit good.h5 mu_pair.h5 "f['parameters'].attrs['contact.mu_dynamic'] = '0.9'; f[
 expect stored-mu-pair 1 'mu_pair\.h5.*mu_dynamic' "$BIN/shear" -q --in mu_pair.h5 --out out.h5 --duration 0.01
 # The same pair given on the command line stays a usage error.
 expect given-mu-pair 2 'mu_dynamic' "${shear[@]}" --contact.mu_dynamic 0.9 --contact.mu_static 0.5
+# Defect 11: a drive group named on the command line that the scene lacks is an error, not free mode.
+expect bogus-drive-group 1 "sheared.h5: no group 'bogus' to drive" "$BIN/shear" -q --in sheared.h5 --out out.h5 --series s.h5 --duration 0.01 --drive.group bogus
 
 # The good scene still runs through the same harness' commands.
 "${shear[@]}" >/dev/null 2>good.stderr || fail "the good scene fails: $(cat good.stderr)"

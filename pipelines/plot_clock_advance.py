@@ -54,7 +54,10 @@ def main():
     curves = {}
     for r in rows:
         curves.setdefault(curve_key(figure, r), []).append(r)
-    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    if figure == "fig3b":  # the paper's inset, drawn beside the main panel so it hides no data
+        fig, (ax, inset) = plt.subplots(1, 2, figsize=(10, 4.6), gridspec_kw={"width_ratios": [2.2, 1]})
+    else:
+        fig, ax = plt.subplots(figsize=(6.4, 4.6))
     floors = {}
     points = []
     for k, (name, rs) in enumerate(sorted(curves.items(), key=lambda kv: (len(kv[0]), kv[0]))):
@@ -82,7 +85,6 @@ def main():
     ax.set_title(titles.get(figure, figure))
     ax.legend(fontsize=8, loc="upper left")
     if figure == "fig3b":
-        inset = fig.add_axes([0.62, 0.2, 0.3, 0.25])
         pts = []
         for name, rs in curves.items():
             t = num(rs[0]["threshold_strain"])
@@ -93,12 +95,14 @@ def main():
         found = [(f, t) for f, t, _ in pts if not math.isnan(t)]
         if found:
             inset.plot(*zip(*found), "ko-", markersize=3)
-        inset.set_xlabel("frequency (Hz)", fontsize=7)
-        inset.set_ylabel("threshold ε", fontsize=7)
+        inset.set_xlabel("frequency (Hz)", fontsize=9)
+        inset.set_ylabel("threshold strain ε", fontsize=9)
         inset.tick_params(labelsize=6)
+        inset.ticklabel_format(axis="y", style="sci", scilimits=(0, 0))
+        inset.yaxis.get_offset_text().set_fontsize(6)
         top = inset.secondary_xaxis("top", functions=(lambda f: pts[0][2] * pts[0][0] / f if pts else f,
                                                       lambda r: pts[0][2] * pts[0][0] / r if pts else r))
-        top.set_xlabel("λ / mean grain diameter", fontsize=7)
+        top.set_xlabel("λ / mean grain diameter", fontsize=9)
         top.tick_params(labelsize=6)
     fig.tight_layout()
     stem = os.path.splitext(out)[0]

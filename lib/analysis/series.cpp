@@ -44,7 +44,7 @@ void TimeSeries::write_observables(const h5::File& f) const {
     h5::write(f, g + "/step", step, {{n}});
     h5::write(f, g + "/time", time, {{n}});
     h5::write(f, g + "/value", columns[c], {{n}});
-    h5::set_unit(f, g + "/time", units::kTime);  // H5MD unit attributes
+    h5::set_unit(f, g + "/time", units::symbol::kTime);  // H5MD unit attributes
     if (const std::string unit = unit_of_observable(names[c]); !unit.empty()) h5::set_unit(f, g + "/value", unit);
   }
 }

@@ -4,8 +4,7 @@
 
 namespace gouge {
 
-std::optional<StickMetadata> read_stick_metadata(const h5::File& f) {
-  const std::string g = "/gouge/stick";
+std::optional<StickMetadata> read_stick_metadata(const h5::File& f, const std::string& g) {
   if (!h5::exists(f, g)) return std::nullopt;
   StickMetadata m;
   m.time = h5::attr_double(f, g, "time");
@@ -20,6 +19,18 @@ std::optional<StickMetadata> read_stick_metadata(const h5::File& f) {
     m.mu_trough = h5::attr_double(f, g, "mu_trough");
   }
   return m;
+}
+
+void write_stick_metadata(const h5::File& f, const std::string& g, const StickMetadata& m) {
+  h5::create_group(f, g);
+  const std::pair<const char*, double> values[] = {
+      {"time", m.time},       {"stick_start", m.stick_start}, {"slip_onset", m.slip_onset},
+      {"recurrence", m.recurrence}, {"mu_drop", m.mu_drop},   {"fraction", m.fraction}};
+  for (const auto& [name, v] : values) h5::set_attr(f, g, name, v);
+  if (m.has_mu_levels) {
+    h5::set_attr(f, g, "mu_peak", m.mu_peak);
+    h5::set_attr(f, g, "mu_trough", m.mu_trough);
+  }
 }
 
 void SlipMatchSettings::register_keys(ConfigSchema& s) {

@@ -28,7 +28,9 @@ struct StickMetadata {
   // The recurrence if recorded, else the stick phase (slip_onset - stick_start).
   double recurrence_interval() const { return recurrence > 0 ? recurrence : slip_onset - stick_start; }
 };
-std::optional<StickMetadata> read_stick_metadata(const h5::File& f);
+// Read from and written to `group` (perturb copies the reference into its own records).
+std::optional<StickMetadata> read_stick_metadata(const h5::File& f, const std::string& group = "/gouge/stick");
+void write_stick_metadata(const h5::File& f, const std::string& group, const StickMetadata& m);
 
 struct SlipMatchSettings {
   // Share of the reference drop a slip must release: it matches when its own drop is at least

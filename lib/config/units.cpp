@@ -12,7 +12,7 @@ std::string lookup(const std::map<std::string, std::string>& table, const std::s
 }  // namespace
 
 std::string unit_of_key(const std::string& key) {
-  using namespace units;
+  using namespace units::symbol;
   static const std::map<std::string, std::string> table = {
       {"contact.kn", std::string(kStress) + ", a modulus (" + kStiffness + " if scale_by_radius = false)"},
       {"contact.kt", std::string(kStress) + ", a modulus (" + kStiffness + " if scale_by_radius = false)"},
@@ -52,7 +52,7 @@ std::string unit_of_key(const std::string& key) {
 }
 
 std::string unit_of_observable(const std::string& name) {
-  using namespace units;
+  using namespace units::symbol;
   static const std::map<std::string, std::string> table = {
       {"time", kTime},
       {"displacement", kLength},

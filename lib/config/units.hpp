@@ -4,7 +4,8 @@
 #pragma once
 #include <string>
 
-namespace gouge::units {
+// In their own namespace: core/units.hpp holds the same quantities as SI conversion factors.
+namespace gouge::units::symbol {
 
 inline constexpr const char* kLength = "L0";
 inline constexpr const char* kTime = "t0";
@@ -20,7 +21,7 @@ inline constexpr const char* kDensity = "M0/L0^3";
 inline constexpr const char* kEnergy = "M0 L0^2/t0^2";
 inline constexpr const char* kMomentum = "M0 L0/t0";
 
-}  // namespace gouge::units
+}  // namespace gouge::units::symbol
 
 namespace gouge {
 

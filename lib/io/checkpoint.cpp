@@ -29,7 +29,7 @@ std::vector<double> flatten(const std::vector<Vec3>& v) {
 void write_frame_clock(const h5::File& f, const std::string& g, const State& s) {
   h5::write(f, g + "/step", std::vector<std::int64_t>{s.step}, {{1}});
   h5::write(f, g + "/time", std::vector<double>{s.time}, {{1}});
-  h5::set_unit(f, g + "/time", units::kTime);
+  h5::set_unit(f, g + "/time", units::symbol::kTime);
 }
 
 // An H5MD time-dependent element holding one frame; `unit` (H5MD's attribute on the value
@@ -81,15 +81,15 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   std::vector<double> edge_matrix(9, 0.0);
   for (int a = 0; a < 3; ++a) edge_matrix[4 * a] = s.box.edges[a];
   h5::write(f, kParticles + "/box/edges/value", edge_matrix, {{1, 3, 3}});
-  h5::set_unit(f, kParticles + "/box/edges/value", units::kLength);
+  h5::set_unit(f, kParticles + "/box/edges/value", units::symbol::kLength);
   write_frame_clock(f, kParticles + "/box/edges", s);
 
 
-  write_element(f, "position", flatten(p.position), 3, s, units::kLength);
-  write_element(f, "velocity", flatten(p.velocity), 3, s, units::kVelocity);
-  write_element(f, "force", flatten(p.force), 3, s, units::kForce);
-  write_element(f, "angular_velocity", flatten(p.angular_velocity), 3, s, units::kRate);
-  write_element(f, "torque", flatten(p.torque), 3, s, units::kTorque);
+  write_element(f, "position", flatten(p.position), 3, s, units::symbol::kLength);
+  write_element(f, "velocity", flatten(p.velocity), 3, s, units::symbol::kVelocity);
+  write_element(f, "force", flatten(p.force), 3, s, units::symbol::kForce);
+  write_element(f, "angular_velocity", flatten(p.angular_velocity), 3, s, units::symbol::kRate);
+  write_element(f, "torque", flatten(p.torque), 3, s, units::symbol::kTorque);
   std::vector<double> q(4 * n), image(3 * n);
   for (std::size_t k = 0; k < n; ++k) {
     q[4 * k] = p.orientation[k].w();
@@ -103,9 +103,9 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   write_frame_clock(f, kParticles + "/image", s);
   h5::write(f, kParticles + "/id", std::vector<std::int64_t>(p.id.begin(), p.id.end()), {{n}});
   h5::write(f, kParticles + "/mass", p.mass, {{n}});
-  h5::set_unit(f, kParticles + "/mass", units::kMass);
+  h5::set_unit(f, kParticles + "/mass", units::symbol::kMass);
   h5::write(f, kParticles + "/radius", p.radius, {{n}});
-  h5::set_unit(f, kParticles + "/radius", units::kLength);
+  h5::set_unit(f, kParticles + "/radius", units::symbol::kLength);
   h5::write(f, kParticles + "/group", std::vector<std::int32_t>(p.group.begin(), p.group.end()), {{n}});
   h5::set_attr(f, kParticles + "/group", "names", p.group_names);
   std::vector<std::int8_t> kin(n), fixed(n), bond_only(n);
@@ -179,7 +179,7 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   h5::set_attr(f, "/gouge/state", "time", s.time);
   h5::set_attr(f, "/gouge/state", "forces_valid", std::int64_t{s.forces_valid ? 1 : 0});
 
-  using namespace units;
+  using namespace units::symbol;
   const std::pair<const char*, const char*> extension_units[] = {
       {"/gouge/bonds/rest_vector", kLength},      {"/gouge/bonds/normal_stiffness", kStiffness},
       {"/gouge/bonds/shear_stiffness", kStiffness}, {"/gouge/contacts/spring", kLength},

@@ -50,7 +50,7 @@ void write_contact_network(const std::string& path, const ContactNetwork& net, c
     h5::write(f, g + "/strong", strong, {{c}});
     h5::write(f, g + "/branch", branch, {{c, 3}});
     h5::write(f, g + "/contact_point", contact_point, {{c, 3}});
-    using namespace units;
+    using namespace units::symbol;
     const std::pair<const char*, const char*> dataset_units[] = {
         {"/points", kLength}, {"/fn", kForce}, {"/ft", kForce}, {"/branch", kLength}, {"/contact_point", kLength}};
     for (const auto& [name, unit] : dataset_units) h5::set_unit(f, g + name, unit);

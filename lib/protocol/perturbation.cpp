@@ -50,16 +50,7 @@ void PerturbationRecord::write(const h5::File& f) const {
   num("match_after", match.after);
   num("match_mu_level", match.mu_level);
   num("match_min_drop", match.min_drop);
-  if (reference) {
-    const std::string g = std::string(kGroup) + "/reference";
-    h5::create_group(f, g);
-    const StickMetadata& r = *reference;
-    const std::pair<const char*, double> values[] = {
-        {"time", r.time},         {"stick_start", r.stick_start}, {"slip_onset", r.slip_onset},
-        {"recurrence", r.recurrence}, {"mu_peak", r.mu_peak},     {"mu_trough", r.mu_trough},
-        {"mu_drop", r.mu_drop},   {"fraction", r.fraction}};
-    for (const auto& [name, v] : values) h5::set_attr(f, g, name, v);
-  }
+  if (reference) write_stick_metadata(f, std::string(kGroup) + "/reference", *reference);
   h5::set_attr(f, kGroup, "stop_reason", stop_reason);
   if (slip) {
     const std::string g = std::string(kGroup) + "/slip";
@@ -99,21 +90,7 @@ void PerturbationRecord::read(const h5::File& f) {
   match.mu_level = attr_or_nan(f, "match_mu_level");
   match.min_drop = h5::has_attr(f, kGroup, "match_min_drop") ? attr_or_nan(f, "match_min_drop") : 0.0;
   stop_reason = text("stop_reason");
-  const std::string r = std::string(kGroup) + "/reference";
-  reference.reset();
-  if (h5::exists(f, r)) {
-    StickMetadata m;
-    m.time = h5::attr_double(f, r, "time");
-    m.stick_start = h5::attr_double(f, r, "stick_start");
-    m.slip_onset = h5::attr_double(f, r, "slip_onset");
-    m.recurrence = h5::attr_double(f, r, "recurrence");
-    m.mu_peak = h5::attr_double(f, r, "mu_peak");
-    m.mu_trough = h5::attr_double(f, r, "mu_trough");
-    m.mu_drop = h5::attr_double(f, r, "mu_drop");
-    m.fraction = h5::attr_double(f, r, "fraction");
-    m.has_mu_levels = true;
-    reference = m;
-  }
+  reference = read_stick_metadata(f, std::string(kGroup) + "/reference");
   slip.reset();
   const std::string s = std::string(kGroup) + "/slip";
   if (h5::exists(f, s)) {

@@ -24,6 +24,12 @@ FIG3_EVENTS  ?= $(patsubst $(EVENT_DIR)/%.h5,%,$(wildcard $(EVENT_DIR)/event*.h5
 # Fig. 3b and the supplementary runs use the second event (event2: the quietest null ensemble, floor 0.05).
 FIG3B_EVENT  ?= $(word 2,$(FIG3_EVENTS) $(FIG3_EVENTS))
 AMPLITUDES   ?= 1e-7 1e-6 2e-6 3e-6 4e-6 5e-6 6e-6 7e-6 8e-6 9e-6 1e-5
+# The strain is A F / c: at 250 and 500 Hz the paper's amplitudes reach only 1.2e-6 and 2.4e-6,
+# below the thresholds at the other frequencies, so those sweeps go on to 4e-5 L0 (strain up to
+# about 5e-6 at 250 Hz) to find out whether a threshold exists there at all.
+AMPLITUDES_LOW_F ?= 1.5e-5 2e-5 3e-5 4e-5
+LOW_FREQUENCIES  ?= 250 500
+amplitudes_at = $(AMPLITUDES) $(if $(filter $(1),$(LOW_FREQUENCIES)),$(AMPLITUDES_LOW_F))
 FREQUENCIES  ?= 250 500 800 1000 1500 2000
 NULL_SEEDS   ?= 1 2 3 4
 # Null members that change the time step by 1e-12 instead (time.dt_fraction = 0.2 of the preset).
@@ -67,17 +73,19 @@ $(call run_dir,$(1),$(2),$(3),$(4))/a$(5).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/$
 	$$(LAUNCH) $$(PERTURB) --in $$< --modulus $(TRIG_RUN)/$(1)/modulus.h5 --amplitude $(5) --frequency $(2) \
 	  --direction $(3) --vibration.duration $(4) --out $$(@D)/a$(5)-end.h5 --series $$@ > $$(@D)/a$(5).log
 endef
-sweep_files = $(foreach a,$(AMPLITUDES),$(call run_dir,$(1),$(2),$(3),$(4))/a$(a).h5)
+sweep_files = $(foreach a,$(call amplitudes_at,$(2)),$(call run_dir,$(1),$(2),$(3),$(4))/a$(a).h5)
 
 TRIG_EVENTS := $(sort $(FIG3_EVENTS) $(FIG3B_EVENT))
 $(foreach e,$(TRIG_EVENTS),$(foreach s,$(NULL_SEEDS),$(eval $(call null_rules,$(e),$(s)))))
 $(foreach e,$(TRIG_EVENTS),$(foreach d,$(NULL_DT),$(eval $(call null_dt_rules,$(e),$(d)))))
 # Sweeps: Fig. 3a (every event, 1000 Hz, Y, 0.1 t0), Fig. 3b (one event, every frequency),
 # the supplementary comparisons (one event: X and Z; durations 0.05 and 0.2 t0).
+# figS-directions repeats X and Z for every event of Fig. 3a (is Y the most effective everywhere?).
 SWEEPS := $(foreach e,$(FIG3_EVENTS),$(e):1000:y:0.1) $(foreach f,$(FREQUENCIES),$(FIG3B_EVENT):$(f):y:0.1) \
-          $(FIG3B_EVENT):1000:x:0.1 $(FIG3B_EVENT):1000:z:0.1 $(FIG3B_EVENT):1000:y:0.05 $(FIG3B_EVENT):1000:y:0.2
+          $(FIG3B_EVENT):1000:y:0.05 $(FIG3B_EVENT):1000:y:0.2 \
+          $(foreach e,$(FIG3_EVENTS),$(e):1000:x:0.1 $(e):1000:z:0.1)
 sweep_words = $(subst :, ,$(1))
-$(foreach w,$(sort $(SWEEPS)),$(foreach a,$(AMPLITUDES),$(eval $(call perturbed_rule,$(word 1,$(call sweep_words,$(w))),$(word 2,$(call sweep_words,$(w))),$(word 3,$(call sweep_words,$(w))),$(word 4,$(call sweep_words,$(w))),$(a)))))
+$(foreach w,$(sort $(SWEEPS)),$(foreach a,$(call amplitudes_at,$(word 2,$(call sweep_words,$(w)))),$(eval $(call perturbed_rule,$(word 1,$(call sweep_words,$(w))),$(word 2,$(call sweep_words,$(w))),$(word 3,$(call sweep_words,$(w))),$(word 4,$(call sweep_words,$(w))),$(a)))))
 
 event_inputs = $(TRIG_RUN)/$(1)/reference.h5 $(call null_files,$(1))
 
@@ -92,6 +100,7 @@ FIG3A_RUNS := $(foreach e,$(FIG3_EVENTS),$(call sweep_files,$(e),1000,y,0.1))
 FIG3B_RUNS := $(foreach f,$(FREQUENCIES),$(call sweep_files,$(FIG3B_EVENT),$(f),y,0.1))
 FIGS_RUNS  := $(foreach d,x y z,$(call sweep_files,$(FIG3B_EVENT),1000,$(d),0.1)) \
               $(foreach t,0.05 0.2,$(call sweep_files,$(FIG3B_EVENT),1000,y,$(t)))
+FIGD_RUNS  := $(foreach e,$(FIG3_EVENTS),$(foreach d,x y z,$(call sweep_files,$(e),1000,$(d),0.1)))
 FIG_DIR    := runs/$(SCENE)/figures
 
 $(FIG_DIR)/fig3a.csv: $(FIG3A_RUNS) $(foreach e,$(FIG3_EVENTS),$(call event_inputs,$(e))) bin/clock-advance
@@ -101,17 +110,23 @@ $(FIG_DIR)/fig3b.csv: $(FIG3B_RUNS) $(call event_inputs,$(FIG3B_EVENT)) bin/cloc
 $(FIG_DIR)/figS-vibration.csv: $(FIGS_RUNS) $(call event_inputs,$(FIG3B_EVENT)) bin/clock-advance
 	$(call clock_table,$@,$(FIG3B_EVENT),$(FIGS_RUNS))
 
+$(FIG_DIR)/figS-directions.csv: $(FIGD_RUNS) $(foreach e,$(FIG3_EVENTS),$(call event_inputs,$(e))) bin/clock-advance
+	$(call clock_table,$@,$(FIG3_EVENTS),$(FIGD_RUNS))
+
 $(FIG_DIR)/fig3a.png: $(FIG_DIR)/fig3a.csv pipelines/plot_clock_advance.py
 	$(PYTHON) pipelines/plot_clock_advance.py fig3a $< $@
 $(FIG_DIR)/fig3b.png: $(FIG_DIR)/fig3b.csv pipelines/plot_clock_advance.py
 	$(PYTHON) pipelines/plot_clock_advance.py fig3b $< $@
 $(FIG_DIR)/figS-vibration.png: $(FIG_DIR)/figS-vibration.csv pipelines/plot_clock_advance.py
 	$(PYTHON) pipelines/plot_clock_advance.py figS-vibration $< $@
+$(FIG_DIR)/figS-directions.png: $(FIG_DIR)/figS-directions.csv pipelines/plot_clock_advance.py
+	$(PYTHON) pipelines/plot_clock_advance.py figS-directions $< $@
 
-.PHONY: fig3a fig3b figS-vibration prepare-events
+.PHONY: fig3a fig3b figS-vibration figS-directions prepare-events
 fig3a: $(FIG_DIR)/fig3a.png
 fig3b: $(FIG_DIR)/fig3b.png
 figS-vibration: $(FIG_DIR)/figS-vibration.png
+figS-directions: $(FIG_DIR)/figS-directions.png
 
 # Stick-phase checkpoints of the prepared state at 70 % of each phase (the paper's), from a
 # 40 t0 reference continuation; pipelines/select_events.py keeps the three longest phases

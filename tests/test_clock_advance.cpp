@@ -7,6 +7,7 @@
 #include "analysis/clock_advance.hpp"
 #include "analysis/slip_match.hpp"
 #include "analysis/vibration_strain.hpp"
+#include "protocol/clock_advance_table.hpp"
 #include "core/error.hpp"
 
 namespace gouge {
@@ -106,6 +107,82 @@ TEST(SlipMatch, FirstSlipThatReleasesTheShare) {
   EXPECT_THROW(match_for(std::nullopt, s, 0.0, "test"), UsageError);
   s.mu_level = 0.31;
   EXPECT_EQ(match_for(std::nullopt, s, 0.0, "test").mu_level, 0.31);
+}
+
+// A run outcome as read back from a series, built by hand: start checkpoint `sha`, amplitude,
+// strain, the slip's onset (NaN: none) and the run's end.
+RunOutcome run(const std::string& file, const std::string& sha, double amplitude, double strain, double slip_at,
+               double end = 20.0, double jitter = 0.0) {
+  RunOutcome o;
+  o.file = file;
+  o.record.start_checkpoint = "events/" + sha + ".h5";
+  o.record.start_sha256 = sha;
+  StickMetadata m;
+  m.stick_start = 0;
+  m.slip_onset = 10;
+  m.recurrence = 8.0;
+  o.record.reference = m;
+  o.record.amplitude = amplitude;
+  o.record.strain = strain;
+  o.record.frequency = 1000;
+  o.record.direction = "y";
+  o.record.duration = 0.1;
+  o.record.envelope = "hann";
+  o.record.null_jitter = jitter;
+  if (std::isfinite(slip_at)) o.slip = SlipEvent{slip_at, slip_at + 0.1, 0.6, 0.5, 0.1, 0.0, true, 0.0};
+  o.end_time = end;
+  return o;
+}
+
+TEST(ClockAdvanceTable, AdvancesFloorsAndThresholdFromOutcomes) {
+  // Reference slips at 10 with T_rec 8; null members at 10.08 and 9.92 (advances -+0.01);
+  // perturbed runs at strains 1..4e-6 slipping at 10 (none), 9.9 (0.0125, inside the floor),
+  // 8 (0.25) and 7.6 (0.3), and one of 5e-6 with no slip by t = 14 (a delay of at least 0.5).
+  const std::vector<RunOutcome> refs = {run("ref.h5", "e1", 0, NAN, 10.0)};
+  const std::vector<RunOutcome> perturbed = {
+      run("n1.h5", "e1", 0, NAN, 10.08, 20, 1e-12), run("n2.h5", "e1", 0, NAN, 9.92, 20, 1e-12),
+      run("a1.h5", "e1", 1e-6, 1e-6, 10.0),         run("a2.h5", "e1", 2e-6, 2e-6, 9.9),
+      run("a3.h5", "e1", 3e-6, 3e-6, 8.0),          run("a4.h5", "e1", 4e-6, 4e-6, 7.6)};
+  const SignificanceSettings sig;
+  const ClockAdvanceResult r = clock_advance(refs, perturbed, sig);
+  ASSERT_EQ(r.rows.size(), 4u) << "null members are not rows";
+  const NoiseFloor& f = r.references.at("e1").floor;
+  EXPECT_EQ(f.members, 2);
+  EXPECT_NEAR(f.sd, 0.01, 1e-12);
+  EXPECT_EQ(f.floor, 0.05) << "3 sd = 0.03 is below the minimum";
+  EXPECT_NEAR(r.rows[0].advance, 0.0, 1e-15);
+  EXPECT_NEAR(r.rows[1].advance, 0.0125, 1e-12);
+  EXPECT_NEAR(r.rows[2].advance, 0.25, 1e-12);
+  EXPECT_NEAR(r.rows[3].advance, 0.3, 1e-12);
+  EXPECT_EQ(r.rows[1].significance, Significance::none);
+  EXPECT_EQ(r.rows[2].significance, Significance::advance);
+  ASSERT_EQ(r.thresholds.size(), 1u);
+  const ThresholdStrain& t = r.thresholds.begin()->second;
+  ASSERT_TRUE(t.found);
+  EXPECT_EQ(t.strain, 3e-6);
+  EXPECT_EQ(t.below, 2e-6);
+
+  const Table table = clock_advance_table(r, SlipMatchSettings{}, sig);
+  EXPECT_EQ(table.rows(), 4u);
+  const std::string csv = table.csv(Provenance{});
+  EXPECT_NE(csv.find("clock_advance"), std::string::npos);
+  EXPECT_NE(csv.find("noise floor 0.05"), std::string::npos);
+
+  // A run that never slipped: a delay of at least (14 - 10) / 8.
+  const ClockAdvanceResult late = clock_advance(refs, {run("late.h5", "e1", 5e-6, 5e-6, NAN, 14.0)}, sig);
+  EXPECT_TRUE(std::isnan(late.rows[0].advance));
+  EXPECT_NEAR(late.rows[0].delay_at_least, 0.5, 1e-12);
+  EXPECT_EQ(late.rows[0].significance, Significance::delay);
+  EXPECT_FALSE(late.thresholds.begin()->second.found);
+}
+
+TEST(ClockAdvanceTable, RefusesUnmatchedAndDoubledReferences) {
+  const SignificanceSettings sig;
+  const std::vector<RunOutcome> refs = {run("ref.h5", "e1", 0, NAN, 10.0)};
+  EXPECT_THROW(clock_advance(refs, {run("x.h5", "other", 1e-6, 1e-6, 9.0)}, sig), UsageError);
+  EXPECT_THROW(clock_advance({refs[0], refs[0]}, {}, sig), UsageError);
+  EXPECT_THROW(clock_advance({run("p.h5", "e1", 1e-6, 1e-6, 10.0)}, {}, sig), UsageError) << "a perturbed reference";
+  EXPECT_THROW(clock_advance({run("r.h5", "e1", 0, NAN, NAN)}, {}, sig), Error) << "a reference without its slip";
 }
 
 }  // namespace

@@ -15,7 +15,7 @@
 #include "io/checkpoint.hpp"
 #include "io/network_file.hpp"
 #include "io/xdmf.hpp"
-#include "outputs.hpp"
+#include "io/text_file.hpp"
 
 using namespace gouge;
 
@@ -27,40 +27,6 @@ struct Frame {
   double time;
   ContactStatistics stats;
 };
-
-// The frames are given as `--in A.h5 B.h5 ...`; the front-end takes one value per key, so the
-// words after --in up to the next option are joined into one value, one path per line.
-std::vector<char*> join_in_values(int argc, char** argv, std::vector<std::string>& storage) {
-  std::vector<std::string> args;
-  for (int k = 0; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (k > 0 && (a == "--in" || a.rfind("--in=", 0) == 0)) {
-      std::vector<std::string> words;
-      if (a != "--in") words.push_back(a.substr(5));
-      else if (k + 1 < argc) words.push_back(argv[++k]);  // the first value may start with '-'
-      while (k + 1 < argc && argv[k + 1][0] != '-') words.push_back(argv[++k]);
-      std::string value;
-      for (const auto& w : words) value += (value.empty() ? "" : "\n") + w;
-      args.push_back("--in");
-      args.push_back(value);
-      continue;
-    }
-    args.push_back(a);
-  }
-  storage = args;
-  std::vector<char*> out;
-  for (auto& s : storage) out.push_back(s.data());
-  out.push_back(nullptr);
-  return out;
-}
-
-std::vector<std::string> split_lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(line);
-  return out;
-}
 
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
@@ -100,7 +66,7 @@ std::string bin_name(double lo, double hi) {
 
 void write_csv(const std::string& path, const std::vector<Frame>& frames, const ContactStatisticsSettings& cs,
                const std::string& groups, const Provenance& prov) {
-  write_text_atomically(path, [&](std::ostream& out) {
+  write_text_file(path, [&](std::ostream& out) {
     out << "# analyze-contacts: contact statistics per frame of the spheres in groups '" << groups << "'\n";
     out << "# a contact: two spheres overlapping at the frame's positions, at least one in the groups;\n";
     out << "# coordination = selected ends / selected spheres; rattlers: selected spheres with fewer than "
@@ -184,11 +150,12 @@ int main(int argc, char** argv) {
               "ParaView opens as lines. Inputs are never changed.");
   SimConfig config;
   ContactStatisticsSettings cs;
-  std::string in, network, out, groups = "gouge";
+  std::vector<std::string> inputs;
+  std::string network, out, groups = "gouge";
   long bins = cs.histogram_bins;
   auto& s = fe.schema();
   config.register_keys(s);
-  s.add("in", &in, "input checkpoints (HDF5), one or more: --in A.h5 B.h5 ...", {}, false);
+  s.add_inputs("in", &inputs, "input checkpoints (HDF5), one or more: --in A.h5 B.h5 ...");
   s.add_output("out", &out, "statistics table per frame: .csv or .h5");
   s.add_output("network", &network, "contact network output of a single frame (HDF5, with an .xdmf sidecar)",
                xdmf_sidecar_of);
@@ -199,23 +166,19 @@ int main(int argc, char** argv) {
         false);
   s.add("stats.tail_from", &cs.tail_from, "fn / mean fn from which the exponential tail is fitted",
         Range::non_negative(), false);
-  std::vector<std::string> storage;
-  std::vector<char*> args = join_in_values(argc, argv, storage);
-  return fe.main(static_cast<int>(args.size()) - 1, args.data(), [&](Invocation& inv) {
-    const std::vector<std::string> inputs = split_lines(in);
+  return fe.main(argc, argv, [&](Invocation& inv) {
     if (inputs.empty()) throw UsageError("--in is required");
     if (!network.empty() && inputs.size() > 1) throw UsageError("--network takes a single --in frame");
     if (!out.empty() && !ends_with(out, ".csv") && !ends_with(out, ".h5"))
       throw UsageError("--out " + out + ": the table is written as .csv or .h5");
-    std::vector<std::pair<std::string, std::string>> outputs = {{"out", out}, {"network", network}};
-    if (!network.empty()) outputs.push_back({"network (its .xdmf sidecar)", xdmf_path_for(network)});
-    std::vector<std::string> guarded = inputs;
-    for (const auto& i : inputs) guarded.push_back(xdmf_path_for(i));
-    check_outputs(guarded, outputs);
+    {  // an input's XDMF sidecar belongs to it: no output may replace it either
+      std::vector<FileUse> read, written;
+      declared_file_uses(s, read, written);
+      for (const auto& i : inputs) read.push_back({"--in (its .xdmf sidecar)", xdmf_path_for(i)});
+      check_file_uses(read, written);
+    }
     cs.histogram_bins = static_cast<int>(bins);
     Provenance prov = inv.provenance();
-    // The frames were joined with newlines for the front-end; the command line had spaces.
-    std::replace(prov.command_line.begin(), prov.command_line.end(), '\n', ' ');
     std::vector<Frame> frames;
     for (const std::string& path : inputs) {
       LoadedCheckpoint loaded = read_checkpoint(path);

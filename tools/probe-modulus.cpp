@@ -6,7 +6,7 @@
 #include "core/units.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
-#include "outputs.hpp"
+#include "io/text_file.hpp"
 #include "protocol/modulus_probe.hpp"
 #include "scene/gouge_scene.hpp"
 
@@ -42,7 +42,6 @@ int main(int argc, char** argv) {
   s.add_output("csv", &csv, "result as CSV (quantity, value, unit, SI value, SI unit)");
   return fe.main(argc, argv, [&](Invocation& inv) {
     if (in.empty()) throw UsageError("--in is required");
-    check_outputs({in}, {{"out", out}, {"csv", csv}});
     LoadedCheckpoint loaded = read_checkpoint(in);
     inv.apply_base_known(loaded.parameters, in);  // drive, servo and slip keys do not concern the probe
     if (inv.stop_after_print_config()) return;
@@ -60,7 +59,7 @@ int main(int argc, char** argv) {
     for (const std::string& w : r.warnings) std::fprintf(stderr, "probe-modulus: warning: %s: %s\n", in.c_str(), w.c_str());
     Provenance prov = inv.provenance();
     prov.add_parent(in);
-    if (!csv.empty()) write_text_atomically(csv, [&](std::ostream& o) { write_modulus_csv(o, r, probe, prov); });
+    if (!csv.empty()) write_text_file(csv, [&](std::ostream& o) { write_modulus_csv(o, r, probe, prov); });
     if (!out.empty()) write_modulus_result(out, r, probe, prov);
     using namespace units;
     std::printf(

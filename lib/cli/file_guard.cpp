@@ -115,16 +115,16 @@ std::vector<DerivedOutput> xdmf_sidecar_of(const std::string& path) { return {{x
 void declared_file_uses(const ConfigSchema& schema, std::vector<FileUse>& inputs, std::vector<FileUse>& outputs) {
   for (const auto& e : schema.entries()) {
     if (e.role == FileRole::none) continue;
-    const std::string path = e.get();
-    if (path.empty()) continue;
     const std::string option = "--" + e.key;
-    if (e.role == FileRole::input) {
-      inputs.push_back({option, path});
-      continue;
+    for (const std::string& path : e.paths()) {
+      if (e.role == FileRole::input) {
+        inputs.push_back({option, path});
+        continue;
+      }
+      outputs.push_back({option, path});
+      for (const auto& derive : e.derived)
+        for (const auto& d : derive(path)) outputs.push_back({"the file derived from " + option, d.path, d.pattern});
     }
-    outputs.push_back({option, path});
-    for (const auto& derive : e.derived)
-      for (const auto& d : derive(path)) outputs.push_back({"the file derived from " + option, d.path, d.pattern});
   }
 }
 

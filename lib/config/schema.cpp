@@ -144,12 +144,20 @@ void ConfigSchema::add_rule(std::vector<std::string> keys, std::function<void()>
 void ConfigSchema::add_input(const std::string& key, std::string* target, const std::string& help) {
   add(key, target, help, {}, false);
   entries_.back().role = FileRole::input;
+  entries_.back().paths = [target] { return target->empty() ? std::vector<std::string>{} : std::vector<std::string>{*target}; };
+}
+
+void ConfigSchema::add_inputs(const std::string& key, std::vector<std::string>* target, const std::string& help) {
+  add(key, target, help, false);
+  entries_.back().role = FileRole::input;
+  entries_.back().paths = [target] { return *target; };
 }
 
 void ConfigSchema::add_output(const std::string& key, std::string* target, const std::string& help,
                               DeriveOutputs derived) {
   add(key, target, help, {}, false);
   entries_.back().role = FileRole::output;
+  entries_.back().paths = [target] { return target->empty() ? std::vector<std::string>{} : std::vector<std::string>{*target}; };
   if (derived) entries_.back().derived.push_back(std::move(derived));
 }
 
@@ -164,23 +172,22 @@ void ConfigSchema::add_derived_outputs(const std::string& key, DeriveOutputs der
 
 void ConfigSchema::add(const std::string& key, std::vector<std::string>* target, const std::string& help,
                        bool persistent) {
-  Entry e{key, help, persistent,
-          [=](const std::string& t) {
-            // The command line hands the words over one per line; a file gives them on one line.
-            const bool lines = t.find('\n') != std::string::npos;
-            std::vector<std::string> words;
-            std::istringstream in(t);
-            for (std::string w; lines ? static_cast<bool>(std::getline(in, w)) : static_cast<bool>(in >> w);)
-              if (!w.empty()) words.push_back(w);
-            *target = words;
-          },
-          [=] {
-            std::string s;
-            for (const auto& w : *target) s += (s.empty() ? "" : " ") + w;
-            return s;
-          }};
-  e.multiple = true;
-  entries_.push_back(e);
+  push(key, help, persistent,
+       [=](const std::string& t) {
+         // The command line hands the words over one per line; a file gives them on one line.
+         const bool lines = t.find('\n') != std::string::npos;
+         std::vector<std::string> words;
+         std::istringstream in(t);
+         for (std::string w; lines ? static_cast<bool>(std::getline(in, w)) : static_cast<bool>(in >> w);)
+           if (!w.empty()) words.push_back(w);
+         *target = words;
+       },
+       [=] {
+         std::string s;
+         for (const auto& w : *target) s += (s.empty() ? "" : " ") + w;
+         return s;
+       });
+  entries_.back().multiple = true;
 }
 
 const ConfigSchema::Entry* ConfigSchema::find(const std::string& key) const {

@@ -44,6 +44,7 @@ class ConfigSchema {
     FileRole role = FileRole::none;
     std::vector<DeriveOutputs> derived;  // outputs only: further files named after this one
     std::string unit;                    // model unit of the value ("" for none), from config/units
+    std::function<std::vector<std::string>()> paths;  // files: the names given (none when empty)
   };
 
   void add(const std::string& key, double* target, const std::string& help, Range range = {},
@@ -61,6 +62,8 @@ class ConfigSchema {
            bool persistent = false);
   // A file the tool reads (never written over by any output of the same command).
   void add_input(const std::string& key, std::string* target, const std::string& help);
+  // Several files the tool reads: `--key A.h5 B.h5 ...`.
+  void add_inputs(const std::string& key, std::vector<std::string>* target, const std::string& help);
   // A file the tool writes; `derived` names the files written beside it (evaluated after the
   // command line and --config are applied, so it may read other settings).
   void add_output(const std::string& key, std::string* target, const std::string& help,

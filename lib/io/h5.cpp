@@ -296,6 +296,15 @@ void set_attr(const File& f, const std::string& object, const std::string& name,
   write_attr(f, object, name, t.id(), space.id(), buf.data());
 }
 
+void write_strings(const File& f, const std::string& path, const std::vector<std::string>& values) {
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size());
+  std::vector<char> buf(values.size() * width, '\0');
+  for (std::size_t k = 0; k < values.size(); ++k) values[k].copy(buf.data() + k * width, values[k].size());
+  Handle t = string_type(width);
+  write_raw(f, path, t.id(), buf.data(), Shape{{static_cast<hsize_t>(values.size())}});
+}
+
 void set_attr(const File& f, const std::string& object, const std::string& name,
               const std::vector<std::int32_t>& values) {
   const hsize_t n = values.size();

@@ -60,6 +60,8 @@ void write(const File& f, const std::string& path, const std::vector<std::int64_
 void write(const File& f, const std::string& path, const std::vector<std::int32_t>& data, const Shape& shape);
 void write(const File& f, const std::string& path, const std::vector<std::int8_t>& data, const Shape& shape);
 void write_string(const File& f, const std::string& path, const std::string& text);
+// A one-dimensional dataset of fixed-width UTF-8 strings (a text column of a table).
+void write_strings(const File& f, const std::string& path, const std::vector<std::string>& values);
 void set_attr(const File& f, const std::string& object, const std::string& name, const std::string& value);
 void set_attr(const File& f, const std::string& object, const std::string& name, double value);
 // H5MD's `unit` attribute: a variable-length UTF-8 string, which h5py hands to Python readers

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <sstream>
 #include <unistd.h>
 
 #include "core/error.hpp"
@@ -27,6 +28,12 @@ void write_text_file(const std::string& path, const std::string& text) {
     std::remove(tmp.c_str());
     throw Error(path + ": cannot move the finished file into place");
   }
+}
+
+void write_text_file(const std::string& path, const std::function<void(std::ostream&)>& body) {
+  std::ostringstream text;
+  body(text);
+  write_text_file(path, text.str());
 }
 
 }  // namespace gouge

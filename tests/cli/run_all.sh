@@ -1,10 +1,13 @@
 #!/bin/bash
-# Runs every command-line test script tests/cli/test_*.sh with BIN pointing at the tools.
+# Runs every command-line test script tests/cli/test_*.sh with BIN pointing at the tools, or
+# only those named (run_all.sh test_perturb.sh ...).
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 export BIN=$(cd "${BIN:-bin}" && pwd) PYTHON=/usr/bin/python3 EXAMPLES=$(cd "$here/../../examples" && pwd)
 failed=0 count=0
-for t in "$here"/test_*.sh; do
+scripts=("$here"/test_*.sh)
+[ $# -gt 0 ] && scripts=("${@/#/$here/}")
+for t in "${scripts[@]}"; do
   [ -e "$t" ] || continue
   count=$((count + 1))
   work=$(mktemp -d)

@@ -80,3 +80,49 @@ status=0; "$BIN/clock-advance" --reference nan-series.h5 --perturbed zero-series
 [ "$status" = 1 ] && grep -q "nan-series.h5: mu or time is not finite" ca.log || { echo "NaN in mu accepted"; cat ca.log; exit 1; }
 [ ! -e t.csv ]
 echo "clock-advance: a shear series and NaN in mu are refused, naming the file"
+
+# 6. clock-advance end to end on series with a slip written into them (a copy of the amplitude-0
+# series whose mu falls by the reference drop at a chosen time): the advance is the shift over
+# T_rec, in the CSV and in the HDF5 table alike; every listed input is guarded.
+"$PYTHON" - <<'PY'
+import h5py, shutil
+def with_slip(src, dst, at):
+    shutil.copy(src, dst)
+    with h5py.File(dst, "r+") as f:
+        st = f["gouge/perturbation/reference"].attrs if "reference" in f["gouge/perturbation"] else None
+        t = f["observables/mu/time"][()]
+        mu = f["observables/mu/value"]
+        peak = float(st["mu_peak"]) if st is not None and "mu_peak" in st else float(mu[0])
+        drop = float(st["mu_drop"]) if st is not None and "mu_drop" in st else 0.1
+        v = mu[()]
+        for k in range(len(t)):  # at the peak, down by the whole drop in 0.005, up by half of it after 0.01
+            v[k] = peak if t[k] < at else max(peak - drop, peak - drop * (t[k] - at) / 0.005)
+            if t[k] > at + 0.01: v[k] = peak - drop / 2
+        mu[...] = v
+t0 = h5py.File("zero-series.h5", "r")["observables/mu/time"][0]
+with_slip("zero-series.h5", "ref-slip.h5", t0 + 0.03)
+with_slip("shaken-series.h5", "pert-slip.h5", t0 + 0.02)
+PY
+"$BIN/clock-advance" -q --reference ref-slip.h5 --perturbed pert-slip.h5 --out table.csv > ca.log
+"$BIN/clock-advance" -q --reference ref-slip.h5 --perturbed pert-slip.h5 --out table.h5 > ca.log
+"$PYTHON" - <<'PY'
+import csv, h5py
+rows = list(csv.DictReader(l for l in open("table.csv") if not l.startswith("#")))
+assert len(rows) == 1, rows
+with h5py.File("table.h5", "r") as f:
+    T = f["clock_advance/recurrence_t0"][0]
+    adv = f["clock_advance/clock_advance"][0]
+    assert f["clock_advance/clock_advance"].attrs["unit"] == "1"
+    assert f["clock_advance/file"][0].decode() == "pert-slip.h5"
+    t_ref, t_pert = f["clock_advance/reference_slip_t0"][0], f["clock_advance/perturbed_slip_t0"][0]
+assert abs(float(rows[0]["clock_advance"]) - adv) <= 1e-15 * abs(adv), (rows[0]["clock_advance"], adv)
+assert abs((t_ref - t_pert) - 0.01) < 2e-3, (t_ref, t_pert)  # the slips were written 0.01 apart
+assert abs(adv - (t_ref - t_pert) / T) < 1e-12
+print(f"clock-advance: advance {adv:.5f} = ({t_ref:.4f} - {t_pert:.4f}) / {T:.3f} in CSV and HDF5")
+PY
+status=0; "$BIN/clock-advance" --reference ref-slip.h5 --perturbed pert-slip.h5 zero-series.h5 --out ./zero-series.h5 \
+  > ca.log 2>&1 || status=$?
+[ "$status" = 2 ] && grep -q "would write over the input" ca.log || { echo "clock-advance wrote over a listed input"; cat ca.log; exit 1; }
+status=0; "$BIN/clock-advance" --reference ref-slip.h5 --perturbed pert-slip.h5 --out table.txt > ca.log 2>&1 || status=$?
+[ "$status" = 2 ] && grep -q "csv or .h5" ca.log || { echo "clock-advance took --out table.txt"; cat ca.log; exit 1; }
+echo "clock-advance: the second of two --perturbed inputs is guarded; --out must be .csv or .h5"

@@ -1,0 +1,86 @@
+#include "protocol/compaction.hpp"
+
+#include <cmath>
+
+#include "cli/progress.hpp"
+#include "cli/signals.hpp"
+#include "core/error.hpp"
+#include "engine/simulation.hpp"
+
+namespace gouge {
+
+void CompactionSettings::register_keys(ConfigSchema& s) {
+  s.add("pack.damping", &damping, "background damping of all moving particles while compacting", Range::non_negative(),
+        false);
+  s.add("pack.max_duration", &max_duration, "give up compacting after this time", Range::positive(), false);
+  s.add("pack.stress_tolerance", &stress_tolerance, "at rest: relative normal-stress error below this",
+        Range::positive(), false);
+  s.add("pack.speed_tolerance", &speed_tolerance, "at rest: rms gouge speed below this", Range::positive(), false);
+  s.add("pack.approach_speed", &approach_speed, "speed of the driving block until it meets the gouge",
+        Range::positive(), false);
+  s.add("pack.friction", &friction,
+        "friction coefficient while compacting (denser packings with less); < 0 keeps contact.mu_*", Range{-1.0, 10.0},
+        false);
+  s.add("pack.check_every", &check_every, "interval of the at-rest test", Range::positive(), false);
+}
+
+CompactedLayer compact_layer(BuiltScene built, const SimConfig& config, const GougeSceneSettings& scene,
+                             const DriveSettings& drive, const CompactionSettings& c, bool show_progress) {
+  built.state.config = config;
+  built.state.config.damping.viscous = c.damping;
+  built.state.config.damping.groups = "";  // every moving particle: the blocks ring otherwise
+  if (c.friction >= 0.0) {
+    built.state.config.contact.mu_static = c.friction;
+    built.state.config.contact.mu_dynamic = c.friction;
+  }
+  Simulation sim(std::move(built.state));
+
+  DriveSettings packing = drive;
+  packing.mode = "off";
+  packing.servo = true;
+  packing.approach_speed = c.approach_speed;
+  ShearDrive servo(packing, sim.state());
+  LayerProbe probe(sim.state(), scene);
+  const std::vector<Index> gouge = group_members(sim.state().particles, groups::kGouge);
+  if (gouge.empty()) throw Error("the scene has no gouge spheres to compact");
+
+  const std::int64_t check = std::max<std::int64_t>(1, std::llround(c.check_every / sim.dt()));
+  const std::int64_t last = std::llround(c.max_duration / sim.dt());
+  Progress progress(show_progress, 0, last);
+  install_stop_handlers();
+  int calm_checks = 0;
+  double error = 1.0, rms_speed = 0.0;
+  std::int64_t k = 0;
+  for (; k < last && calm_checks < 3; ++k) {
+    if (stop_requested()) throw Interrupted(stop_signal());
+    servo.before_step(sim);
+    sim.step();
+    if ((k + 1) % check) continue;
+    double v2 = 0.0;
+    for (Index i : gouge) v2 += sim.state().particles.velocity[i].squaredNorm();
+    rms_speed = std::sqrt(v2 / gouge.size());
+    error = std::abs(servo.normal_stress() - drive.normal_stress) / drive.normal_stress;
+    calm_checks = (error < c.stress_tolerance && rms_speed < c.speed_tolerance) ? calm_checks + 1 : 0;
+    progress.update(sim.state().step, sim.state().time, "stress_error", error);
+  }
+  progress.finish();
+  if (calm_checks < 3)
+    throw Error("the layer did not come to rest within pack.max_duration = " + format_double(c.max_duration) +
+                " (stress error " + format_double(error) + ", rms speed " + format_double(rms_speed) + ")");
+
+  CompactedLayer out;
+  out.sample = probe.sample(sim, servo, 0.0);
+  out.overlaps = overlap_stats(sim);
+  out.steps = k;
+  out.dt = sim.dt();
+  out.gouge_spheres = gouge.size();
+  out.state = sim.snapshot();
+  out.state.step = 0;  // shearing starts its own clock
+  out.state.time = 0.0;
+  for (Index i : servo.members()) out.state.particles.velocity[i] = Vec3::Zero();
+  // The stored physics is the user's, not the compaction's damping and friction.
+  out.state.config = config;
+  return out;
+}
+
+}  // namespace gouge

@@ -47,4 +47,4 @@ $(FIG_DIR)/fig2a.png: $(FIG2_INPUTS) pipelines/plot_fig2.py
 
 .PHONY: fig2 figures
 fig2: $(FIG_DIR)/fig2a.png
-figures: fig1 fig2 fig3a fig3b figS-vibration figS-directions
+figures: fig1 fig2 fig3a fig3b figS-vibration figS-directions figS-stick-fraction

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plots a clock-advance table (clock-advance --out TABLE.csv) as the paper's Fig. 3.
 
-usage: plot_clock_advance.py fig3a|fig3b|figS-vibration|figS-directions TABLE.csv OUT.png
+usage: plot_clock_advance.py fig3a|fig3b|figS-vibration|figS-directions|figS-stick-fraction TABLE.csv OUT.png
 
 fig3a: normalised clock advance against strain, one symbol per event, the noise floor of each
 event shaded. fig3b: one curve per frequency, and an inset of the threshold strain against
@@ -43,6 +43,8 @@ def curve_key(figure, r):
         return r["event"]
     if figure == "fig3b":
         return f"{float(r['frequency_hz']):g} Hz"
+    if figure == "figS-stick-fraction":
+        return f"from {float(r['vibration_stick_fraction']):.2f} of the stick phase"
     if figure == "figS-directions":
         return f"{r['event']} {r['direction'].upper()}"
     return f"{r['direction'].upper()}, {float(r['duration_t0']):g} t0"
@@ -84,7 +86,8 @@ def main():
     ax.set_ylabel("normalised clock advance (t_ref − t_pert) / T_rec")
     titles = {"fig3a": "Fig. 3a: three reference events, 1000 Hz, Y",
               "fig3b": "Fig. 3b: one event, frequencies", "figS-vibration": "directions and durations, 1000 Hz",
-              "figS-directions": "X, Y, Z for three events, 1000 Hz, 0.1 t0"}
+              "figS-directions": "X, Y, Z for three events, 1000 Hz, 0.1 t0",
+              "figS-stick-fraction": "one event, vibration later in the stick phase, 1000 Hz, Y"}
     ax.set_title(titles.get(figure, figure))
     ax.legend(fontsize=8, loc="upper left")
     if figure == "fig3b":

@@ -87,6 +87,20 @@ SWEEPS := $(foreach e,$(FIG3_EVENTS),$(e):1000:y:0.1) $(foreach f,$(FREQUENCIES)
 sweep_words = $(subst :, ,$(1))
 $(foreach w,$(sort $(SWEEPS)),$(foreach a,$(call amplitudes_at,$(word 2,$(call sweep_words,$(w)))),$(eval $(call perturbed_rule,$(word 1,$(call sweep_words,$(w))),$(word 2,$(call sweep_words,$(w))),$(word 3,$(call sweep_words,$(w))),$(word 4,$(call sweep_words,$(w))),$(a)))))
 
+# The vibration later in the stick phase (the checkpoints are at 70 %): one event at 1000 Hz,
+# Y, 0.1 t0, starting at STICK_FRACTIONS of its phase. $(call fraction_rule,EVENT,FRACTION,AMPLITUDE)
+STICK_FRACTIONS ?= 0.8 0.9
+define fraction_rule
+$(TRIG_RUN)/$(1)/f1000-y-d0.1-at$(2)/a$(3).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/$(1)/modulus.h5 | bin/perturb
+	@mkdir -p $$(@D)
+	$$(LAUNCH) $$(PERTURB) --in $$< --modulus $(TRIG_RUN)/$(1)/modulus.h5 --amplitude $(3) --frequency 1000 \
+	  --direction y --vibration.duration 0.1 --vibration.start_fraction $(2) --out $$(@D)/a$(3)-end.h5 \
+	  --series $$@ > $$(@D)/a$(3).log
+endef
+$(foreach f,$(STICK_FRACTIONS),$(foreach a,$(AMPLITUDES),$(eval $(call fraction_rule,$(FIG3B_EVENT),$(f),$(a)))))
+FIGF_RUNS := $(call sweep_files,$(FIG3B_EVENT),1000,y,0.1) \
+             $(foreach f,$(STICK_FRACTIONS),$(foreach a,$(AMPLITUDES),$(TRIG_RUN)/$(FIG3B_EVENT)/f1000-y-d0.1-at$(f)/a$(a).h5))
+
 event_inputs = $(TRIG_RUN)/$(1)/reference.h5 $(call null_files,$(1))
 
 # $(call clock_table,OUT.csv,EVENTS,SWEEP-FILES): clock-advance over a set of runs.
@@ -113,6 +127,9 @@ $(FIG_DIR)/figS-vibration.csv: $(FIGS_RUNS) $(call event_inputs,$(FIG3B_EVENT)) 
 $(FIG_DIR)/figS-directions.csv: $(FIGD_RUNS) $(foreach e,$(FIG3_EVENTS),$(call event_inputs,$(e))) bin/clock-advance
 	$(call clock_table,$@,$(FIG3_EVENTS),$(FIGD_RUNS))
 
+$(FIG_DIR)/figS-stick-fraction.csv: $(FIGF_RUNS) $(call event_inputs,$(FIG3B_EVENT)) bin/clock-advance
+	$(call clock_table,$@,$(FIG3B_EVENT),$(FIGF_RUNS))
+
 $(FIG_DIR)/fig3a.png: $(FIG_DIR)/fig3a.csv pipelines/plot_clock_advance.py
 	$(PYTHON) pipelines/plot_clock_advance.py fig3a $< $@
 $(FIG_DIR)/fig3b.png: $(FIG_DIR)/fig3b.csv pipelines/plot_clock_advance.py
@@ -121,12 +138,15 @@ $(FIG_DIR)/figS-vibration.png: $(FIG_DIR)/figS-vibration.csv pipelines/plot_cloc
 	$(PYTHON) pipelines/plot_clock_advance.py figS-vibration $< $@
 $(FIG_DIR)/figS-directions.png: $(FIG_DIR)/figS-directions.csv pipelines/plot_clock_advance.py
 	$(PYTHON) pipelines/plot_clock_advance.py figS-directions $< $@
+$(FIG_DIR)/figS-stick-fraction.png: $(FIG_DIR)/figS-stick-fraction.csv pipelines/plot_clock_advance.py
+	$(PYTHON) pipelines/plot_clock_advance.py figS-stick-fraction $< $@
 
-.PHONY: fig3a fig3b figS-vibration figS-directions prepare-events
+.PHONY: fig3a fig3b figS-vibration figS-directions figS-stick-fraction prepare-events
 fig3a: $(FIG_DIR)/fig3a.png
 fig3b: $(FIG_DIR)/fig3b.png
 figS-vibration: $(FIG_DIR)/figS-vibration.png
 figS-directions: $(FIG_DIR)/figS-directions.png
+figS-stick-fraction: $(FIG_DIR)/figS-stick-fraction.png
 
 # Stick-phase checkpoints of the prepared state at 70 % of each phase (the paper's), from a
 # 40 t0 reference continuation; pipelines/select_events.py keeps the three longest phases

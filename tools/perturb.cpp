@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   SlipMatchSettings match;
   ShearFiles files;
   std::string modulus;
-  double max_duration = 0.0, null_jitter = 0.0;
+  double max_duration = 0.0, null_jitter = 0.0, start_fraction = -1.0;
   long null_seed = 1;
   bool resume = false;
   auto& s = fe.schema();
@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
   match.register_keys(s);
   register_shear_files(s, files, settings.output);
   s.add_input("modulus", &modulus, "probe-modulus result of --in (its K and rho give the strain)");
+  s.add("vibration.start_fraction", &start_fraction,
+        "start the vibration at this fraction of the reference event's stick phase (from /gouge/stick) instead of "
+        "vibration.start; < 0: not used",
+        Range{-1.0, 1.0}, false);
   s.add("max-duration", &max_duration,
         "longest run (t0); 0: twice the reference's remaining stick time plus the vibration, at least 1",
         Range::non_negative(), false);
@@ -67,7 +71,14 @@ int main(int argc, char** argv) {
     }
     record.start_checkpoint = files.in;
     record.start_time = loaded.state.time;
-    const double t_v = vibration.start >= 0.0 ? vibration.start : record.start_time;
+    if (start_fraction >= 0.0 && vibration.start >= 0.0)
+      throw UsageError("give vibration.start or vibration.start_fraction, not both");
+    if (start_fraction >= 0.0 && !record.reference)
+      throw UsageError(files.in + ": vibration.start_fraction needs the stick-phase metadata /gouge/stick");
+    const double t_v = start_fraction >= 0.0
+                           ? record.reference->stick_start +
+                                 start_fraction * (record.reference->slip_onset - record.reference->stick_start)
+                           : vibration.start >= 0.0 ? vibration.start : record.start_time;
     if (t_v < record.start_time)
       throw UsageError("vibration.start " + format_double(t_v) + " is before the checkpoint's time " +
                        format_double(record.start_time));

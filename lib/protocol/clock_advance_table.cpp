@@ -53,6 +53,12 @@ RunOutcome read_run_outcome(const std::string& path, const SlipSettingsOf& slip_
   return o;
 }
 
+double stick_fraction_of(const PerturbationRecord& r) {
+  if (!r.reference) return NAN;
+  const StickMetadata& m = *r.reference;
+  return m.slip_onset > m.stick_start ? (r.vibration_start - m.stick_start) / (m.slip_onset - m.stick_start) : NAN;
+}
+
 ClockAdvanceResult clock_advance(const std::vector<RunOutcome>& references, const std::vector<RunOutcome>& perturbed,
                                  const SignificanceSettings& significance) {
   ClockAdvanceResult result;
@@ -98,9 +104,13 @@ ClockAdvanceResult clock_advance(const std::vector<RunOutcome>& references, cons
       r.delay_at_least = (o->end_time - r.reference_slip) / r.recurrence;
     r.noise_floor = ref.floor.floor;
     r.significance = classify(r.advance, r.delay_at_least, ref.floor);
+    r.stick_fraction = stick_fraction_of(o->record);
     std::ostringstream g;
     g << o->label() << " " << format_double(o->record.frequency) << " Hz " << o->record.direction << " "
       << format_double(o->record.duration) << " t0 " << o->record.envelope;
+    char at[32];
+    std::snprintf(at, sizeof at, " at %.3g", r.stick_fraction);
+    if (std::isfinite(r.stick_fraction)) g << at;
     r.group = g.str();
     by_group[r.group].push_back({o->record.strain, r.significance == Significance::advance});
     result.rows.push_back(r);
@@ -147,6 +157,7 @@ Table clock_advance_table(const ClockAdvanceResult& result, const SlipMatchSetti
   t.add("wavelength_L0", length, column_of(rows, [](const ClockAdvanceRow& r) { return r.run.record.wavelength; }));
   t.add("mean_diameter_L0", length, column_of(rows, [](const ClockAdvanceRow& r) { return r.run.record.mean_diameter; }));
   t.add("vibration_start_t0", time, column_of(rows, [](const ClockAdvanceRow& r) { return r.run.record.vibration_start; }));
+  t.add("vibration_stick_fraction", "1", column_of(rows, [](const ClockAdvanceRow& r) { return r.stick_fraction; }));
   t.add("reference_slip_t0", time, column_of(rows, [](const ClockAdvanceRow& r) { return r.reference_slip; }));
   t.add("perturbed_slip_t0", time,
         column_of(rows, [](const ClockAdvanceRow& r) { return r.run.slip ? r.run.slip->t_start : NAN; }));

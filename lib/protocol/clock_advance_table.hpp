@@ -3,6 +3,7 @@
 // normalised clock advance, its significance against the start checkpoint's null ensemble and
 // the threshold strain of its group (lib/analysis/clock_advance.hpp for the arithmetic).
 #pragma once
+#include <cmath>
 #include <functional>
 #include <map>
 #include <optional>
@@ -52,9 +53,13 @@ struct ClockAdvanceRow {
   double advance = NAN;         // (t_ref - t_pert) / T_rec, NaN without a slip
   double delay_at_least = NAN;  // without a slip: (t_end - t_ref) / T_rec
   double noise_floor = 0;
+  double stick_fraction = NAN;  // where in the reference stick phase the vibration started
   Significance significance = Significance::none;
-  std::string group;            // event, frequency, direction, duration, envelope
+  std::string group;            // event, frequency, direction, duration, envelope, stick fraction
 };
+
+// (t_v - stick start) / (slip onset - stick start) of the reference event; NaN without one.
+double stick_fraction_of(const PerturbationRecord& r);
 
 struct ClockAdvanceResult {
   std::map<std::string, ReferenceSummary> references;  // by start checkpoint SHA-256

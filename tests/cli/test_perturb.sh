@@ -63,6 +63,17 @@ refuse 2 "after the run's end" --in stick.h5 --amplitude 1e-6 --max-duration 0.0
 refuse 2 "at most" --in stick.h5 --amplitude 0.5
 refuse 2 "before the checkpoint's time" --in stick.h5 --amplitude 1e-6 --vibration.start 1
 refuse 2 "whole number of half periods" --in stick.h5 --amplitude 1e-6 --vibration.envelope flat --frequency 1234
+refuse 2 "not both" --in stick.h5 --amplitude 1e-6 --vibration.start 48 --vibration.start_fraction 0.8
+# vibration.start_fraction: t_v at that share of the reference stick phase (the refusal says where it would end).
+refuse 2 "after the run's end" --in stick.h5 --amplitude 1e-6 --vibration.start_fraction 0.75 --max-duration 0.01
+"$PYTHON" - <<'PY'
+import h5py, re
+a = h5py.File("stick.h5", "r")["gouge/stick"].attrs
+t_v = float(a["stick_start"]) + 0.75 * (float(a["slip_onset"]) - float(a["stick_start"]))
+said = float(re.search(r"ends at t = ([0-9.e+-]+)", open("bad.log").read()).group(1))
+assert abs(said - (t_v + 0.1)) < 1e-9, (said, t_v + 0.1)
+print(f"vibration.start_fraction 0.75: t_v = {t_v:.6f} from /gouge/stick")
+PY
 "$PYTHON" "$EXAMPLES/two_sphere_scene.py" --out two.h5 >/dev/null
 refuse 1 "no group 'substrate_base'" --in two.h5 --amplitude 1e-6
 refuse 1 "shaken.h5" --in stick.h5 --amplitude 1e-6 --modulus shaken.h5  # not a probe-modulus result

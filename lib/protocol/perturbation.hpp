@@ -7,6 +7,9 @@
 #include <string>
 
 #include "analysis/slip_match.hpp"
+#include "analysis/vibration_strain.hpp"
+#include "config/schema.hpp"
+#include "drive/boundary_vibration.hpp"
 #include "engine/state.hpp"
 #include "io/checkpoint.hpp"
 
@@ -36,6 +39,37 @@ struct PerturbationRecord : CheckpointPart {
   std::unique_ptr<CheckpointPart> clone() const override { return std::make_unique<PerturbationRecord>(*this); }
   bool is_null() const { return amplitude == 0 && null_jitter > 0; }
 };
+
+// What a perturbed run asks for besides the shear run's settings (perturb's own keys).
+struct PerturbSettings {
+  VibrationSettings vibration;
+  SlipMatchSettings match;
+  double max_duration = 0.0;     // 0: twice the reference's remaining stick time plus the vibration, at least 1
+  double start_fraction = -1.0;  // >= 0: t_v at this share of the reference stick phase
+  double null_jitter = 0.0;      // null-ensemble member: random gouge displacements up to this (L0)
+  long null_seed = 1;
+  void register_keys(ConfigSchema& schema);
+};
+
+// The plan of a perturbed run from its start state: the record with the start, the reference
+// event (/gouge/stick of `in`), t_v, the vibration and the slip rule filled in, and the run's
+// length (`max_duration` resolved). Throws UsageError for a vibration outside the run, both
+// vibration.start and start_fraction, or start_fraction without stick metadata.
+struct PerturbationPlan {
+  PerturbationRecord record;
+  double max_duration = 0;
+  double vibration_start() const { return record.vibration_start; }
+};
+PerturbationPlan plan_perturbation(const PerturbSettings& s, const std::string& in, const State& start);
+
+// Refuses (UsageError) what the run cannot resolve: fewer than 20 steps per period at `dt`
+// (saying the largest frequency allowed), a flat envelope that is not a whole number of half
+// periods (the row would jump back at its end), an amplitude above `amplitude_limit`.
+void check_vibration(const VibrationSettings& v, double dt, double amplitude_limit);
+
+// The strain of the vibration from the layer's K and rho (a probe-modulus result of the start
+// checkpoint, lib/analysis/vibration_strain.hpp).
+void record_strain(PerturbationRecord& r, const LayerElasticity& e);
 
 // Moves every particle of `group` by a vector with components uniform in [-jitter, jitter],
 // from a generator seeded with `seed` (the same draws on every platform).

@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 MARKERS = "o^sDvP*X"
 
@@ -98,18 +99,18 @@ def main():
             ratio = num(rs[0]["wavelength_L0"]) / num(rs[0]["mean_diameter_L0"])
             pts.append((f, t, ratio))
         pts.sort()
-        found = [(f, t) for f, t, _ in pts if not math.isnan(t)]
+        found = [(f, t * 1e6) for f, t, _ in pts if not math.isnan(t)]
         if found:
             inset.plot(*zip(*found), "ko-", markersize=3)
         inset.set_xlabel("frequency (Hz)", fontsize=9)
-        inset.set_ylabel("threshold strain ε", fontsize=9)
-        inset.tick_params(labelsize=6)
-        inset.ticklabel_format(axis="y", style="sci", scilimits=(0, 0))
-        inset.yaxis.get_offset_text().set_fontsize(6)
+        inset.set_ylabel("threshold strain ε (10⁻⁶)", fontsize=9)
+        inset.tick_params(labelsize=7)
         top = inset.secondary_xaxis("top", functions=(lambda f: pts[0][2] * pts[0][0] / f if pts else f,
                                                       lambda r: pts[0][2] * pts[0][0] / r if pts else r))
         top.set_xlabel("λ / mean grain diameter", fontsize=9)
-        top.tick_params(labelsize=6)
+        top.set_xticks([10, 5, 3, 2, 1.5, 1.25])  # λ/d falls as 1/f: spread the labels over the high frequencies
+        top.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        top.tick_params(labelsize=7)
     fig.tight_layout()
     stem = os.path.splitext(out)[0]
     for path in (out, stem + ".pdf"):

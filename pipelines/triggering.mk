@@ -105,6 +105,7 @@ event_inputs = $(TRIG_RUN)/$(1)/reference.h5 $(call null_files,$(1))
 
 # $(call clock_table,OUT.csv,EVENTS,SWEEP-FILES): clock-advance over a set of runs.
 define clock_table
+	@test -n "$(strip $(2))" || { echo "no events in $(EVENT_DIR): run make prepare-events SCENE=$(SCENE) first$(if $(filter paper,$(SCENE)), (after make prepare-paper))" >&2; exit 1; }
 	@mkdir -p $(dir $(1))
 	$(CLOCK) --reference $(foreach e,$(2),$(TRIG_RUN)/$(e)/reference.h5) \
 	  --perturbed $(foreach e,$(2),$(call null_files,$(e))) $(3) --out $(1) | tee $(basename $(1)).txt

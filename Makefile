@@ -1,5 +1,8 @@
 # gouge-dem: build, test and figure targets. `make help` lists them.
 SHELL := /bin/bash
+# A recipe's pipe fails when any of its commands fails (clock-advance ... | tee must not pass a
+# failed table on as made).
+.SHELLFLAGS := -o pipefail -c
 .DEFAULT_GOAL := all
 
 CXX      ?= g++

@@ -19,14 +19,15 @@ stick_time = $$(/usr/bin/python3 -c "import h5py; print(float(h5py.File('$(1)', 
 
 $(FIG2_RUN)/a%.h5: $(EVENT_DIR)/$(FIG2_EVENT).h5 $(TRIG_RUN)/$(FIG2_EVENT)/modulus.h5 | bin/perturb
 	@mkdir -p $(@D)
-	t=$(call stick_time,$<); $(LAUNCH) $(PERTURB) --in $< --modulus $(TRIG_RUN)/$(FIG2_EVENT)/modulus.h5 \
+	t=$(call stick_time,$<) && $(LAUNCH) $(PERTURB) --in $< --modulus $(TRIG_RUN)/$(FIG2_EVENT)/modulus.h5 \
 	  --amplitude $* --frequency 1000 --direction y --vibration.duration 0.1 \
 	  --output.frame_every $(FIG2_FRAME) --output.frame_end $$(awk "BEGIN { print $$t + $(FIG2_WINDOW) + 0.001 }") \
 	  --out $(@D)/a$*-end.h5 --series $@ > $(@D)/a$*.log
 
 # Contact statistics of every frame a run wrote.
 $(FIG2_RUN)/a%-contacts.csv: $(FIG2_RUN)/a%.h5 | bin/analyze-contacts
-	$(LAUNCH) bin/analyze-contacts -q --in $(EVENT_DIR)/$(FIG2_EVENT).h5 $$(ls $(FIG2_RUN)/a$*-end.frame*.h5) --out $@
+	frames=$$(ls $(FIG2_RUN)/a$*-end.frame*.h5) && \
+	  $(LAUNCH) bin/analyze-contacts -q --in $(EVENT_DIR)/$(FIG2_EVENT).h5 $$frames --out $@
 
 # G at one frame: $(FIG2_RUN)/aA-G/NNNNN.csv.
 define fig2_probe_rule

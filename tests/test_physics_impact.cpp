@@ -69,16 +69,12 @@ ImpactResult two_sphere_impact(const SimConfig& config, double r1, double r2, do
 // 465, or Tsuji et al., Powder Technol. 71 (1992) 239):
 //   t_c = pi / omega_d,   omega_d = sqrt(k/m* - (c / 2m*)^2),
 //   e   = exp(-(c / 2m*) t_c) = exp(-beta pi / sqrt(1 - beta^2)), exactly the configured e.
-// Time step: two first-order (in dt) effects of velocity Verlet with a dashpot. (a) The dashpot
-// force jumps from 0 to c v at first touch (and from -c v' to 0 at separation); a step samples
-// that jump with an impulse error of up to c v dt / 2, so |de| <~ beta omega_0 dt, with a sign
-// set by the phase of the touch within a step. (b) The force pass sees the half-step velocity
-// v(t - dt/2), which acts like an extra stiffness k c dt / (2 m*) and shortens t_c by
-// ~beta omega_0 dt / 2. Measured with this scene (e = 0.3 / 0.7): at dt_fraction 0.1 the
-// errors of e are 3.7 % / 0.01 % and of t_c 2.6 % / 1.0 %; at 0.02, 0.01 % / 0.08 % and
-// 0.48 % / 0.18 %; at 0.01, 0.14 % / 0.19 % and 0.24 % / 0.09 %. We use dt_fraction = 0.002
-// (omega_0 dt ~ 2e-3, ~1000 steps per contact), where both are below 0.05 %, i.e. at least
-// ten times below the tolerances (0.5 % for e, 1 % for t_c).
+// Time step: with the dashpot applied as c v at each step (contact.damping_scheme = velocity)
+// the restitution error is of first order in dt (the force jumps at touch and separation); the
+// default overlap scheme removes that (tests/test_contact_damping.cpp tests it at the default
+// step). This test is about the closed form itself, so it runs at dt_fraction = 0.002 (omega_0
+// dt ~ 2e-3, ~1000 steps per contact), where either scheme is far inside the tolerances
+// (0.5 % for e, 1 % for t_c).
 TEST(PhysicsImpact, LinearRestitutionAndDuration) {
   const double kn = 1e5, r1 = 0.5, r2 = 0.3, v = 1.0;
   const double m1 = sphere_mass(1.0, r1), m2 = sphere_mass(1.0, r2), meff = m1 * m2 / (m1 + m2);

@@ -63,8 +63,11 @@ struct ImpactCase {
   double tc, peak;  // closed-form duration and peak overlap (peak 0: not compared)
 };
 
-ImpactCase linear_case(double e) {
+// scheme: contact.damping_scheme ("overlap", the default, or "velocity", the force c v at the
+// step, for comparison); the law column names the second "linear_velocity".
+ImpactCase linear_case(double e, const std::string& scheme = "overlap") {
   SimConfig c;
+  c.contact.damping_scheme = scheme;
   c.contact.model = "linear";
   c.contact.kn = c.contact.kt = 6e7;
   c.contact.scale_by_radius = true;
@@ -77,7 +80,7 @@ ImpactCase linear_case(double e) {
   const double k = 6e7 * (2 * kRadius) / 4.0, mstar = sphere_mass(kDensity, kRadius) / 2.0;
   const double beta = e < 1.0 ? -std::log(e) / std::sqrt(M_PI * M_PI + std::log(e) * std::log(e)) : 0.0;
   const double tc = M_PI / (std::sqrt(k / mstar) * std::sqrt(1.0 - beta * beta));
-  return {"linear", e, c, tc, 0.0};
+  return {scheme == "overlap" ? "linear" : "linear_" + scheme, e, c, tc, 0.0};
 }
 
 ImpactCase hertz_case() {
@@ -113,8 +116,8 @@ struct ImpactOutcome {
 };
 
 // The spheres start (1 + phase) v dt apart, so the touch falls at that phase within a step:
-// the dashpot's force jump at touch and separation gives an error whose sign depends on it
-// (tests/test_physics_impact.cpp), so a single phase would make a noisy curve. Touch and
+// the errors depend on it (most for the velocity dashpot, whose force jumps at touch and
+// separation; docs/physics.md), so a single phase would make a noisy curve. Touch and
 // separation times are interpolated linearly between the bracketing steps (exact before the
 // touch, where the motion is free; O(dt^2) at separation).
 ImpactOutcome impact(const SimConfig& config, double dt, double phase) {
@@ -151,7 +154,8 @@ struct ErrorStats {
 
 void run_impacts(const std::vector<double>& fractions, int phases, int repeats, std::ostream& csv) {
   std::vector<ImpactCase> cases;
-  for (double e : {0.3, 0.7, 1.0}) cases.push_back(linear_case(e));
+  for (double e : {0.3, 0.5, 0.7, 0.9, 1.0}) cases.push_back(linear_case(e));
+  for (double e : {0.3, 0.7}) cases.push_back(linear_case(e, "velocity"));
   cases.push_back(hertz_case());
   csv << "law,e,dt_fraction,dt,steps_per_contact,phases,tc_theory,e_mean,e_err_mean,e_err_rms,e_err_max,"
          "tc_err_mean,tc_err_rms,tc_err_max,peak_err_rms,wall_s_per_impact,cpu_s_per_impact\n";
@@ -187,8 +191,8 @@ void run_impacts(const std::vector<double>& fractions, int phases, int repeats, 
                     tc_err.mean, tc_err.rms, tc_err.max, c.peak > 0 ? peak_err.rms : std::nan(""), median(wall),
                     median(cpu));
       csv << line << std::flush;
-      std::printf("impact %-6s e=%.1f dt_fraction=%-7g %5.1f steps/contact: e err rms %.3g, t_c err rms %.3g\n",
-                  c.law.c_str(), c.e, f, c.tc / dt, e_err.rms, tc_err.rms);
+      std::printf("impact %-15s e=%.1f dt_fraction=%-7g %5.1f steps/contact: e err rms %.3g max %.3g, t_c err rms %.3g\n",
+                  c.law.c_str(), c.e, f, c.tc / dt, e_err.rms, e_err.max, tc_err.rms);
     }
 }
 
@@ -329,13 +333,17 @@ int main(int argc, char** argv) {
        << " head-on at approach speed " << kSpeed
        << "; linear: E=6e7 (k=E(ri+rj)/4) kt=kn mu=0.5; hertz: E=1e8 nu=0.25 elastic; " << phases
        << " touch phases per dt; errors relative to the closed form (signed mean / rms / max |.|); time per impact:"
-       << " median of " << repeats << " repeats; stepping only\n";
+       << " median of " << repeats << " repeats; stepping only; law linear_velocity: contact.damping_scheme velocity\n"
+       << "# units: dt tc_theory [t0]; wall_s_per_impact cpu_s_per_impact [s]; e e_mean steps_per_contact and the"
+       << " relative errors (*_err_*) dimensionless\n";
     run_impacts(fractions, phases, repeats, ic);
     std::ofstream pc(packing_csv);
     pc << head.str() << "# jammed periodic packing (tests/scene_builders.hpp jammed_packing(4 0.1 7)): 256 spheres;"
        << " linear k=1e5; undamped (e=1 nu=0); frictionless and kt=kn mu=0.5; run for " << critical_steps
        << " critical steps of the frictionless packing; drift = least-squares slope of E(t) x run time;"
-       << " time: median of " << repeats << " runs (with 1000 energy samples); role twin: dt_fraction x (1 + 1e-12)\n";
+       << " time: median of " << repeats << " runs (with 1000 energy samples); role twin: dt_fraction x (1 + 1e-12)\n"
+       << "# units: dt sim_time [t0]; E0 mean_KE [M0 L0^2/t0^2]; wall_s cpu_s [s]; drifts and fluctuations relative"
+       << " (dimensionless)\n";
     run_packings(fractions, critical_steps, repeats, pc);
   } catch (const std::exception& e) {
     std::cerr << "impact_and_drift: " << e.what() << "\n";

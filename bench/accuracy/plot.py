@@ -94,6 +94,9 @@ def main():
     for e in (0.3, 0.7, 1.0):
         curve(ax, [r for r in impact if r["law"] == "linear" and r["e"] == e], "e_err_rms", "us",
               f"linear e={e}")
+    for e in (0.3, 0.7):
+        curve(ax, [r for r in impact if r["law"] == "linear_velocity" and r["e"] == e], "e_err_rms", "us",
+              f"linear e={e}, velocity dashpot", "x:")
     curve(ax, [r for r in impact if r["law"] == "hertz"], "e_err_rms", "us", "Hertz, elastic", "s--")
     ax.set(title="two-sphere impact: restitution", xlabel="relative error (rms over 16 touch phases)",
            ylabel="CPU time per impact (us)")
@@ -221,6 +224,21 @@ def main():
           ["dt", "linear: steps/contact", "e=0.3: e err mean / rms / max", "e=0.7: e err", "e=1: e err",
            "t_c err e=0.3 (rms)", "t_c err e=0.7", "t_c err e=1", "Hertz: steps/contact", "Hertz t_c err",
            "Hertz peak err", "CPU us/impact (linear e=1)"], rows)
+
+    # Damped restitution by dashpot scheme (contact.damping_scheme): the largest error over the
+    # touch phases, the number docs/physics.md promises below 0.5 % at the default step.
+    rows = []
+    for f in sorted({r["dt_fraction"] for r in impact}, reverse=True):
+        at = {(r["law"], r["e"]): r for r in impact if r["dt_fraction"] == f}
+        cells = [label(f)]
+        cells += [f"{fmt(at[('linear', e)]['e_err_mean'])} / {fmt(at[('linear', e)]['e_err_max'])}"
+                  for e in (0.3, 0.5, 0.7, 0.9) if ("linear", e) in at]
+        cells += [f"{fmt(at[('linear_velocity', e)]['e_err_mean'])} / {fmt(at[('linear_velocity', e)]['e_err_max'])}"
+                  for e in (0.3, 0.7) if ("linear_velocity", e) in at]
+        rows.append(cells)
+    table("damped restitution, relative error mean / max over the touch phases",
+          ["dt", "overlap e=0.3", "overlap e=0.5", "overlap e=0.7", "overlap e=0.9", "velocity e=0.3",
+           "velocity e=0.7"], rows)
 
     table("undamped jammed packing, 256 spheres (drift = fitted slope x run time)",
           ["dt", "packing", "steps", "drift / E", "drift / mean KE", "differs from finest (twin: from its partner) / KE",

@@ -137,6 +137,8 @@ def main():
         f"s1: first slip of any size; s2: largest slip after it; t = onset (mu peak; sampled every 0.002 t0); "
         f"n_large: drops >= {parameter(start, 'slip.large_drop')}; mu_rms_diff_H: rms of mu - mu_ref over the "
         f"first H t0; departure_t: first time after the start with |mu - mu_ref| > {band} (slip.noise)",
+        "units: *_t, *_t_diff, departure_t [t0]; wall_s, cpu_s, loop_s [s]; mu, drops and their diffs "
+        "dimensionless",
     ], sweep + twins, cols)
 
     skins = {}
@@ -161,6 +163,7 @@ def main():
             f"bin/shear from data/prepared/quick-sheared.h5 at the preset dt_fraction for a fixed time; medians of "
             f"{rows[0]['runs']} runs; bit_identical: end state (positions, velocities, spins, forces, contact springs) "
             f"and mu(t) equal to the run at skin {preset_skin}",
+            "units: skin, max_position_diff [L0]; wall_s, cpu_s, loop_s, loop_runs [s]",
         ], rows, ["skin", "runs", "wall_s", "cpu_s", "loop_s", "loop_runs", "bit_identical", "max_position_diff"])
 
 

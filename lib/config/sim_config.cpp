@@ -30,6 +30,14 @@ void SimConfig::register_keys(ConfigSchema& s) {
         Range::non_negative());
   s.add("contact.restitution", &contact.restitution,
         "normal coefficient of restitution (1 = no contact damping)", Range{0.0, 1.0, true});
+  s.add("contact.damping_scheme", &contact.damping_scheme,
+        "how a step applies the normal dashpot: overlap (its impulse from the overlap change across the step: "
+        "restitution within 0.5 % at the default step) or velocity (c times the closing speed, first order)",
+        {"overlap", "velocity"});
+  s.add("contact.tangential_damping", &contact.tangential_damping,
+        "damping ratio zeta_t of a dashpot beside the tangential spring, c_t = 2 zeta_t sqrt(k_t m*) (0 = none; "
+        "the Coulomb cap bounds spring plus dashpot)",
+        Range{0.0, 1.0});
   s.add("time.dt", &time.dt, "time step; 0 = dt_fraction of the critical step",
         Range::non_negative());
   s.add("time.dt_fraction", &time.dt_fraction, "time step as a fraction of the critical step",
@@ -62,23 +70,26 @@ ContactModel make_contact_model(const ContactSettings& c) {
   if (c.mu_dynamic > c.mu_static)
     throw UsageError("contact.mu_dynamic must not exceed contact.mu_static");
   const double beta = RestitutionDamping::beta_from_restitution(c.restitution);
+  const bool by_overlap = c.damping_scheme != "velocity";
   if (c.model == "linear") {
     LinearLaw law;
     law.normal = {c.kn, c.scale_by_radius};
-    law.damping = {beta, 2.0};
+    law.damping = {beta, 2.0, by_overlap};
     law.tangential.stiffness = {c.kt, c.scale_by_radius};
     law.tangential.mu_static = c.mu_static;
     law.tangential.mu_dynamic = c.mu_dynamic;
+    law.tangential.damping_ratio = c.tangential_damping;
     return law;
   }
   const double nu = c.poisson_ratio;
   const double shear_modulus = c.youngs_modulus / (2.0 * (1.0 + nu));
   HertzMindlinLaw law;
   law.normal.effective_modulus = c.youngs_modulus / (2.0 * (1.0 - nu * nu));
-  law.damping = {beta, 2.0 * std::sqrt(5.0 / 6.0)};
+  law.damping = {beta, 2.0 * std::sqrt(5.0 / 6.0), by_overlap};
   law.tangential.stiffness.effective_shear_modulus = shear_modulus / (2.0 * (2.0 - nu));
   law.tangential.mu_static = c.mu_static;
   law.tangential.mu_dynamic = c.mu_dynamic;
+  law.tangential.damping_ratio = c.tangential_damping;
   return law;
 }
 

@@ -21,8 +21,7 @@ struct ContactLaw {
 
   [[gnu::always_inline]] ContactForce evaluate(const ContactGeometry& g, History& h) const {
     const NormalResponse nr = normal.evaluate(g);
-    const double fn =
-        nr.force - damping.coefficient(nr.tangent_stiffness, g.inverse_mass_sum) * g.normal_velocity;
+    const double fn = nr.force + damping.force(g, nr);
     const auto tr = tangential.evaluate(g, nr, std::max(fn, 0.0), h);
     return {tr.force_on_i - fn * g.normal, fn, tr.force_on_i};
   }

@@ -1,8 +1,68 @@
 // Normal viscous damping set from a coefficient of restitution; stateless.
 #pragma once
+#include <algorithm>
 #include <cmath>
 
+#include "contact/geometry.hpp"
+#include "contact/normal.hpp"
+
 namespace gouge {
+
+// The dashpot impulse of one velocity-Verlet step, from the overlaps at the steps around it.
+//
+// Velocity Verlet applies the force evaluated at step n over the window from half a step
+// before to half a step after it. A dashpot c d' delivers in that window c times the change of
+// the overlap d across it, counted while the spheres touch. Positions move on straight lines
+// between steps, so the overlap at a window boundary is the mean of the overlaps of the steps
+// on either side. A step whose spheres do not touch applies nothing, so a boundary next to such
+// a step carries 0; and as one of the two overlaps becomes small against the other, the
+// boundary value is ramped to 0 (below a ratio of kRamp), so the impulse is continuous in the
+// state: a step that barely touches takes almost nothing, its neighbour the rest. The impulses
+// of a contact then sum to c (0 - 0) = 0, as the dashpot's do, whatever the phase of the first
+// touch within a step, where the plain force c d'(t_n) errs by up to c |d'| dt / 2 at the first
+// and at the last step (a restitution error of first order in dt, up to 5 % at the default
+// step). In deep contact the force is c (d_{n+1} - d_{n-1}) / (2 dt), a central difference.
+//
+// The previous overlap is d_{n-1} = d_n - rate dt (rate = closing speed, the drift velocity of
+// the last step); the next one is predicted from this pair's own force, elastic plus this
+// damping, solved implicitly: exact for an isolated pair, off by the other forces' share
+// (dt^2 a, second order) in a packing.
+struct OverlapDashpot {
+  static constexpr double kRamp = 0.1;
+
+  // Overlap at the window boundary between two steps with overlaps a and b (<= 0: apart).
+  static double boundary(double a, double b) {
+    if (a <= 0.0 || b <= 0.0) return 0.0;
+    const double ratio = std::min(a, b) / std::max(a, b);
+    return 0.5 * (a + b) * std::min(1.0, ratio / kRamp);
+  }
+
+  // The next overlap y from y + a boundary(d, y) = rhs (rhs: the next overlap without the
+  // boundary's own damping). The left side rises monotonically in y (for a < 2 / kRamp: a =
+  // c dt / m* is at most 2 beta omega dt < 2 at any stable step), piecewise quadratic or linear.
+  static double next_overlap(double d, double rhs, double a) {
+    if (rhs <= 0.0) return rhs;  // apart at the next step: boundary 0
+    const double q = kRamp;
+    if (rhs <= q * d + 0.5 * a * (d + q * d)) {  // y <= q d: boundary (d + y) y / (2 q d)
+      const double b = 1.0 + a / (2.0 * q);
+      return 2.0 * rhs / (b + std::sqrt(b * b + 2.0 * a * rhs / (q * d)));
+    }
+    if (rhs < d / q + 0.5 * a * (d + d / q)) return (rhs - 0.5 * a * d) / (1.0 + 0.5 * a);  // (d + y) / 2
+    // y >= d / q: boundary (d + y) d / (2 q y)
+    const double p = rhs - a * d / (2.0 * q);
+    return 0.5 * (p + std::sqrt(std::max(p * p - 2.0 * a * d * d / q, 0.0)));
+  }
+
+  // Damping part of the normal force (positive: repulsive) of a touching pair with dashpot c.
+  static double force(const ContactGeometry& g, const NormalResponse& nr, double c) {
+    const double dt = g.dt, d = g.overlap, rate = -g.normal_velocity, inv_m = g.inverse_mass_sum;
+    const double behind = boundary(d - rate * dt, d);
+    const double a = c * dt * inv_m;
+    const double undamped_next = d + rate * dt - dt * dt * inv_m * nr.force;
+    const double ahead = boundary(d, next_overlap(d, undamped_next + a * behind, a));
+    return c * (ahead - behind) / dt;
+  }
+};
 
 // c = factor * beta * sqrt(k m*), beta = -ln e / sqrt(pi^2 + ln^2 e).
 // factor 2 gives the exact restitution e of a linear spring-dashpot (damping ratio beta);
@@ -11,6 +71,9 @@ namespace gouge {
 struct RestitutionDamping {
   double beta = 0.0;
   double factor = 2.0;
+  // true: the dashpot impulse of each step from the overlaps (OverlapDashpot); false: the
+  // force c times the closing speed at the step (first order at the start and end of a contact).
+  bool by_overlap = true;
   struct History {};
 
   static double beta_from_restitution(double e) {
@@ -22,6 +85,14 @@ struct RestitutionDamping {
   double coefficient(double tangent_stiffness, double inverse_mass_sum) const {
     if (beta == 0.0) return 0.0;
     return factor * beta * std::sqrt(tangent_stiffness / inverse_mass_sum);
+  }
+  // The damping part of the normal force, positive when repulsive. Without a time step
+  // (g.dt = 0: analysis of a state, no step taken) it is the instantaneous -c d'.
+  double force(const ContactGeometry& g, const NormalResponse& nr) const {
+    if (beta == 0.0) return 0.0;
+    const double c = coefficient(nr.tangent_stiffness, g.inverse_mass_sum);
+    if (!by_overlap || g.dt == 0.0) return -c * g.normal_velocity;
+    return OverlapDashpot::force(g, nr, c);
   }
 };
 

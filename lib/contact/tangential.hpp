@@ -34,11 +34,17 @@ struct MindlinShear {
   }
 };
 
+// Without damping_ratio the spring alone carries the tangential force, undamped: a resting
+// contact loaded at once overshoots to twice its load and rings at sqrt(k_t / m) until friction
+// or background damping takes the energy. damping_ratio zeta_t adds a dashpot beside it,
+// c_t = 2 zeta_t sqrt(k_t m*) with m* the pair's reduced mass (the sliding mode; a rolling
+// sphere's tangential mode is lighter), as LAMMPS' and LIGGGHTS' linear tangential models do.
 template <class ShearStiffness>
 struct TangentialSpring {
   ShearStiffness stiffness;
   double mu_static = 0.5;
   double mu_dynamic = 0.5;
+  double damping_ratio = 0.0;
   using History = TangentialHistory;
 
   struct Response {
@@ -78,12 +84,20 @@ struct TangentialSpring {
 
     const double kt = stiffness(g, nr);
     Vec3 f = kt * s;  // pulls i along with the tangential displacement of j
+    // The dashpot drags i along with j's tangential motion, like the spring.
+    Vec3 dashpot = Vec3::Zero();
+    if (damping_ratio > 0.0) {
+      dashpot = 2.0 * damping_ratio * std::sqrt(kt / g.inverse_mass_sum) * g.tangential_velocity;
+      f += dashpot;
+    }
     const double limit = (h.sliding ? mu_dynamic : mu_static) * normal_force;
     const double f2 = f.squaredNorm();
     if (f2 > limit * limit) {
       const double fmag = std::sqrt(f2);
       f *= (mu_dynamic * normal_force) / fmag;
-      s = (kt > 0.0) ? Vec3(f / kt) : Vec3::Zero();
+      // The spring takes what the cap leaves beside the dashpot, so that sticking again
+      // continues from a force no larger than the cap.
+      s = (kt > 0.0) ? Vec3((f - dashpot) / kt) : Vec3::Zero();
       h.sliding = 1;
     } else {
       h.sliding = 0;

@@ -167,6 +167,11 @@ void Simulation::select_rotating() {
   }
 }
 
+namespace {
+// Steps per damped contact at dt_fraction 1: omega_n dt = 1.5 (0.15 at the default fraction).
+constexpr double kDampedNormalStep = 1.5;
+}  // namespace
+
 void Simulation::choose_time_step() {
   const Particles& p = s_.particles;
   double m_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
@@ -180,7 +185,7 @@ void Simulation::choose_time_step() {
   }
   // Highest contact frequency: two of the lightest spheres on the stiffest contact. The
   // tangential mode also turns both spheres: 1/m_t = 2/m + 2 r^2/I = 7/m for solid spheres.
-  double omega2 = 0.0;
+  double omega2 = 0.0, omega2_damped_normal = 0.0;
   if (std::isfinite(m_min) && r_max > 0.0) {
     const double max_overlap = s_.config.guard.max_overlap * r_max;
     std::visit(
@@ -188,6 +193,7 @@ void Simulation::choose_time_step() {
           const double kn = law.normal.stiffness_bound(r_max, r_max, max_overlap);
           const double kt = law.tangential.stiffness.bound(r_max, r_max, max_overlap);
           omega2 = std::max(2.0 * kn, (rotating ? 7.0 : 2.0) * kt) / m_min;
+          if (law.damping.beta > 0.0) omega2_damped_normal = 2.0 * kn / m_min;
         },
         law_);
   }
@@ -207,6 +213,12 @@ void Simulation::choose_time_step() {
     if (!std::isfinite(critical_dt_))
       throw UsageError("time.dt must be given: nothing in the scene sets a critical time step");
     dt_ = t.dt_fraction * critical_dt_;
+    // A damped contact's restitution is within 0.5 % of the closed form for omega_n dt <= 0.15
+    // (lib/contact/damping.hpp, tests/test_contact_damping.cpp): the default fraction 0.1 gives
+    // that when the tangential mode sets the critical step (kt near kn); otherwise the step
+    // resolves the normal mode as finely as the fraction asks of 1.5 / omega_n.
+    if (omega2_damped_normal > 0.0)
+      dt_ = std::min(dt_, t.dt_fraction * kDampedNormalStep / std::sqrt(omega2_damped_normal));
   }
   if (dt_ > t.safety_fraction * critical_dt_ && !t.allow_unstable)
     throw UsageError("time step " + format_double(dt_) + " exceeds time.safety_fraction = " +

@@ -3,7 +3,9 @@
 docs/checkpoint-format.md. The spheres approach each other at --speed (each) with their
 surfaces 0.2 apart, so they touch at t = 0.1 / speed (t = 1 by default) and separate a few
 milliseconds later. Run it through the engine with
-    bin/shear --in two_spheres.h5 --out after.h5 --duration 1.5
+    bin/shear --in two_spheres.h5 --out after.h5 --duration 1.5 --series energy.h5
+(the scene has no driven group, so shear integrates it as it is; the series holds the kinetic
+energy, momentum, angular momentum and contact count every output.series_every).
 """
 import argparse
 

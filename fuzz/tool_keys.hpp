@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "analysis/layer_observables.hpp"
 #include "analysis/slip_events.hpp"
 #include "config/schema.hpp"
 #include "config/sim_config.hpp"
@@ -22,6 +23,7 @@ struct ToolKeys {
   GougeSceneSettings scene;
   DriveSettings drive;
   SlipSettings slip;
+  LayerLoadSettings load;
   ShearOutputSettings output;
   ModulusProbeSettings probe;
   std::string in, out, series;
@@ -35,6 +37,7 @@ struct ToolKeys {
     scene.register_keys(s);
     drive.register_keys(s);
     slip.register_keys(s);
+    load.register_keys(s);
     output.register_keys(s);
     probe.register_keys(s);
     s.add("in", &in, "input checkpoint", {}, false);

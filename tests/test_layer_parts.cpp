@@ -92,6 +92,7 @@ TEST(LayerProbe, CoordinationOfALatticeAndOneContactDefinition) {
 
   // Series sample: thickness from the kinematic rows (blocks 2 rows, so one spacing each).
   DriveSettings drive_settings;
+  drive_settings.servo = false;  // no target: any positive normal stress is a load
   const ShearDrive drive(drive_settings, sim.state());
   const LayerSample ls = probe.sample(sim, drive, 0.004);
   const double thickness = (kLayers + 3) * kA - 2 * 2 * kR - 2 * kR;
@@ -101,7 +102,49 @@ TEST(LayerProbe, CoordinationOfALatticeAndOneContactDefinition) {
   EXPECT_NEAR(ls.normal_stress, drive.normal_stress(), 0.0);
   EXPECT_GT(ls.normal_stress, 0.0) << "the pre-loaded lattice pushes on the top row";
   EXPECT_DOUBLE_EQ(ls.mu, ls.shear_stress / ls.normal_stress);
-  EXPECT_EQ(LayerSample::names().size(), ls.values().size());
+  EXPECT_FALSE(ls.load_lost);
+  EXPECT_TRUE(std::isfinite(ls.inertia_number));
+
+  // The layer has lost its load when the servo's target is more than twice what it carries:
+  // then mu and the inertia number are undefined, and the flag says so.
+  for (const double target_over_load : {1.9, 2.1}) {
+    DriveSettings servo_settings;
+    servo_settings.normal_stress = target_over_load * ls.normal_stress;
+    const ShearDrive servo(servo_settings, sim.state());
+    const LayerSample held = probe.sample(sim, servo, 0.004);
+    const bool lost = target_over_load > 2.0;
+    EXPECT_EQ(held.load_lost, lost) << "target " << target_over_load << " x the load";
+    EXPECT_EQ(std::isnan(held.mu), lost);
+    EXPECT_EQ(std::isnan(held.inertia_number), lost);
+    EXPECT_EQ(held.values().back(), lost ? 1.0 : 0.0) << "load_lost is the last column";
+  }
+}
+
+// A series column is declared once: one name, unit and accessor per column, in file order.
+TEST(LayerSample, ColumnsAreDeclaredOnce) {
+  const auto& columns = LayerSample::columns();
+  std::set<std::string> names;
+  for (const auto& c : columns) {
+    EXPECT_TRUE(names.insert(c.declared.name).second) << "column " << c.declared.name << " declared twice";
+    EXPECT_FALSE(c.declared.meaning.empty()) << c.declared.name;
+  }
+  for (const char* name : {"displacement", "shear_stress", "normal_stress", "mu", "thickness", "packing_fraction",
+                           "core_packing_fraction", "gouge_kinetic_energy", "coordination_number", "inertia_number",
+                           "total_energy", "load_lost"})
+    EXPECT_EQ(names.count(name), 1u) << "the series must keep its column " << name;
+  LayerSample s;
+  s.normal_stress = 6000;
+  s.mu = 0.4;
+  s.load_lost = true;
+  const std::vector<double> v = s.values();
+  ASSERT_EQ(v.size(), columns.size());
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    if (columns[c].declared.name == "normal_stress") EXPECT_EQ(v[c], 6000);
+    if (columns[c].declared.name == "mu") EXPECT_EQ(v[c], 0.4);
+    if (columns[c].declared.name == "load_lost") EXPECT_EQ(v[c], 1.0);
+  }
+  const TimeSeries series(LayerSample::declared_columns());
+  EXPECT_EQ(series.units[1], "M0/(L0 t0^2)") << "shear_stress carries the stress unit";
 }
 
 TEST(GougeScene, BuildsTheThreeLayersDeterministically) {

@@ -134,3 +134,36 @@ TEST(SlipEvents, StatisticsOfLargeSlipsOnly) {
   EXPECT_EQ(one.large, 1);
   EXPECT_TRUE(std::isnan(one.recurrence_mean)) << "no interval from a single slip";
 }
+
+// Samples without a defined mu (the layer had lost its load: NaN) build no event. A sawtooth
+// whose third fall runs into such a gap, and whose load is lost for a while: the falls before
+// and after the gap are found as without it, the fall cut by the gap is dropped, and no event
+// spans the gap (the defect: one "large slip" from the first loss to the end of the run).
+TEST(SlipEvents, NoEventFromSamplesWithoutLoad) {
+  const double period = 1.3;
+  Synthetic s = sawtooth(period, 6, 0.0, 1);
+  SlipSettings settings;
+  settings.noise = 0.01;
+  settings.large_drop = 0.04;
+  const auto clean = detect_slips(s.t, s.mu, s.ke, settings);
+  // The load is lost from the middle of the third fall to a third into the next stick phase.
+  const double lost_from = 3 * period - 0.005 * period, lost_to = 3 * period + 0.3 * period;
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    if (s.t[k] >= lost_from && s.t[k] < lost_to) s.mu[k] = std::nan("");
+  const auto events = detect_slips(s.t, s.mu, s.ke, settings);
+  std::vector<double> clean_onsets, onsets;
+  for (const auto& e : clean)
+    if (e.large) clean_onsets.push_back(e.t_start);
+  for (const auto& e : events) {
+    EXPECT_FALSE(e.t_start < lost_to && e.t_end >= lost_from) << "an event across the gap: " << e.t_start << ".."
+                                                              << e.t_end;
+    EXPECT_TRUE(std::isfinite(e.drop));
+    if (e.large) onsets.push_back(e.t_start);
+  }
+  ASSERT_EQ(clean_onsets.size(), 5u);
+  ASSERT_EQ(onsets.size(), 4u) << "the fall cut by the gap is no event";
+  EXPECT_EQ(onsets[0], clean_onsets[0]);
+  EXPECT_EQ(onsets[1], clean_onsets[1]);
+  EXPECT_EQ(onsets[2], clean_onsets[3]);
+  EXPECT_EQ(onsets[3], clean_onsets[4]);
+}

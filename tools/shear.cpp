@@ -2,41 +2,18 @@
 // scene without a driven group, integrates it as it is), writing the end state, a time
 // series and checkpoints.
 #include <chrono>
-#include <cmath>
-#include <cstdio>
 
 #include "cli/frontend.hpp"
-#include "cli/progress.hpp"
-#include "cli/signals.hpp"
 #include "core/error.hpp"
+#include "protocol/free_run.hpp"
 #include "protocol/shear_session.hpp"
 
 using namespace gouge;
 
 namespace {
 
-// A scene without the drive group: integrated as it is.
-void integrate_free(Invocation& inv, const ConfigSchema& schema, LoadedCheckpoint loaded, const ShearSettings& st,
-                    const std::string& in, const std::string& out, double duration, long steps) {
-  Simulation sim = simulation_of(std::move(loaded.state), st.config, in);
-  Provenance prov = inv.provenance();
-  prov.add_parent(in);
-  const std::int64_t n = steps > 0 ? steps : steps_for(duration, sim.dt(), "--duration");
-  const std::int64_t first = sim.state().step;
-  Progress progress(!inv.quiet(), first, first + n);
-  const auto start = std::chrono::steady_clock::now();
-  for (std::int64_t k = 0; k < n; ++k) {
-    if (stop_requested()) throw Interrupted(stop_signal());
-    sim.step();
-    progress.update(sim.state().step, sim.state().time);
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  progress.finish();
-  std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (dt %g, %lld neighbour builds)\n",
-              static_cast<long long>(n), sim.state().particles.size(), seconds,
-              n * double(sim.state().particles.size()) / seconds, sim.dt(),
-              static_cast<long long>(sim.diagnostics().neighbor_builds));
-  write_checkpoint(out, sim.snapshot(), schema.persistent_values(), prov);
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace
@@ -47,9 +24,11 @@ int main(int argc, char** argv) {
               "servo.normal_stress on the driven row while the drive moves it at drive.velocity in +X.\n"
               "Writes the end state (--out), the time series (--series: time, displacement, stresses,\n"
               "mu, thickness, packing fraction, gouge kinetic energy, coordination number, inertia\n"
-              "number), optional checkpoints (output.*) and prints the detected slip events.\n"
+              "number, load_lost), optional checkpoints (output.*) and prints the detected slip events.\n"
               "Free mode: a scene without the drive group, or with drive.mode=off and\n"
-              "servo.enabled=false, is integrated as it is.");
+              "servo.enabled=false, is integrated as it is; its series holds the kinetic energy\n"
+              "(translational, rotational), total energy, momentum, angular momentum and contact counts,\n"
+              "and the rolling restart, checkpoint times, frames and --resume work as in a shear run.");
   ShearSettings settings;
   ShearFiles files;
   double duration = 0.0;
@@ -77,12 +56,19 @@ int main(int argc, char** argv) {
       throw Error(files.in + ": no group '" + settings.drive.group + "' to drive (--drive.group)");
     const bool driven = loaded.state.particles.find_group(settings.drive.group) >= 0 &&
                         (settings.drive.mode != "off" || settings.drive.servo);
-    if (!driven) return integrate_free(inv, s, std::move(loaded), settings, files.in, files.out, duration, steps);
-
+    if (!driven) {
+      FreeRun run(inv, s, std::move(loaded), settings, files, duration, steps, resume);
+      const auto start = std::chrono::steady_clock::now();
+      const FreeRunResult result = run.run(!inv.quiet());
+      const double seconds = seconds_since(start);
+      run.write_outputs();
+      run.print_report(result, seconds);
+      return;
+    }
     ShearSession session(inv, s, std::move(loaded), settings, files, duration, resume, steps);
     const auto start = std::chrono::steady_clock::now();
     const ShearRunResult result = session.run(!inv.quiet());
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = seconds_since(start);
     session.write_outputs(result);
     session.print_report(result, seconds);
   });

@@ -3,12 +3,66 @@
 #include <algorithm>
 #include <cmath>
 
+#include <limits>
+
 #include "analysis/gouge_contacts.hpp"
+#include "config/units.hpp"
 
 namespace gouge {
 
-LayerProbe::LayerProbe(const State& s, const GougeSceneSettings& scene)
-    : scene_(scene), gouge_(group_members(s.particles, groups::kGouge)) {
+void LayerLoadSettings::register_keys(ConfigSchema& s) {
+  s.add("layer.load_lost_fraction", &lost_fraction,
+        "a series sample whose normal stress is below this fraction of servo.normal_stress (or not positive) has "
+        "lost its load: flagged (load_lost), mu undefined (NaN), no slip events built from it",
+        Range::unit(), false);
+  s.add("layer.quasi_static_inertia", &quasi_static_inertia,
+        "warn when the inertia number exceeds this (quasi-static below about 1e-3, GDR MiDi 2004)", Range::positive(),
+        false);
+}
+
+const std::vector<LayerSample::Column>& LayerSample::columns() {
+  using namespace units::symbol;
+  static const std::vector<Column> list = {
+      {{"displacement", kLength, "travel of the driven row in X since the drive began"},
+       [](const LayerSample& s) { return s.displacement; }},
+      {{"shear_stress", kStress, "tau: X force of the block interior on the driven row / area"},
+       [](const LayerSample& s) { return s.shear_stress; }},
+      {{"normal_stress", kStress, "sigma_n: Y force of the block interior on the driven row / area"},
+       [](const LayerSample& s) { return s.normal_stress; }},
+      {{"mu", "", "tau / sigma_n; NaN where load_lost"}, [](const LayerSample& s) { return s.mu; }},
+      {{"thickness", kLength, "distance between the faces of the two blocks"},
+       [](const LayerSample& s) { return s.thickness; }},
+      {{"packing_fraction", "", "gouge sphere volume / (area x thickness)"},
+       [](const LayerSample& s) { return s.packing_fraction; }},
+      {{"core_packing_fraction", "", "solid fraction of the gouge one largest diameter away from both faces"},
+       [](const LayerSample& s) { return s.core_packing_fraction; }},
+      {{"gouge_kinetic_energy", kEnergy, "sum of m v^2 / 2 over the gouge spheres (translation)"},
+       [](const LayerSample& s) { return s.gouge_ke; }},
+      {{"coordination_number", "", "contact ends per gouge sphere"}, [](const LayerSample& s) { return s.coordination; }},
+      {{"inertia_number", "", "I = (V / h) d sqrt(rho_s / sigma_n) (GDR MiDi 2004); NaN where load_lost"},
+       [](const LayerSample& s) { return s.inertia_number; }},
+      {{"total_energy", kEnergy, "kinetic plus elastic (contacts, bonds) energy of all moving spheres"},
+       [](const LayerSample& s) { return s.total_energy; }},
+      {{"load_lost", "", "1 where sigma_n is below layer.load_lost_fraction of the servo target (or <= 0), else 0"},
+       [](const LayerSample& s) { return s.load_lost ? 1.0 : 0.0; }},
+  };
+  return list;
+}
+
+std::vector<SeriesColumn> LayerSample::declared_columns() {
+  std::vector<SeriesColumn> out;
+  for (const auto& c : columns()) out.push_back(c.declared);
+  return out;
+}
+
+std::vector<double> LayerSample::values() const {
+  std::vector<double> out;
+  for (const auto& c : columns()) out.push_back(c.value(*this));
+  return out;
+}
+
+LayerProbe::LayerProbe(const State& s, const GougeSceneSettings& scene, const LayerLoadSettings& load)
+    : scene_(scene), load_(load), gouge_(group_members(s.particles, groups::kGouge)) {
   const Particles& p = s.particles;
   is_gouge_.assign(p.size(), 0);
   for (Index i : gouge_) {
@@ -50,7 +104,10 @@ LayerSample LayerProbe::sample(const Simulation& sim, const ShearDrive& drive, d
   out.displacement = drive.displacement();
   out.shear_stress = drive.shear_stress();
   out.normal_stress = drive.normal_stress();
-  out.mu = out.normal_stress != 0.0 ? out.shear_stress / out.normal_stress : 0.0;
+  const double target = drive.target_normal_stress();
+  out.load_lost = !(out.normal_stress > 0.0) || (target > 0.0 && out.normal_stress < load_.lost_fraction * target);
+  const double undefined = std::numeric_limits<double>::quiet_NaN();
+  out.mu = out.load_lost ? undefined : out.shear_stress / out.normal_stress;
   const LayerGeometry geometry = measure_layer(s, scene_);
   out.thickness = geometry.thickness;
   const double area = s.box.edges[0] * s.box.edges[2];
@@ -60,9 +117,11 @@ LayerSample LayerProbe::sample(const Simulation& sim, const ShearDrive& drive, d
   for (Index i : gouge_) ke += 0.5 * s.particles.mass[i] * s.particles.velocity[i].squaredNorm();
   out.gouge_ke = ke;
   out.coordination = coordination(sim);
-  // Inertia number I = (V / h) d sqrt(rho_s / sigma_n) (GDR MiDi, Eur. Phys. J. E 14 (2004) 341).
-  const double sigma = std::abs(out.normal_stress) > 0 ? std::abs(out.normal_stress) : 1.0;
-  out.inertia_number = shear_velocity / out.thickness * mean_diameter_ * std::sqrt(particle_density_ / sigma);
+  // Inertia number I = (V / h) d sqrt(rho_s / sigma_n) (GDR MiDi, Eur. Phys. J. E 14 (2004) 341);
+  // undefined without a load.
+  out.inertia_number = out.load_lost ? undefined
+                                     : shear_velocity / out.thickness * mean_diameter_ *
+                                           std::sqrt(particle_density_ / out.normal_stress);
   // Kinetic plus elastic (contacts, bonds) energy of all moving particles: it can only grow by
   // the work of the drive, so a numerical instability shows up here first.
   out.total_energy = sim.energy().total();

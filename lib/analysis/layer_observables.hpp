@@ -1,32 +1,49 @@
 // Macroscopic state of the gouge layer at one instant: stresses on the driven row, friction,
-// thickness, packing fraction, kinetic energy, coordination number, inertia number.
+// thickness, packing fraction, kinetic energy, coordination number, inertia number, and
+// whether the layer carries its load at all.
 #pragma once
 #include <string>
 #include <vector>
 
+#include "analysis/series.hpp"
+#include "config/schema.hpp"
 #include "drive/shear_drive.hpp"
 #include "engine/simulation.hpp"
 #include "scene/gouge_scene.hpp"
 
 namespace gouge {
 
+// When a sample says nothing about friction: a layer that has lost its load (the driven row
+// lifted off, or the stress collapsed in a violent slip) has no meaningful mu = tau / sigma_n,
+// and a run far from the quasi-static regime is not the stick-slip the tools are built for.
+struct LayerLoadSettings {
+  double lost_fraction = 0.5;  // load lost: sigma_n below this fraction of servo.normal_stress (or <= 0)
+  // Quasi-static regime: inertia number I below about 1e-3 (GDR MiDi, "On dense granular
+  // flows", Eur. Phys. J. E 14 (2004) 341: I < 1e-3 quasi-static, 1e-3..1e-1 dense flow).
+  double quasi_static_inertia = 1e-3;
+  void register_keys(ConfigSchema& schema);
+};
+
 struct LayerSample {
-  double displacement, shear_stress, normal_stress, mu, thickness, packing_fraction, core_packing_fraction,
-      gouge_ke, coordination, inertia_number, total_energy;
-  std::vector<double> values() const {
-    return {displacement, shear_stress,   normal_stress, mu,           thickness, packing_fraction,
-            core_packing_fraction, gouge_ke, coordination, inertia_number, total_energy};
-  }
-  static std::vector<std::string> names() {
-    return {"displacement", "shear_stress", "normal_stress", "mu", "thickness", "packing_fraction",
-            "core_packing_fraction", "gouge_kinetic_energy", "coordination_number", "inertia_number",
-            "total_energy"};
-  }
+  double displacement = 0, shear_stress = 0, normal_stress = 0, mu = 0, thickness = 0, packing_fraction = 0,
+         core_packing_fraction = 0, gouge_ke = 0, coordination = 0, inertia_number = 0, total_energy = 0;
+  bool load_lost = false;  // mu (and the inertia number) are NaN in such a sample
+
+  // The series columns, each declared once: name, unit, meaning and the field it reads.
+  struct Column {
+    SeriesColumn declared;
+    double (*value)(const LayerSample&);
+  };
+  static const std::vector<Column>& columns();
+  static std::vector<SeriesColumn> declared_columns();
+  std::vector<double> values() const;
 };
 
 class LayerProbe {
  public:
-  LayerProbe(const State& s, const GougeSceneSettings& scene);
+  LayerProbe(const State& s, const GougeSceneSettings& scene, const LayerLoadSettings& load = {});
+  // The load counts as lost below lost_fraction of the drive's servo target (without a servo:
+  // when sigma_n <= 0).
   LayerSample sample(const Simulation& sim, const ShearDrive& drive, double shear_velocity) const;
   // Solid fraction of the gouge in a slab one largest grain diameter away from both faces
   // (the boundary roughness does not enter).
@@ -37,9 +54,11 @@ class LayerProbe {
   double gouge_mass() const { return gouge_mass_; }
   double mean_diameter() const { return mean_diameter_; }
   double particle_density() const { return particle_density_; }
+  const LayerLoadSettings& load_settings() const { return load_; }
 
  private:
   GougeSceneSettings scene_;
+  LayerLoadSettings load_;
   std::vector<Index> gouge_;
   std::vector<std::uint8_t> is_gouge_;
   double gouge_volume_ = 0, gouge_mass_ = 0, mean_diameter_ = 0, particle_density_ = 0;

@@ -6,13 +6,38 @@
 
 namespace gouge {
 
-TimeSeries::TimeSeries(std::vector<std::string> column_names)
-    : names(std::move(column_names)), columns(names.size()) {}
+namespace {
+
+// The unit a file gives an observable; a missing or unreadable one is no unit (the values
+// themselves are checked when they are read).
+std::string unit_of(const h5::File& f, const std::string& name) {
+  const std::string value = "/observables/" + name + "/value";
+  try {
+    return h5::exists(f, value) && h5::has_attr(f, value, "unit") ? h5::attr_text(f, value, "unit") : "";
+  } catch (const Error&) {
+    return "";
+  }
+}
+
+}  // namespace
+
+TimeSeries::TimeSeries(const std::vector<SeriesColumn>& declared) : columns(declared.size()) {
+  for (const auto& c : declared) {
+    names.push_back(c.name);
+    units.push_back(c.unit);
+  }
+}
 
 void TimeSeries::add(std::int64_t s, double t, const std::vector<double>& values) {
   step.push_back(s);
   time.push_back(t);
   for (std::size_t c = 0; c < columns.size(); ++c) columns[c].push_back(values.at(c));
+}
+
+bool TimeSeries::has_column(const std::string& name) const {
+  for (const auto& n : names)
+    if (n == name) return true;
+  return false;
 }
 
 const std::vector<double>& TimeSeries::column(const std::string& name) const {
@@ -25,6 +50,15 @@ void TimeSeries::truncate(std::size_t n) {
   step.resize(n);
   time.resize(n);
   for (auto& c : columns) c.resize(n);
+}
+
+void TimeSeries::take_rows_of(const TimeSeries& stored, const std::string& path) {
+  step = stored.step;
+  time = stored.time;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    if (!stored.has_column(names[c])) throw Error(path + ": the stored series has no column '" + names[c] + "'");
+    columns[c] = stored.column(names[c]);
+  }
 }
 
 void TimeSeries::write(const std::string& path, const Provenance& provenance,
@@ -45,7 +79,7 @@ void TimeSeries::write_observables(const h5::File& f) const {
     h5::write(f, g + "/time", time, {{n}});
     h5::write(f, g + "/value", columns[c], {{n}});
     h5::set_unit(f, g + "/time", units::symbol::kTime);  // H5MD unit attributes
-    if (const std::string unit = unit_of_observable(names[c]); !unit.empty()) h5::set_unit(f, g + "/value", unit);
+    if (c < units.size() && !units[c].empty()) h5::set_unit(f, g + "/value", units[c]);
   }
 }
 
@@ -56,7 +90,9 @@ TimeSeries TimeSeries::read(const std::string& path) {
 
 TimeSeries TimeSeries::read_observables(const h5::File& f, const std::string& path) {
   if (!h5::exists(f, "/observables")) throw Error(path + ": no /observables group (not a time series)");
-  TimeSeries ts(h5::member_names(f, "/observables"));
+  std::vector<SeriesColumn> stored;
+  for (const auto& name : h5::member_names(f, "/observables")) stored.push_back({name, unit_of(f, name), ""});
+  TimeSeries ts(stored);
   if (ts.names.empty()) throw Error(path + ": /observables is empty");
   for (std::size_t c = 0; c < ts.names.size(); ++c) {
     const std::string g = "/observables/" + ts.names[c];

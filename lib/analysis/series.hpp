@@ -9,16 +9,24 @@
 
 namespace gouge {
 
+// One column as its producer declares it: the name of its observable, its H5MD unit ("" for
+// a dimensionless column) and how it is computed, in one place (the docs quote `meaning`).
+struct SeriesColumn {
+  std::string name, unit, meaning;
+};
+
 struct TimeSeries {
   std::vector<std::string> names;          // column names (besides step and time)
+  std::vector<std::string> units;          // units[c]: the H5MD unit of column c ("" dimensionless)
   std::vector<std::int64_t> step;
   std::vector<double> time;
   std::vector<std::vector<double>> columns;  // columns[c][row]
 
-  explicit TimeSeries(std::vector<std::string> column_names = {});
+  explicit TimeSeries(const std::vector<SeriesColumn>& declared = {});
   void add(std::int64_t s, double t, const std::vector<double>& values);
   std::size_t rows() const { return time.size(); }
   const std::vector<double>& column(const std::string& name) const;
+  bool has_column(const std::string& name) const;
   void truncate(std::size_t rows);
 
   // Atomic; extra writes further groups (slip events, say) into the same file.
@@ -27,7 +35,11 @@ struct TimeSeries {
   static TimeSeries read(const std::string& path);
   // The /observables groups alone, in an open file (a rolling restart carries the series so far).
   void write_observables(const h5::File& f) const;
+  // Names and units as the file stores them.
   static TimeSeries read_observables(const h5::File& f, const std::string& path);
+  // The rows of `stored` (a restart's series so far) under this series' own columns, taken by
+  // name: a column the file lacks is an Error naming `path`.
+  void take_rows_of(const TimeSeries& stored, const std::string& path);
 };
 
 }  // namespace gouge

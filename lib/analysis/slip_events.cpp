@@ -5,6 +5,8 @@
 #include <limits>
 #include <string>
 
+#include "config/units.hpp"
+
 namespace gouge {
 
 void SlipSettings::register_keys(ConfigSchema& s) {
@@ -28,6 +30,7 @@ std::optional<SlipEvent> SlipDetector::emit() {
 }
 
 std::optional<SlipEvent> SlipDetector::feed(double t, double mu, double ke) {
+  if (!std::isfinite(mu)) return lose_track();
   if (!started_) {
     started_ = true;
     t_ext_ = t;
@@ -74,6 +77,15 @@ std::optional<SlipEvent> SlipDetector::feed(double t, double mu, double ke) {
   falling_ = false;
   t_ext_ = t;
   mu_ext_ = mu;
+  return out;
+}
+
+std::optional<SlipEvent> SlipDetector::lose_track() {
+  // An event whose trough was confirmed before the gap is complete; a fall still in progress has
+  // no trough, and the next peak is searched afresh once mu is defined again.
+  std::optional<SlipEvent> out;
+  if (pending_) out = emit();
+  started_ = falling_ = false;
   return out;
 }
 
@@ -129,12 +141,15 @@ SlipStatistics summarize_slips(const std::vector<SlipEvent>& events) {
 }
 
 void print_slip_report(std::FILE* out, const std::vector<SlipEvent>& events) {
-  std::fprintf(out, "%-9s %-10s %-10s %-8s %-8s %-8s %-11s %s\n", "event", "t_start", "t_end", "mu0", "mu1", "drop",
+  // The unit of every column under its name (mu is dimensionless).
+  std::fprintf(out, "%-9s %-10s %-10s %-8s %-8s %-8s %-13s %s\n", "event", "t_start", "t_end", "mu0", "mu1", "drop",
                "ke_peak", "recurrence");
+  std::fprintf(out, "%-9s %-10s %-10s %-8s %-8s %-8s %-13s %s\n", "", "[t0]", "[t0]", "[-]", "[-]", "[-]",
+               "[M0 L0^2/t0^2]", "[t0]");
   int index = 0;
   for (const auto& e : events)
     if (e.large)
-      std::fprintf(out, "%-9d %-10.4f %-10.4f %-8.4f %-8.4f %-8.4f %-11.4g %.4f\n", ++index, e.t_start, e.t_end,
+      std::fprintf(out, "%-9d %-10.4f %-10.4f %-8.4f %-8.4f %-8.4f %-13.4g %.4f\n", ++index, e.t_start, e.t_end,
                    e.mu_start, e.mu_end, e.drop, e.ke_peak, e.recurrence);
   std::fprintf(out, "large slips: %d, microslips: %zu\n", index, events.size() - index);
   const SlipStatistics st = summarize_slips(events);
@@ -159,8 +174,14 @@ void write_slip_events(const h5::File& f, const std::vector<SlipEvent>& events) 
     for (int c = 0; c < 7; ++c) cols[c].push_back(v[c]);
     large.push_back(e.large ? 1 : 0);
   }
+  using namespace units::symbol;
   static const char* names[7] = {"t_start", "t_end", "mu_start", "mu_end", "drop", "ke_peak", "recurrence"};
-  for (int c = 0; c < 7; ++c) h5::write(f, std::string("/gouge/slip_events/") + names[c], cols[c], {{n}});
+  static const char* unit[7] = {kTime, kTime, "", "", "", kEnergy, kTime};
+  for (int c = 0; c < 7; ++c) {
+    const std::string path = std::string("/gouge/slip_events/") + names[c];
+    h5::write(f, path, cols[c], {{n}});
+    if (*unit[c]) h5::set_unit(f, path, unit[c]);
+  }
   h5::write(f, "/gouge/slip_events/large", large, {{n}});
 }
 

@@ -31,7 +31,9 @@ class SlipDetector {
  public:
   explicit SlipDetector(SlipSettings s) : s_(s) {}
   // Feeds one sample; returns an event once it is final: its trough confirmed (mu rose by
-  // noise again) and no further fall began within merge_time.
+  // noise again) and no further fall began within merge_time. A sample without a defined mu
+  // (NaN: the layer had lost its load) is no part of any event: a fall in progress is dropped
+  // and the search starts afresh at the next defined sample.
   std::optional<SlipEvent> feed(double t, double mu, double ke);
   // Ends the series: returns the pending event, if any.
   std::optional<SlipEvent> flush();
@@ -46,6 +48,7 @@ class SlipDetector {
   double last_large_onset_ = -1.0;
   std::optional<SlipEvent> pending_;
   std::optional<SlipEvent> emit();
+  std::optional<SlipEvent> lose_track();
   std::vector<SlipEvent> events_;
 };
 

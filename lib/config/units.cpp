@@ -51,20 +51,4 @@ std::string unit_of_key(const std::string& key) {
   return lookup(table, key);
 }
 
-std::string unit_of_observable(const std::string& name) {
-  using namespace units::symbol;
-  static const std::map<std::string, std::string> table = {
-      {"time", kTime},
-      {"displacement", kLength},
-      {"thickness", kLength},
-      {"normal_stress", kStress},
-      {"shear_stress", kStress},
-      {"gouge_kinetic_energy", kEnergy},
-      {"total_energy", kEnergy},
-      {"kinetic_energy", kEnergy},
-      {"momentum", kMomentum},
-  };
-  return lookup(table, name);
-}
-
 }  // namespace gouge

@@ -20,6 +20,7 @@ inline constexpr const char* kStiffness = "M0/t0^2";  // force per length
 inline constexpr const char* kDensity = "M0/L0^3";
 inline constexpr const char* kEnergy = "M0 L0^2/t0^2";
 inline constexpr const char* kMomentum = "M0 L0/t0";
+inline constexpr const char* kAngularMomentum = "M0 L0^2/t0";
 
 }  // namespace gouge::units::symbol
 
@@ -28,7 +29,7 @@ namespace gouge {
 // The unit of a configuration key ("drive.velocity" -> "L0/t0"); "" for a dimensionless or
 // non-numeric key. Keys are listed in units.cpp.
 std::string unit_of_key(const std::string& key);
-// The unit of a time-series column ("normal_stress" -> stress unit); "" for dimensionless ones.
-std::string unit_of_observable(const std::string& name);
+// The unit of a time-series column is declared with the column (SeriesColumn,
+// lib/analysis/series.hpp), by the code that computes it.
 
 }  // namespace gouge

@@ -48,6 +48,8 @@ class ShearDrive : public Controller {
   double area() const { return area_; }
   const std::vector<Index>& members() const { return members_; }
   double shear_velocity() const { return mode_ == Mode::off ? 0.0 : settings_.velocity; }
+  // The normal stress the servo holds; 0 without a servo.
+  double target_normal_stress() const { return settings_.servo ? settings_.normal_stress : 0.0; }
 
  private:
   void measure(const State& s);

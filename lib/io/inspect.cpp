@@ -99,13 +99,14 @@ std::string json_string(const std::string& s) {
 
 std::string json_number(double v) { return std::isfinite(v) ? format_double(v) : "null"; }
 
+// The range of the defined values: a series marks undefined samples NaN (mu where the layer
+// lost its load); NaN when there are none.
 std::pair<double, double> range_of(const std::vector<double>& v) {
-  if (v.empty()) return {NAN, NAN};
-  double lo = v.front(), hi = v.front();
+  double lo = NAN, hi = NAN;
   for (double x : v) {
-    if (std::isnan(x)) return {NAN, NAN};
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
+    if (std::isnan(x)) continue;
+    lo = std::isnan(lo) ? x : std::min(lo, x);
+    hi = std::isnan(hi) ? x : std::max(hi, x);
   }
   return {lo, hi};
 }

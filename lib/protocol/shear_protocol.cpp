@@ -46,17 +46,18 @@ ShearProtocol::ShearProtocol(Simulation& sim, ShearDrive& drive, std::vector<Con
       out_path_(std::move(out_path)),
       parameters_(std::move(parameters)),
       provenance_(std::move(provenance)),
-      series_(LayerSample::names()) {
+      series_(LayerSample::declared_columns()),
+      time_step_(sim.dt()) {
   controllers_.push_back(&drive_);
   for (auto* c : extra_controllers) controllers_.push_back(c);
-  stem_ = out_path_;
-  if (stem_.size() > 3 && stem_.compare(stem_.size() - 3, 3, ".h5") == 0) stem_.resize(stem_.size() - 3);
+  stem_ = output_stem(out_path_);
   shear_velocity_ = drive_.shear_velocity();
 }
 
 std::vector<const CheckpointPart*> ShearProtocol::parts() const {
   std::vector<const CheckpointPart*> ps(controllers_.begin(), controllers_.end());
   ps.insert(ps.end(), extra_parts_.begin(), extra_parts_.end());
+  ps.push_back(&time_step_);
   return ps;
 }
 
@@ -89,92 +90,14 @@ void ShearProtocol::write_snapshot(const Snapshot& snap, const std::string& path
   write_checkpoint(path, snap.state, parameters_, provenance_, ps);
 }
 
-namespace {
-
-// The run's own state in a rolling restart: /gouge/run (plan and stick bookkeeping) and the
-// series so far as H5MD observables.
-struct RunPart : CheckpointPart {
-  ShearRunPlan plan;
-  double last_slip_end = -1.0;
-  int stick_count = 0;
-  const TimeSeries* series = nullptr;
-  void write(const h5::File& f) const override {
-    h5::create_group(f, "/gouge/run");
-    h5::set_attr(f, "/gouge/run", "first_step", plan.first_step);
-    h5::set_attr(f, "/gouge/run", "end_step", plan.end_step);
-    h5::set_attr(f, "/gouge/run", "duration", plan.duration);
-    h5::set_attr(f, "/gouge/run", "input_sha256", plan.input_sha256);
-    h5::set_attr(f, "/gouge/run", "configuration", plan.configuration);
-    h5::set_attr(f, "/gouge/run", "last_slip_end", last_slip_end);
-    h5::set_attr(f, "/gouge/run", "stick_count", static_cast<std::int64_t>(stick_count));
-    if (series) series->write_observables(f);
-  }
-  void read(const h5::File& f) override {
-    auto text = [&](const char* name) { return h5::attr_text(f, "/gouge/run", name); };
-    plan.first_step = std::stoll(text("first_step"));
-    plan.end_step = std::stoll(text("end_step"));
-    plan.duration = std::stod(text("duration"));
-    plan.input_sha256 = text("input_sha256");
-    plan.configuration = h5::has_attr(f, "/gouge/run", "configuration") ? text("configuration") : "";
-    last_slip_end = std::stod(text("last_slip_end"));
-    stick_count = std::stoi(text("stick_count"));
-  }
-  std::unique_ptr<CheckpointPart> clone() const override { return std::make_unique<RunPart>(*this); }
-};
-
-// The first setting in which two INI texts differ, as "key: old -> new", for the message.
-std::string first_difference(const std::string& old_text, const std::string& new_text) {
-  std::istringstream a(old_text), b(new_text);
-  std::string la, lb;
-  while (true) {
-    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
-    if (!ga && !gb) return "same text";
-    if (la != lb || ga != gb) return (ga ? la : std::string("(none)")) + " -> " + (gb ? lb : std::string("(none)"));
-  }
-}
-
-}  // namespace
-
-std::string ShearProtocol::restart_path(const std::string& out_path) {
-  std::string stem = out_path;
-  if (stem.size() > 3 && stem.compare(stem.size() - 3, 3, ".h5") == 0) stem.resize(stem.size() - 3);
-  return stem + ".restart.h5";
-}
-
-std::optional<ShearRunPlan> ShearProtocol::matching_restart(const std::string& path, const ShearRunPlan& plan) {
-  if (!std::filesystem::exists(path)) return std::nullopt;
-  RunPart stored;
-  try {
-    h5::File f = h5::File::open_read(path);
-    if (!h5::exists(f, "/gouge/run")) throw Error("it has no /gouge/run");
-    stored.read(f);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "not resuming from %s: %s\n", path.c_str(), e.what());
-    return std::nullopt;
-  }
-  if (stored.plan.input_sha256 != plan.input_sha256 || stored.plan.duration != plan.duration) {
-    std::fprintf(stderr, "not resuming from %s: it continues another input or duration\n", path.c_str());
-    return std::nullopt;
-  }
-  if (stored.plan.configuration != plan.configuration) {
-    std::fprintf(stderr, "not resuming from %s: it was written with other settings (%s)\n", path.c_str(),
-                 first_difference(stored.plan.configuration, plan.configuration).c_str());
-    return std::nullopt;
-  }
-  return stored.plan;
-}
-
 void ShearProtocol::resume_from(const std::string& path) {
   h5::File f = h5::File::open_read(path);
-  RunPart stored;
+  RunRecord stored;
   stored.read(f);
   last_slip_end_ = stored.last_slip_end;
   stick_count_ = stored.stick_count;
-  const TimeSeries stored_series = TimeSeries::read_observables(f, path);  // columns by name order
-  series_ = TimeSeries(LayerSample::names());
-  series_.step = stored_series.step;
-  series_.time = stored_series.time;
-  for (std::size_t c = 0; c < series_.names.size(); ++c) series_.columns[c] = stored_series.column(series_.names[c]);
+  series_ = TimeSeries(LayerSample::declared_columns());
+  series_.take_rows_of(TimeSeries::read_observables(f, path), path);
   const auto& mu = series_.column("mu");
   const auto& ke = series_.column("gouge_kinetic_energy");
   replayed_events_.clear();
@@ -183,8 +106,8 @@ void ShearProtocol::resume_from(const std::string& path) {
   resumed_ = true;
 }
 
-void ShearProtocol::write_restart(const ShearRunPlan& plan) const {
-  RunPart run;
+void ShearProtocol::write_restart(const RunPlan& plan) const {
+  RunRecord run;
   run.plan = plan;
   run.last_slip_end = last_slip_end_;
   run.stick_count = stick_count_;
@@ -262,40 +185,18 @@ void ShearProtocol::keep_snapshot() {
   stick_snapshots_.erase(stick_snapshots_.begin(), stick_snapshots_.begin() + first_needed);
 }
 
-ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) {
+ShearRunResult ShearProtocol::run(const RunPlan& plan, bool show_progress) {
   ShearRunResult result;
   result.stop_reason = "duration";
   const double dt = sim_.dt();
-  auto steps_of = [&](double t) { return std::max<std::int64_t>(1, std::llround(t / dt)); };
   // k counts steps from the start of the run (not of this process), so that sampling and
   // checkpoints fall on the same steps in a resumed run as in a straight one.
   const std::int64_t first = plan.first_step;
   const std::int64_t total = plan.end_step - plan.first_step;
   const std::int64_t resumed_at = sim_.state().step - first;
-  const std::int64_t sample_every = steps_of(out_.series_every);
-  const std::int64_t checkpoint_every = out_.checkpoint_every > 0 ? steps_of(out_.checkpoint_every) : 0;
-  const std::int64_t snapshot_every = steps_of(out_.stick_snapshot_every);
-  // Scheduled checkpoints are named by the time as the user wrote it (STEM.t1.h5), and must
-  // fall inside the run: a time outside it would silently never be written.
-  std::vector<std::pair<std::int64_t, std::string>> scheduled;
-  {
-    std::string list = out_.checkpoint_times;
-    std::replace(list.begin(), list.end(), ',', ' ');
-    std::istringstream in(list);
-    const double run_start = sim_.state().time - resumed_at * dt;
-    for (std::string word; in >> word;) {
-      char* end = nullptr;
-      const double t = std::strtod(word.c_str(), &end);
-      if (*end != '\0' || !std::isfinite(t)) throw UsageError("bad time '" + word + "' in output.checkpoint_times");
-      const std::int64_t k = resumed_at + std::llround((t - sim_.state().time) / dt);
-      if (k < 1 || k > total)
-        throw UsageError("output.checkpoint_times: " + word + " is outside the run (t = " + format_double(run_start) +
-                         " .. " + format_double(run_start + total * dt) + ")");
-      scheduled.emplace_back(k, word);
-    }
-  }
-  const std::int64_t frame_every = out_.frame_every > 0 ? steps_of(out_.frame_every) : 0;
-  const double frame_end = out_.frame_end > 0 ? out_.frame_end : std::numeric_limits<double>::infinity();
+  const std::int64_t sample_every = steps_of(out_.series_every, dt);
+  const std::int64_t snapshot_every = steps_of(out_.stick_snapshot_every, dt);
+  const CheckpointSchedule schedule(out_, dt, sim_.state().time, resumed_at, total);
   install_stop_handlers();
   Progress progress(show_progress, first, first + total);
   double mu = 0.0;
@@ -321,13 +222,14 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
     const LayerSample s = probe_.sample(sim_, drive_, shear_velocity_);
     series_.add(sim_.state().step, sim_.state().time, s.values());
     mu = s.mu;
+    warn_about(s);
     handle(detector_.feed(sim_.state().time, s.mu, s.gouge_ke));
   };
   if (!resumed_) record();
   for (std::int64_t k = resumed_at + 1; k <= total; ++k) {
     if (stop_requested()) {
       progress.finish();
-      if (checkpoint_every) write_restart(plan);  // so that --resume continues from here
+      if (schedule.writes_restarts()) write_restart(plan);  // so that --resume continues from here
       throw Interrupted(stop_signal());
     }
     for (auto* c : controllers_) c->before_step(sim_);
@@ -344,20 +246,10 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
       }
     }
     if (out_.stick_fraction > 0.0 && last_slip_end_ >= 0.0 && k % snapshot_every == 0) keep_snapshot();
-    if (checkpoint_every && k % checkpoint_every == 0) write_restart(plan);
-    for (const auto& [s, word] : scheduled)
-      if (s == k) {
-        const std::string path = stem_ + ".t" + word + ".h5";
-        write_state(path);
-        result.written.push_back(path);
-      }
-    // Frames: numbered by the step count of the run, so a resumed run names them the same.
-    if (frame_every && k % frame_every == 0 && sim_.state().time >= out_.frame_start - 0.5 * dt &&
-        sim_.state().time <= frame_end + 0.5 * dt) {
-      char name[32];
-      std::snprintf(name, sizeof name, ".frame%05lld.h5", static_cast<long long>(k / frame_every));
-      write_state(stem_ + name);
-      result.written.push_back(stem_ + name);
+    if (schedule.restart_due(k)) write_restart(plan);
+    for (const std::string& path : schedule.due(k, sim_.state().time, stem_)) {
+      write_state(path);
+      result.written.push_back(path);
     }
     progress.update(sim_.state().step, sim_.state().time, "mu", mu);
   }
@@ -365,6 +257,57 @@ ShearRunResult ShearProtocol::run(const ShearRunPlan& plan, bool show_progress) 
   handle(detector_.flush());  // an event still waiting for its merge window
   if (stop_now && result.stop_reason == "duration") result.stop_reason = stop_reason_ + " (at the end)";
   return result;
+}
+
+void ShearProtocol::warn_about(const LayerSample& s) {
+  const LayerLoadSettings& load = probe_.load_settings();
+  const double t = sim_.state().time;
+  if (s.load_lost && !warned_load_lost_) {
+    warned_load_lost_ = true;
+    std::fprintf(stderr,
+                 "warning: t = %g: the layer has lost its load (normal stress %g, below %g of the servo's target): mu "
+                 "is undefined in such samples (series column load_lost) and no slip event is built from them\n",
+                 t, s.normal_stress, load.lost_fraction);
+  }
+  if (s.inertia_number > load.quasi_static_inertia && !warned_inertia_) {
+    warned_inertia_ = true;
+    std::fprintf(stderr,
+                 "warning: t = %g: inertia number %.3g above %g: the layer flows, it is no longer quasi-static (GDR "
+                 "MiDi 2004: I < 1e-3); friction and slips are not those of stick-slip\n",
+                 t, s.inertia_number, load.quasi_static_inertia);
+  }
+}
+
+std::vector<std::string> layer_warnings(const TimeSeries& series, const LayerLoadSettings& load) {
+  std::vector<std::string> out;
+  const auto& lost = series.column("load_lost");
+  const auto& inertia = series.column("inertia_number");
+  std::size_t lost_count = 0, fast_count = 0;
+  double first_lost = 0, last_lost = 0, inertia_max = 0;
+  for (std::size_t r = 0; r < series.rows(); ++r) {
+    if (lost[r] != 0.0) {
+      if (lost_count++ == 0) first_lost = series.time[r];
+      last_lost = series.time[r];
+    }
+    if (inertia[r] > load.quasi_static_inertia) ++fast_count;
+    if (inertia[r] > inertia_max) inertia_max = inertia[r];
+  }
+  char line[320];
+  if (lost_count) {
+    std::snprintf(line, sizeof line,
+                  "warning: the layer lost its load in %zu of %zu samples (t = %g .. %g): mu is NaN there, and slip "
+                  "events are built only from loaded samples",
+                  lost_count, series.rows(), first_lost, last_lost);
+    out.push_back(line);
+  }
+  if (fast_count) {
+    std::snprintf(line, sizeof line,
+                  "warning: inertia number above %g (quasi-static limit, GDR MiDi 2004) in %zu of %zu samples, up to "
+                  "%.3g: not a quasi-static shear",
+                  load.quasi_static_inertia, fast_count, series.rows(), inertia_max);
+    out.push_back(line);
+  }
+  return out;
 }
 
 }  // namespace gouge

@@ -15,6 +15,7 @@
 #include "analysis/slip_events.hpp"
 #include "config/schema.hpp"
 #include "drive/controller.hpp"
+#include "protocol/run_plan.hpp"
 
 namespace gouge {
 
@@ -28,15 +29,6 @@ struct ShearOutputSettings {
   double frame_every = 0.0;          // full checkpoints STEM.frameNNNNN.h5 at this interval (0 = none)
   double frame_start = 0.0, frame_end = 0.0;  // absolute window of the frames (end 0: the run's end)
   void register_keys(ConfigSchema& schema);
-};
-
-// Which steps a run covers and what it started from; a rolling restart records it so that a
-// resumed run ends where the interrupted one would have, and never continues another run.
-struct ShearRunPlan {
-  std::int64_t first_step = 0, end_step = 0;
-  double duration = 0.0;
-  std::string input_sha256;
-  std::string configuration;  // the effective configuration (INI text) of the command
 };
 
 struct ShearRunResult {
@@ -60,15 +52,10 @@ class ShearProtocol {
     stop_reason_ = std::move(reason);
   }
 
-  ShearRunResult run(const ShearRunPlan& plan, bool show_progress);
+  ShearRunResult run(const RunPlan& plan, bool show_progress);
   const TimeSeries& series() const { return series_; }
   void write_state(const std::string& path) const;
 
-  // The rolling restart of a run writing out_path.
-  static std::string restart_path(const std::string& out_path);
-  // The plan stored in a restart file if it continues `plan` (same input file and duration),
-  // else nothing; a restart of another run is reported on stderr and left alone.
-  static std::optional<ShearRunPlan> matching_restart(const std::string& path, const ShearRunPlan& plan);
   // Before run(): takes the series and stick bookkeeping from the restart file the simulation
   // was loaded from, and replays the series through the slip detector to restore its state.
   void resume_from(const std::string& path);
@@ -88,7 +75,9 @@ class ShearProtocol {
   static constexpr double kSlipLatency = 1.0;
   void write_snapshot(const Snapshot& s, const std::string& path, const std::map<std::string, std::string>& extra) const;
   void on_large_slip(const SlipEvent& e, ShearRunResult& result);
-  void write_restart(const ShearRunPlan& plan) const;
+  void write_restart(const RunPlan& plan) const;
+  // Warns once (stderr) when a sample has lost its load or left the quasi-static range.
+  void warn_about(const LayerSample& s);
   std::vector<const CheckpointPart*> parts() const;
 
   Simulation& sim_;
@@ -110,6 +99,12 @@ class ShearProtocol {
   int stick_count_ = 0;
   bool resumed_ = false;
   std::vector<SlipEvent> replayed_events_;
+  TimeStepRecord time_step_;  // /gouge/state@dt in every checkpoint of the run
+  bool warned_load_lost_ = false, warned_inertia_ = false;
 };
+
+// The warnings of a finished run about its series (load lost, inertia number above the
+// quasi-static range), one line each; none when the run stayed loaded and quasi-static.
+std::vector<std::string> layer_warnings(const TimeSeries& series, const LayerLoadSettings& load);
 
 }  // namespace gouge

@@ -17,15 +17,15 @@ void ShearSettings::register_keys(ConfigSchema& s) {
   scene.register_keys(s);
   drive.register_keys(s);
   slip.register_keys(s);
+  load.register_keys(s);
   output.register_keys(s);
 }
 
 std::vector<DerivedOutput> shear_outputs_of(const std::string& out, const ShearOutputSettings& output) {
   std::vector<DerivedOutput> d = xdmf_sidecar_of(out);
-  std::string stem = out;
-  if (stem.size() > 3 && stem.compare(stem.size() - 3, 3, ".h5") == 0) stem.resize(stem.size() - 3);
+  const std::string stem = output_stem(out);
   if (output.checkpoint_every > 0) {
-    d.push_back({ShearProtocol::restart_path(out)});
+    d.push_back({restart_path(out)});
     d.push_back({stem + ".restart.xdmf"});
   }
   if (output.stick_fraction > 0) d.push_back({stem + ".stick[0-9][0-9]*", true});
@@ -79,15 +79,15 @@ ShearSession::ShearSession(Invocation& inv, const ConfigSchema& schema, LoadedCh
   start_time_ = sim_->state().time;
   const std::int64_t first = sim_->state().step;
   if (steps > 0) run_time = steps * sim_->dt();
-  plan_ = ShearRunPlan{first, first + steps_for(run_time, sim_->dt(), "a run time"), run_time,
-                       provenance_.parents.front().sha256, provenance_.config_ini};
+  plan_ = RunPlan{first, first + steps_for(run_time, sim_->dt(), "a run time"), run_time,
+                  provenance_.parents.front().sha256, provenance_.config_ini};
   state_file_ = files_.in;
-  const std::string restart = ShearProtocol::restart_path(files_.out);
+  const std::string restart = restart_path(files_.out);
   if (resume) {
-    if (std::optional<ShearRunPlan> stored = ShearProtocol::matching_restart(restart, plan_)) {
+    if (std::optional<RunRecord> stored = matching_restart(restart, plan_)) {
       LoadedCheckpoint at = read_checkpoint(restart);
       sim_ = std::make_unique<Simulation>(simulation_of(std::move(at.state), settings_.config, restart));
-      plan_ = *stored;
+      plan_ = stored->plan;
       state_file_ = restart;
       resumed_ = true;
     }
@@ -95,7 +95,7 @@ ShearSession::ShearSession(Invocation& inv, const ConfigSchema& schema, LoadedCh
   first_step_of_process_ = sim_->state().step;
   drive_ = std::make_unique<ShearDrive>(settings_.drive, sim_->state());
   read_parts(state_file_, {drive_.get()});
-  probe_ = std::make_unique<LayerProbe>(sim_->state(), settings_.scene);
+  probe_ = std::make_unique<LayerProbe>(sim_->state(), settings_.scene, settings_.load);
 }
 
 void ShearSession::add_controller(Controller& c, bool restore_from_input) {
@@ -145,11 +145,16 @@ void ShearSession::print_report(const ShearRunResult& result, double seconds) co
   const TimeSeries& series = protocol_->series();
   const auto& mu = series.column("mu");
   const auto& inertia = series.column("inertia_number");
-  double mu_mean = 0, inertia_max = 0;
+  // Over the samples where mu is defined (the layer carried its load).
+  double mu_sum = 0, inertia_max = 0;
+  std::size_t defined = 0;
   for (std::size_t k = 0; k < mu.size(); ++k) {
-    mu_mean += mu[k] / mu.size();
+    if (std::isnan(mu[k])) continue;
+    mu_sum += mu[k];
+    ++defined;
     inertia_max = std::max(inertia_max, inertia[k]);
   }
+  const double mu_mean = defined ? mu_sum / defined : std::numeric_limits<double>::quiet_NaN();
   const Simulation& sim = *sim_;
   const std::int64_t steps = sim.state().step - first_step_of_process_;
   std::printf("stopped: %s at t = %g (step %lld, dt %g)\n", result.stop_reason.c_str(), sim.state().time,
@@ -160,6 +165,7 @@ void ShearSession::print_report(const ShearRunResult& result, double seconds) co
               steps * double(sim.state().particles.size()) / seconds);
   print_slip_report(stdout, result.events);
   for (const auto& w : result.written) std::printf("wrote %s\n", w.c_str());
+  for (const auto& w : layer_warnings(series, settings_.load)) std::printf("%s\n", w.c_str());
 }
 
 }  // namespace gouge

@@ -29,6 +29,7 @@ struct ShearSettings {
   GougeSceneSettings scene;
   DriveSettings drive;
   SlipSettings slip;
+  LayerLoadSettings load;
   ShearOutputSettings output;
   void register_keys(ConfigSchema& schema);
 };
@@ -93,7 +94,7 @@ class ShearSession {
   std::vector<const CheckpointPart*> extra_parts_;
   std::function<bool(const SlipEvent&)> stop_;
   std::string stop_reason_;
-  ShearRunPlan plan_;
+  RunPlan plan_;
   std::string state_file_;
   bool resumed_ = false;
   double start_time_ = 0.0;

@@ -31,3 +31,23 @@ for d in position velocity angular_velocity; do
     || { echo "the replayed stick checkpoint does not continue the original run ($d)"; exit 1; }
 done
 echo "stick checkpoint at t = $t_check (0.7 of its phase); continued $steps steps it equals the original run bit for bit"
+
+# Every checkpoint of a shearing run records the time step it integrated with (/gouge/state@dt):
+# the end state, the stick-phase and scheduled checkpoints, and (below) restarts and frames.
+"$BIN/shear" -q --in packed.h5 --out short.h5 --duration 0.02 --drive.velocity 0.04 \
+  --output.checkpoint_every 0.01 --output.frame_every 0.01 >/dev/null
+"$PYTHON" - "$later" <<'PY'
+import sys
+import h5py
+later = sys.argv[1]
+dts = {}
+for name in ("run.h5", "run.stick01.h5", "again.h5", f"again.t{later}.h5", "continued.h5", "short.h5",
+             "short.restart.h5", "short.frame00001.h5", "short.frame00002.h5"):
+    attrs = h5py.File(name, "r")["gouge/state"].attrs
+    if "dt" not in attrs:
+        sys.exit(f"{name}: no /gouge/state@dt")
+    dts[name] = float(attrs["dt"])
+if len(set(dts.values())) != 1 or not list(dts.values())[0] > 0:
+    sys.exit(f"the recorded time steps differ: {dts}")
+print(f"every checkpoint records dt = {list(dts.values())[0]}")
+PY

@@ -1,0 +1,124 @@
+#include "protocol/run_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "protocol/shear_protocol.hpp"
+
+namespace gouge {
+
+void RunRecord::write(const h5::File& f) const {
+  h5::create_group(f, "/gouge/run");
+  h5::set_attr(f, "/gouge/run", "first_step", plan.first_step);
+  h5::set_attr(f, "/gouge/run", "end_step", plan.end_step);
+  h5::set_attr(f, "/gouge/run", "duration", plan.duration);
+  h5::set_attr(f, "/gouge/run", "input_sha256", plan.input_sha256);
+  h5::set_attr(f, "/gouge/run", "configuration", plan.configuration);
+  h5::set_attr(f, "/gouge/run", "last_slip_end", last_slip_end);
+  h5::set_attr(f, "/gouge/run", "stick_count", static_cast<std::int64_t>(stick_count));
+  if (series) series->write_observables(f);
+}
+
+void RunRecord::read(const h5::File& f) {
+  auto text = [&](const char* name) { return h5::attr_text(f, "/gouge/run", name); };
+  plan.first_step = std::stoll(text("first_step"));
+  plan.end_step = std::stoll(text("end_step"));
+  plan.duration = std::stod(text("duration"));
+  plan.input_sha256 = text("input_sha256");
+  plan.configuration = h5::has_attr(f, "/gouge/run", "configuration") ? text("configuration") : "";
+  last_slip_end = std::stod(text("last_slip_end"));
+  stick_count = std::stoi(text("stick_count"));
+}
+
+namespace {
+
+// The first setting in which two INI texts differ, as "key: old -> new", for the message.
+std::string first_difference(const std::string& old_text, const std::string& new_text) {
+  std::istringstream a(old_text), b(new_text);
+  std::string la, lb;
+  while (true) {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga && !gb) return "same text";
+    if (la != lb || ga != gb) return (ga ? la : std::string("(none)")) + " -> " + (gb ? lb : std::string("(none)"));
+  }
+}
+
+}  // namespace
+
+std::string output_stem(const std::string& out_path) {
+  std::string stem = out_path;
+  if (stem.size() > 3 && stem.compare(stem.size() - 3, 3, ".h5") == 0) stem.resize(stem.size() - 3);
+  return stem;
+}
+
+std::string restart_path(const std::string& out_path) { return output_stem(out_path) + ".restart.h5"; }
+
+std::optional<RunRecord> matching_restart(const std::string& path, const RunPlan& plan) {
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  RunRecord stored;
+  try {
+    h5::File f = h5::File::open_read(path);
+    if (!h5::exists(f, "/gouge/run")) throw Error("it has no /gouge/run");
+    stored.read(f);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "not resuming from %s: %s\n", path.c_str(), e.what());
+    return std::nullopt;
+  }
+  if (stored.plan.input_sha256 != plan.input_sha256 || stored.plan.duration != plan.duration) {
+    std::fprintf(stderr, "not resuming from %s: it continues another input or duration\n", path.c_str());
+    return std::nullopt;
+  }
+  if (stored.plan.configuration != plan.configuration) {
+    std::fprintf(stderr, "not resuming from %s: it was written with other settings (%s)\n", path.c_str(),
+                 first_difference(stored.plan.configuration, plan.configuration).c_str());
+    return std::nullopt;
+  }
+  return stored;
+}
+
+std::int64_t steps_of(double interval, double dt) { return std::max<std::int64_t>(1, std::llround(interval / dt)); }
+
+CheckpointSchedule::CheckpointSchedule(const ShearOutputSettings& out, double dt, double now,
+                                       std::int64_t resumed_at, std::int64_t total)
+    : dt_(dt),
+      restart_every_(out.checkpoint_every > 0 ? steps_of(out.checkpoint_every, dt) : 0),
+      frame_every_(out.frame_every > 0 ? steps_of(out.frame_every, dt) : 0),
+      frame_start_(out.frame_start),
+      frame_end_(out.frame_end > 0 ? out.frame_end : std::numeric_limits<double>::infinity()) {
+  // Scheduled checkpoints are named by the time as the user wrote it (STEM.t1.h5), and must
+  // fall inside the run: a time outside it would silently never be written.
+  std::string list = out.checkpoint_times;
+  std::replace(list.begin(), list.end(), ',', ' ');
+  std::istringstream in(list);
+  const double run_start = now - resumed_at * dt;
+  for (std::string word; in >> word;) {
+    char* end = nullptr;
+    const double t = std::strtod(word.c_str(), &end);
+    if (*end != '\0' || !std::isfinite(t)) throw UsageError("bad time '" + word + "' in output.checkpoint_times");
+    const std::int64_t k = resumed_at + std::llround((t - now) / dt);
+    if (k < 1 || k > total)
+      throw UsageError("output.checkpoint_times: " + word + " is outside the run (t = " + format_double(run_start) +
+                       " .. " + format_double(run_start + total * dt) + ")");
+    scheduled_.emplace_back(k, word);
+  }
+}
+
+std::vector<std::string> CheckpointSchedule::due(std::int64_t k, double time, const std::string& stem) const {
+  std::vector<std::string> paths;
+  for (const auto& [s, word] : scheduled_)
+    if (s == k) paths.push_back(stem + ".t" + word + ".h5");
+  // Frames: numbered by the step count of the run, so a resumed run names them the same.
+  if (frame_every_ && k % frame_every_ == 0 && time >= frame_start_ - 0.5 * dt_ && time <= frame_end_ + 0.5 * dt_) {
+    char name[32];
+    std::snprintf(name, sizeof name, ".frame%05lld.h5", static_cast<long long>(k / frame_every_));
+    paths.push_back(stem + name);
+  }
+  return paths;
+}
+
+}  // namespace gouge

@@ -80,16 +80,16 @@ RestitutionError restitution_error(SimConfig config, double e) {
 
 }  // namespace
 
-// At the default step (time.dt_fraction 0.1) the overlap dashpot (OverlapDashpot,
-// lib/contact/damping.hpp) keeps the restitution of every impact within 0.5 % of the closed
-// form for e = 0.3 .. 0.9, whatever the touch phase and the masses; the plain force c v at the
-// step (contact.damping_scheme = velocity) misses it by several per cent, so the scene does
-// resolve the first-order error this test is about.
+// At the default step (time.dt_fraction 0.1) the overlap dashpot (contact.damping_scheme =
+// overlap, OverlapDashpot in lib/contact/damping.hpp) keeps the restitution of every impact
+// within 0.5 % of the closed form for e = 0.3 .. 0.9, whatever the touch phase and the masses;
+// the default force c v at the step misses it by several per cent, so the scene does resolve
+// the first-order error this test is about.
 TEST(ContactDamping, RestitutionAtTheDefaultStep) {
   for (const double kt : {1e5, 0.0}) {  // the tangential mode sets the critical step, or the normal one
-    SimConfig overlap = linear_config(1e5, kt, 0.0, 1.0);
-    SimConfig velocity = overlap;
-    velocity.contact.damping_scheme = "velocity";
+    SimConfig velocity = linear_config(1e5, kt, 0.0, 1.0);  // the default scheme
+    SimConfig overlap = velocity;
+    overlap.contact.damping_scheme = "overlap";
     for (const double e : {0.3, 0.5, 0.7, 0.9}) {
       const RestitutionError a = restitution_error(overlap, e), b = restitution_error(velocity, e);
       std::cout << "[restitution] kt " << kt << " e " << e << ": overlap scheme worst " << 100 * a.worst
@@ -104,7 +104,7 @@ TEST(ContactDamping, RestitutionAtTheDefaultStep) {
 // Undamped contacts do not see the damping scheme at all.
 TEST(ContactDamping, UndampedContactsIgnoreTheScheme) {
   SimConfig a = linear_config(1e5, 1e5, 0.0, 1.0), b = a;
-  b.contact.damping_scheme = "velocity";
+  b.contact.damping_scheme = "overlap";
   for (int k = 0; k < 4; ++k) {
     const double phase = (k + 0.5) / 4;
     EXPECT_EQ(restitution_of_impact(a, 0.5, 0.3, phase, false), restitution_of_impact(b, 0.5, 0.3, phase, false));

@@ -63,9 +63,9 @@ struct ImpactCase {
   double tc, peak;  // closed-form duration and peak overlap (peak 0: not compared)
 };
 
-// scheme: contact.damping_scheme ("overlap", the default, or "velocity", the force c v at the
-// step, for comparison); the law column names the second "linear_velocity".
-ImpactCase linear_case(double e, const std::string& scheme = "overlap") {
+// scheme: contact.damping_scheme ("velocity", the default force c v at the step, or "overlap",
+// the dashpot impulse of each step); the law column names the second "linear_overlap".
+ImpactCase linear_case(double e, const std::string& scheme = "velocity") {
   SimConfig c;
   c.contact.damping_scheme = scheme;
   c.contact.model = "linear";
@@ -80,7 +80,7 @@ ImpactCase linear_case(double e, const std::string& scheme = "overlap") {
   const double k = 6e7 * (2 * kRadius) / 4.0, mstar = sphere_mass(kDensity, kRadius) / 2.0;
   const double beta = e < 1.0 ? -std::log(e) / std::sqrt(M_PI * M_PI + std::log(e) * std::log(e)) : 0.0;
   const double tc = M_PI / (std::sqrt(k / mstar) * std::sqrt(1.0 - beta * beta));
-  return {scheme == "overlap" ? "linear" : "linear_" + scheme, e, c, tc, 0.0};
+  return {scheme == "velocity" ? "linear" : "linear_" + scheme, e, c, tc, 0.0};
 }
 
 ImpactCase hertz_case() {
@@ -154,8 +154,8 @@ struct ErrorStats {
 
 void run_impacts(const std::vector<double>& fractions, int phases, int repeats, std::ostream& csv) {
   std::vector<ImpactCase> cases;
-  for (double e : {0.3, 0.5, 0.7, 0.9, 1.0}) cases.push_back(linear_case(e));
-  for (double e : {0.3, 0.7}) cases.push_back(linear_case(e, "velocity"));
+  for (double e : {0.3, 0.7, 1.0}) cases.push_back(linear_case(e));
+  for (double e : {0.3, 0.5, 0.7, 0.9}) cases.push_back(linear_case(e, "overlap"));
   cases.push_back(hertz_case());
   csv << "law,e,dt_fraction,dt,steps_per_contact,phases,tc_theory,e_mean,e_err_mean,e_err_rms,e_err_max,"
          "tc_err_mean,tc_err_rms,tc_err_max,peak_err_rms,wall_s_per_impact,cpu_s_per_impact\n";
@@ -333,7 +333,7 @@ int main(int argc, char** argv) {
        << " head-on at approach speed " << kSpeed
        << "; linear: E=6e7 (k=E(ri+rj)/4) kt=kn mu=0.5; hertz: E=1e8 nu=0.25 elastic; " << phases
        << " touch phases per dt; errors relative to the closed form (signed mean / rms / max |.|); time per impact:"
-       << " median of " << repeats << " repeats; stepping only; law linear_velocity: contact.damping_scheme velocity\n"
+       << " median of " << repeats << " repeats; stepping only; law linear_overlap: contact.damping_scheme overlap\n"
        << "# units: dt tc_theory [t0]; wall_s_per_impact cpu_s_per_impact [s]; e e_mean steps_per_contact and the"
        << " relative errors (*_err_*) dimensionless\n";
     run_impacts(fractions, phases, repeats, ic);

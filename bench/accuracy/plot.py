@@ -95,8 +95,8 @@ def main():
         curve(ax, [r for r in impact if r["law"] == "linear" and r["e"] == e], "e_err_rms", "us",
               f"linear e={e}")
     for e in (0.3, 0.7):
-        curve(ax, [r for r in impact if r["law"] == "linear_velocity" and r["e"] == e], "e_err_rms", "us",
-              f"linear e={e}, velocity dashpot", "x:")
+        curve(ax, [r for r in impact if r["law"] == "linear_overlap" and r["e"] == e], "e_err_rms", "us",
+              f"linear e={e}, overlap dashpot", "x:")
     curve(ax, [r for r in impact if r["law"] == "hertz"], "e_err_rms", "us", "Hertz, elastic", "s--")
     ax.set(title="two-sphere impact: restitution", xlabel="relative error (rms over 16 touch phases)",
            ylabel="CPU time per impact (us)")
@@ -231,10 +231,10 @@ def main():
     for f in sorted({r["dt_fraction"] for r in impact}, reverse=True):
         at = {(r["law"], r["e"]): r for r in impact if r["dt_fraction"] == f}
         cells = [label(f)]
+        cells += [f"{fmt(at[('linear_overlap', e)]['e_err_mean'])} / {fmt(at[('linear_overlap', e)]['e_err_max'])}"
+                  for e in (0.3, 0.5, 0.7, 0.9) if ("linear_overlap", e) in at]
         cells += [f"{fmt(at[('linear', e)]['e_err_mean'])} / {fmt(at[('linear', e)]['e_err_max'])}"
-                  for e in (0.3, 0.5, 0.7, 0.9) if ("linear", e) in at]
-        cells += [f"{fmt(at[('linear_velocity', e)]['e_err_mean'])} / {fmt(at[('linear_velocity', e)]['e_err_max'])}"
-                  for e in (0.3, 0.7) if ("linear_velocity", e) in at]
+                  for e in (0.3, 0.7) if ("linear", e) in at]
         rows.append(cells)
     table("damped restitution, relative error mean / max over the touch phases",
           ["dt", "overlap e=0.3", "overlap e=0.5", "overlap e=0.7", "overlap e=0.9", "velocity e=0.3",

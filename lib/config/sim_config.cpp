@@ -31,9 +31,10 @@ void SimConfig::register_keys(ConfigSchema& s) {
   s.add("contact.restitution", &contact.restitution,
         "normal coefficient of restitution (1 = no contact damping)", Range{0.0, 1.0, true});
   s.add("contact.damping_scheme", &contact.damping_scheme,
-        "how a step applies the normal dashpot: overlap (its impulse from the overlap change across the step: "
-        "restitution within 0.5 % at the default step) or velocity (c times the closing speed, first order)",
-        {"overlap", "velocity"});
+        "how a step applies the normal dashpot: velocity (c times the closing speed; restitution first order in dt) "
+        "or overlap (its impulse from the overlap change across the step: restitution of binary impacts within 0.5 % "
+        "at the default step, but enduring contacts in a packing are softened by about beta omega_n dt)",
+        {"velocity", "overlap"});
   s.add("contact.tangential_damping", &contact.tangential_damping,
         "damping ratio zeta_t of a dashpot beside the tangential spring, c_t = 2 zeta_t sqrt(k_t m*) (0 = none; "
         "the Coulomb cap bounds spring plus dashpot)",
@@ -70,7 +71,7 @@ ContactModel make_contact_model(const ContactSettings& c) {
   if (c.mu_dynamic > c.mu_static)
     throw UsageError("contact.mu_dynamic must not exceed contact.mu_static");
   const double beta = RestitutionDamping::beta_from_restitution(c.restitution);
-  const bool by_overlap = c.damping_scheme != "velocity";
+  const bool by_overlap = c.damping_scheme == "overlap";
   if (c.model == "linear") {
     LinearLaw law;
     law.normal = {c.kn, c.scale_by_radius};

@@ -17,9 +17,9 @@ struct ContactSettings {
   double youngs_modulus = 1e8, poisson_ratio = 0.25;
   double mu_static = 0.5, mu_dynamic = 0.5;
   double restitution = 1.0;  // normal restitution; 1 switches damping off
-  // How a step applies the normal dashpot: "overlap" (its impulse from the overlaps around the
-  // step, second order at first touch and separation) or "velocity" (c times the closing speed).
-  std::string damping_scheme = "overlap";
+  // How a step applies the normal dashpot: "velocity" (c times the closing speed) or "overlap"
+  // (its impulse from the overlaps around the step: accurate for impacts, biased in packings).
+  std::string damping_scheme = "velocity";
   double tangential_damping = 0.0;  // damping ratio of the tangential spring (0: none)
 };
 

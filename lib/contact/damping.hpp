@@ -25,8 +25,13 @@ namespace gouge {
 //
 // The previous overlap is d_{n-1} = d_n - rate dt (rate = closing speed, the drift velocity of
 // the last step); the next one is predicted from this pair's own force, elastic plus this
-// damping, solved implicitly: exact for an isolated pair, off by the other forces' share
-// (dt^2 a, second order) in a packing.
+// damping, solved implicitly: exact for an isolated pair (impacts, dilute flows). In a packing
+// the other forces on the two spheres are missing from the prediction, and the damping force
+// errs by c dt F_other / (2 m*), first order: a loaded contact at rest, whose elastic force the
+// neighbours balance, feels -c dt F / (2 m*), i.e. it is softened by beta omega_n dt (3.6 % at
+// e = 0.3 and omega_n dt = 0.1). Hence it is an option (contact.damping_scheme = overlap), not
+// the default; removing the bias needs the spheres' total acceleration, which the force pass
+// does not have yet.
 struct OverlapDashpot {
   static constexpr double kRamp = 0.1;
 
@@ -71,9 +76,9 @@ struct OverlapDashpot {
 struct RestitutionDamping {
   double beta = 0.0;
   double factor = 2.0;
-  // true: the dashpot impulse of each step from the overlaps (OverlapDashpot); false: the
-  // force c times the closing speed at the step (first order at the start and end of a contact).
-  bool by_overlap = true;
+  // false (default): the force c times the closing speed at the step (first order at the start
+  // and end of a contact); true: the dashpot impulse of each step from the overlaps (OverlapDashpot).
+  bool by_overlap = false;
   struct History {};
 
   static double beta_from_restitution(double e) {

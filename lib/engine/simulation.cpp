@@ -193,7 +193,7 @@ void Simulation::choose_time_step() {
           const double kn = law.normal.stiffness_bound(r_max, r_max, max_overlap);
           const double kt = law.tangential.stiffness.bound(r_max, r_max, max_overlap);
           omega2 = std::max(2.0 * kn, (rotating ? 7.0 : 2.0) * kt) / m_min;
-          if (law.damping.beta > 0.0) omega2_damped_normal = 2.0 * kn / m_min;
+          if (law.damping.beta > 0.0 && law.damping.by_overlap) omega2_damped_normal = 2.0 * kn / m_min;
         },
         law_);
   }
@@ -213,10 +213,10 @@ void Simulation::choose_time_step() {
     if (!std::isfinite(critical_dt_))
       throw UsageError("time.dt must be given: nothing in the scene sets a critical time step");
     dt_ = t.dt_fraction * critical_dt_;
-    // A damped contact's restitution is within 0.5 % of the closed form for omega_n dt <= 0.15
-    // (lib/contact/damping.hpp, tests/test_contact_damping.cpp): the default fraction 0.1 gives
-    // that when the tangential mode sets the critical step (kt near kn); otherwise the step
-    // resolves the normal mode as finely as the fraction asks of 1.5 / omega_n.
+    // With the overlap dashpot an impact's restitution is within 0.5 % of the closed form for
+    // omega_n dt <= 0.15 (lib/contact/damping.hpp, tests/test_contact_damping.cpp): the default
+    // fraction 0.1 gives that when the tangential mode sets the critical step (kt near kn);
+    // otherwise the step resolves the normal mode as finely as the fraction asks of 1.5 / omega_n.
     if (omega2_damped_normal > 0.0)
       dt_ = std::min(dt_, t.dt_fraction * kDampedNormalStep / std::sqrt(omega2_damped_normal));
   }

@@ -86,6 +86,7 @@ FreeRun::FreeRun(Invocation& inv, const ConfigSchema& schema, LoadedCheckpoint l
   if (output_.stop_after_events > 0)
     throw UsageError("output.stop_after_events: " + files_.in + " is integrated in free mode (no group '" +
                      settings.drive.group + "' driven), which detects no slips");
+  require_restarts_for_resume(resume, output_);
   provenance_.add_parent(files_.in);
   sim_ = std::make_unique<Simulation>(simulation_of(std::move(loaded.state), settings.config, files_.in));
   const std::int64_t first = sim_->state().step;

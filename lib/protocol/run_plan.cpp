@@ -81,6 +81,12 @@ std::optional<RunRecord> matching_restart(const std::string& path, const RunPlan
   return stored;
 }
 
+void require_restarts_for_resume(bool resume, const ShearOutputSettings& out) {
+  if (resume && !(out.checkpoint_every > 0))
+    throw UsageError("--resume true continues the rolling restart OUT.restart.h5, which only "
+                     "output.checkpoint_every writes: give output.checkpoint_every too");
+}
+
 std::int64_t steps_of(double interval, double dt) { return std::max<std::int64_t>(1, std::llround(interval / dt)); }
 
 CheckpointSchedule::CheckpointSchedule(const ShearOutputSettings& out, double dt, double now,

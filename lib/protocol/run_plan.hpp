@@ -67,6 +67,10 @@ class CheckpointSchedule {
   std::vector<std::pair<std::int64_t, std::string>> scheduled_;  // step of the run, time as written
 };
 
+// --resume continues the rolling restart, which only output.checkpoint_every writes: without
+// it the flag would silently do nothing, so that is a UsageError.
+void require_restarts_for_resume(bool resume, const ShearOutputSettings& out);
+
 // The whole number of steps (at least 1) nearest to `interval` at dt.
 std::int64_t steps_of(double interval, double dt);
 

@@ -74,6 +74,7 @@ ShearSession::ShearSession(Invocation& inv, const ConfigSchema& schema, LoadedCh
       files_(std::move(files)),
       provenance_(inv.provenance()),
       parameters_(schema.persistent_values()) {
+  require_restarts_for_resume(resume, settings_.output);
   provenance_.add_parent(files_.in);
   sim_ = std::make_unique<Simulation>(simulation_of(std::move(loaded.state), settings_.config, files_.in));
   start_time_ = sim_->state().time;

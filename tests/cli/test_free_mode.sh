@@ -56,13 +56,18 @@ with h5py.File("s.h5", "r") as f:
     check(contacts.max() == 1 and contacts[0] == 0 and contacts[-1] == 0, "the collision should show as one contact")
     hit = t[np.argmax(contacts)]
     check(0.95 < hit < 1.05, f"contact at t = {hit}, expected about 1")
-    check(abs(ke[-1] / ke0 - e * e) < 0.02 * e * e, f"kinetic energy after/before {ke[-1] / ke0:.5f}, e^2 = {e * e}")
+    # About e^2 of it is left after the impact (the default dashpot is first order in dt: a few
+    # per cent at this step, tests/cli/test_two_spheres.sh and docs/accuracy.md).
+    check(abs(ke[-1] / ke0 - e * e) < 0.1 * e * e, f"kinetic energy after/before {ke[-1] / ke0:.5f}, e^2 = {e * e}")
     check(np.abs(px).max() < 1e-12, "momentum must stay zero (head-on, equal and opposite)")
     check(np.abs(lz - lz[0]).max() < 1e-12, "angular momentum must be conserved")
     check(np.all(obs["rotational_kinetic_energy/value"][()] == 0), "a head-on frictionless impact turns nothing")
 
 with h5py.File("end.h5", "r") as f:
     dt = float(f["gouge/state"].attrs["dt"])
+    v_end = f["particles/all/velocity/value"][-1]
+ke_end = 0.5 * np.sum(m[:, None] * v_end**2)
+check(abs(ke[-1] - ke_end) <= 1e-12 * ke_end, f"the last sample's kinetic energy {ke[-1]} is not the end state's {ke_end}")
 for name, time in (("end.t0.5.h5", 0.5), ("end.t1.2.h5", 1.2), ("end.restart.h5", 1.5)):
     with h5py.File(name, "r") as f:
         st = f["gouge/state"].attrs

@@ -71,6 +71,9 @@ expect given-mu-pair 2 'mu_dynamic' "${shear[@]}" --contact.mu_dynamic 0.9 --con
 # Defect 11: a drive group named on the command line that the scene lacks is an error, not free mode.
 expect bogus-drive-group 1 "sheared.h5: no group 'bogus' to drive" "$BIN/shear" -q --in sheared.h5 --out out.h5 --series s.h5 --duration 0.01 --drive.group bogus
 
+# --resume true without the rolling restart it continues was a silent no-op.
+expect resume-without-restarts 2 'resume true.*output\.checkpoint_every' "$BIN/shear" -q --in sheared.h5 --out out.h5 --duration 0.01 --resume true
+expect resume-without-restarts-free 2 'resume true.*output\.checkpoint_every' "${shear[@]}" --resume true
 # The good scene still runs through the same harness' commands.
 "${shear[@]}" >/dev/null 2>good.stderr || fail "the good scene fails: $(cat good.stderr)"
 

@@ -34,7 +34,7 @@ echo "stick checkpoint at t = $t_check (0.7 of its phase); continued $steps step
 
 # Every checkpoint of a shearing run records the time step it integrated with (/gouge/state@dt):
 # the end state, the stick-phase and scheduled checkpoints, and (below) restarts and frames.
-"$BIN/shear" -q --in packed.h5 --out short.h5 --duration 0.02 --drive.velocity 0.04 \
+"$BIN/shear" -q --in packed.h5 --out short.h5 --duration 0.025 --drive.velocity 0.04 \
   --output.checkpoint_every 0.01 --output.frame_every 0.01 >/dev/null
 "$PYTHON" - "$later" <<'PY'
 import sys

@@ -13,13 +13,6 @@ using namespace gouge::test;
 
 namespace {
 
-// The damping ratio of the linear spring-dashpot with restitution e: e = exp(-beta pi /
-// sqrt(1 - beta^2)) (Schwager & Poeschel, Granular Matter 9 (2007) 465, eq. 9).
-double damping_ratio_of(double e) {
-  const double l = std::log(e);
-  return -l / std::sqrt(M_PI * M_PI + l * l);
-}
-
 // Two spheres approaching head-on at relative speed 1, the first touch at `phase` (0..1) of a
 // step after the start, or one sphere against a fixed wall; the separation speed over the
 // approach speed once the contact is over.
@@ -96,7 +89,9 @@ TEST(ContactDamping, RestitutionAtTheDefaultStep) {
                 << " %, mean " << 100 * a.mean << " %; velocity scheme worst " << 100 * b.worst << " %, mean "
                 << 100 * b.mean << " %\n";
       EXPECT_LT(a.worst, 0.005) << "kt " << kt << ", e " << e;
-      if (e <= 0.5) EXPECT_GT(b.worst, 0.02) << "the velocity scheme should err at this step (kt " << kt << ")";
+      if (e <= 0.5) {
+        EXPECT_GT(b.worst, 0.02) << "the velocity scheme should err at this step (kt " << kt << ")";
+      }
     }
   }
 }

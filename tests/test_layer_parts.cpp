@@ -139,9 +139,15 @@ TEST(LayerSample, ColumnsAreDeclaredOnce) {
   const std::vector<double> v = s.values();
   ASSERT_EQ(v.size(), columns.size());
   for (std::size_t c = 0; c < columns.size(); ++c) {
-    if (columns[c].declared.name == "normal_stress") EXPECT_EQ(v[c], 6000);
-    if (columns[c].declared.name == "mu") EXPECT_EQ(v[c], 0.4);
-    if (columns[c].declared.name == "load_lost") EXPECT_EQ(v[c], 1.0);
+    if (columns[c].declared.name == "normal_stress") {
+      EXPECT_EQ(v[c], 6000);
+    }
+    if (columns[c].declared.name == "mu") {
+      EXPECT_EQ(v[c], 0.4);
+    }
+    if (columns[c].declared.name == "load_lost") {
+      EXPECT_EQ(v[c], 1.0);
+    }
   }
   const TimeSeries series(LayerSample::declared_columns());
   EXPECT_EQ(series.units[1], "M0/(L0 t0^2)") << "shear_stress carries the stress unit";

@@ -33,7 +33,8 @@ struct RunOutcome {
 // the caller's explicit choices on top); `origin` names the file in errors.
 using SlipSettingsOf = std::function<SlipSettings(const Provenance& stored, const std::string& origin)>;
 
-// The observables of a series, refused when its time does not increase or mu is not finite.
+// The observables of a series, refused when its time does not increase or mu is not finite
+// (NaN is accepted only where the series flags the sample load_lost).
 TimeSeries read_checked_series(const h5::File& f, const std::string& path);
 
 // Reads a perturb series, refusing a file without /gouge/perturbation or with a time that does

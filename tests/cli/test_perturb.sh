@@ -90,7 +90,14 @@ PY
 status=0; "$BIN/clock-advance" --reference nan-series.h5 --perturbed zero-series.h5 --out t.csv > ca.log 2>&1 || status=$?
 [ "$status" = 1 ] && grep -q "nan-series.h5: mu or time is not finite" ca.log || { echo "NaN in mu accepted"; cat ca.log; exit 1; }
 [ ! -e t.csv ]
-echo "clock-advance: a shear series and NaN in mu are refused, naming the file"
+"$PYTHON" - <<'PY'
+import h5py, shutil
+shutil.copy("nan-series.h5", "lost-series.h5")
+with h5py.File("lost-series.h5", "r+") as f:
+    f["observables/load_lost/value"][3] = 1.0  # the same NaN, where the layer had lost its load
+PY
+"$BIN/clock-advance" --reference lost-series.h5 > ca.log 2>&1 || { echo "NaN mu flagged load_lost refused"; cat ca.log; exit 1; }
+echo "clock-advance: a shear series and NaN in mu are refused, naming the file; NaN where load_lost is read"
 
 # 6. clock-advance end to end on series with a slip written into them (a copy of the amplitude-0
 # series whose mu falls by the reference drop at a chosen time): the advance is the shift over

@@ -142,17 +142,14 @@ inline std::set<std::pair<ParticleId, ParticleId>> brute_touching(const Particle
   return out;
 }
 
-// Touching pairs as the engine sees them (pair list touching flags of the last force pass).
+// Touching pairs as the engine's contact walk sees them.
 inline std::multiset<std::pair<ParticleId, ParticleId>> engine_touching(const Simulation& sim) {
   std::multiset<std::pair<ParticleId, ParticleId>> out;
   const Particles& p = sim.state().particles;
-  const PairList& pl = sim.pairs();
-  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
-    for (Index k = pl.first(i); k < pl.last(i); ++k)
-      if (pl.touching[k]) {
-        const ParticleId a = p.id[i], b = p.id[pl.partner[k]];
-        out.insert({std::min(a, b), std::max(a, b)});
-      }
+  sim.for_each_touching([&](const ContactView& c) {
+    const ParticleId a = p.id[c.i], b = p.id[c.j];
+    out.insert({std::min(a, b), std::max(a, b)});
+  });
   return out;
 }
 

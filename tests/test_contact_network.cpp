@@ -152,36 +152,33 @@ TEST(ContactNetwork, KeepsTheStorageOrderOfTheState) {
   }
 }
 
-// On a frictional packing after some steps, the network's forces are those of the engine's
-// last force pass (no damping, so the velocity half-step does not enter), and its contacts are
-// exactly the touching pairs.
-TEST(ContactNetwork, AgreesWithTheEngineForcePass) {
+// On a frictional packing after some steps, the network lists exactly the engine's touching
+// pairs, in its walk order, and its forces are the linear law's closed forms of each contact's
+// overlap and stored spring (no damping): fn = kn overlap, |ft| = kt |s| while sticking and
+// mu fn while sliding.
+TEST(ContactNetwork, AgreesWithTheEngineContacts) {
   State s;
   s.box = periodic_box(Vec3(4 * 0.97 * std::sqrt(2.0), 4 * 0.97 * std::sqrt(2.0), 4 * 0.97 * std::sqrt(2.0)));
-  s.config = linear_config(1e5, 5e4, 0.3);
+  const double kn = 1e5, kt = 5e4, mu = 0.3;
+  s.config = linear_config(kn, kt, mu);
   add_specs(s, fcc_specs(4, 0.97, 0.45, 0.5, 0.05, 0.5, 7), identity_order(256));
   Simulation sim(std::move(s));
   sim.run(300);
-  const PairList& pl = sim.pairs();
-  const Particles& p = sim.state().particles;
   const ContactNetwork net = contact_network(sim, {});
-  std::size_t touching = 0, sliding = 0, k_net = 0;
+  std::size_t touching = 0, sliding = 0;
   double fn_max = 0;
-  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
-    for (Index k = pl.first(i); k < pl.last(i); ++k) {
-      if (!pl.touching[k]) continue;
-      ++touching;
-      sliding += pl.history[k].sliding;
-      ASSERT_LT(k_net, net.contacts.size());
-      const NetworkContact& c = net.contacts[k_net++];
-      ASSERT_EQ(c.i, i);
-      ASSERT_EQ(c.j, pl.partner[k]);
-      const Vec3 n = c.branch.normalized();
-      const Vec3 friction = pl.force_on_i[k] + pl.normal_force[k] * n;
-      EXPECT_NEAR(c.fn, pl.normal_force[k], 1e-9 * std::abs(pl.normal_force[k]));
-      EXPECT_NEAR(c.ft, friction.norm(), 1e-9 * std::abs(pl.normal_force[k]));
-      fn_max = std::max(fn_max, c.fn);
-    }
+  sim.for_each_touching([&](const ContactView& v) {
+    ASSERT_LT(touching, net.contacts.size());
+    const NetworkContact& c = net.contacts[touching++];
+    ASSERT_EQ(c.i, v.i);
+    ASSERT_EQ(c.j, v.j);
+    EXPECT_EQ(c.fn, kn * v.overlap);
+    const double ft = v.history.sliding ? mu * c.fn : kt * v.history.spring.norm();
+    EXPECT_NEAR(c.ft, ft, 1e-9 * c.fn);
+    EXPECT_LE(c.ft, mu * c.fn * (1 + 1e-12)) << "the Coulomb cap";
+    sliding += v.history.sliding;
+    fn_max = std::max(fn_max, c.fn);
+  });
   EXPECT_EQ(net.contacts.size(), touching);
   EXPECT_GT(touching, 200u);
   EXPECT_GT(sliding, 0u) << "the packing should have sliding contacts, so the cap is exercised";

@@ -90,10 +90,8 @@ void run_case(const NeighborCase& c, int steps) {
     touching_seen += brute.size();
     distinct.insert(brute.begin(), brute.end());
     // Wall contacts: a particle touches a wall when its centre is closer than its radius.
-    const WallContacts& wc = sim.wall_contacts();
     std::set<std::pair<int, ParticleId>> wall_engine, wall_brute;
-    for (std::size_t q = 0; q < wc.size(); ++q)
-      if (wc.touching[q]) wall_engine.insert({wc.wall[q], p.id[wc.particle[q]]});
+    sim.for_each_wall_touching([&](const WallContactView& c) { wall_engine.insert({c.wall, p.id[c.particle]}); });
     for (int w = 0; w < static_cast<int>(sim.state().walls.size()); ++w) {
       const PlaneWall& pw = sim.state().walls[w];
       for (std::size_t i = 0; i < p.size(); ++i)

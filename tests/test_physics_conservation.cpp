@@ -39,7 +39,7 @@ EnergySeries energy_series(State s, std::int64_t steps, int sample_every) {
       out.e.push_back(e.total());
       out.mean_kinetic += e.kinetic_translational + e.kinetic_rotational;
       std::int64_t c = 0;
-      for (auto f : sim.pairs().touching) c += f;
+      sim.for_each_touching([&](const ContactView&) { ++c; });
       out.mean_touching += c;
       ++samples;
     }
@@ -181,11 +181,9 @@ TEST(PhysicsConservation, LinearAndAngularMomentumOfFreeFrictionalSystem) {
       const Momenta m = momenta(sim);
       worst_lin = std::max(worst_lin, (m.linear - m0.linear).norm() / m0.linear_scale);
       if (!periodic) worst_ang = std::max(worst_ang, (m.angular - m0.angular).norm() / m0.angular_scale);
-      for (std::size_t c = 0; c < sim.pairs().history.size(); ++c)
-        if (sim.pairs().touching[c] && sim.pairs().history[c].sliding) {
-          ++sliding_steps;
-          break;
-        }
+      bool sliding = false;
+      sim.for_each_touching([&](const ContactView& c) { sliding = sliding || c.history.sliding; });
+      sliding_steps += sliding;
     }
     std::cout << "[momentum] " << (periodic ? "periodic" : "open") << " box: max |dP|/sum|p| = " << worst_lin;
     if (!periodic) std::cout << ", max |dL|/sum|l| = " << worst_ang;

@@ -50,14 +50,16 @@ FrameResult rotate_pair(const Vec3& axis_in, int steps) {
   s.contacts.push_back(ContactRecord{1, 2, TangentialHistory{s0, 0}});
   Simulation sim(std::move(s));
 
+  // The law at the current state (springs not advanced): the last pass's forces to round-off.
   auto forces = [&](Vec3& ft, double& fn) {
-    const PairList& pl = sim.pairs();
-    ASSERT_EQ(pl.pair_count(), 1u);
-    ASSERT_TRUE(pl.touching[0]);
-    const auto& p = sim.state().particles;
-    const Vec3 n = (p.position[1] - p.position[0]).normalized();
-    fn = pl.normal_force[0];
-    ft = pl.force_on_i[0] + fn * n;  // force_on_i = F_t - F_n n
+    ASSERT_EQ(sim.candidate_pair_count(), 1u);
+    int touching = 0;
+    sim.for_each_touching_load([&](const ContactView&, const ContactLoad& load) {
+      ++touching;
+      fn = load.normal_force;
+      ft = load.tangential_force;
+    });
+    ASSERT_EQ(touching, 1);
   };
   Vec3 ft0;
   double fn0;
@@ -87,7 +89,7 @@ FrameResult rotate_pair(const Vec3& axis_in, int steps) {
     const double a = r - 0.5 * overlap;
     const Vec3 vrel = (p.velocity[1] - a * p.angular_velocity[1].cross(n)) - (p.velocity[0] + a * p.angular_velocity[0].cross(n));
     out.max_vt = std::max(out.max_vt, (vrel - n * n.dot(vrel)).norm());
-    EXPECT_FALSE(sim.pairs().history[0].sliding);
+    sim.for_each_touching([](const ContactView& c) { EXPECT_FALSE(c.history.sliding); });
   }
   Vec3 ft;
   double fn;

@@ -166,13 +166,11 @@ WallImpact wall_impact(double kn, double kt, double mu, double R, double vt, dou
   bool touched = false;
   for (int k = 0; k < 10000000; ++k) {
     sim.step();
-    const WallContacts& wc = sim.wall_contacts();
     bool touching = false;
-    for (std::size_t c = 0; c < wc.size(); ++c)
-      if (wc.touching[c]) {
-        touching = true;
-        (wc.history[c].sliding ? out.ever_slid : out.ever_stuck) = true;
-      }
+    sim.for_each_wall_touching([&](const WallContactView& c) {
+      touching = true;
+      (c.history.sliding ? out.ever_slid : out.ever_stuck) = true;
+    });
     if (touching) {
       touched = true;
       ++out.steps_in_contact;

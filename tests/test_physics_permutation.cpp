@@ -122,10 +122,10 @@ TEST(PhysicsPermutation, ShuffledStorageOrderGivesSameTrajectory) {
                 << " (" << d.max_position << "), velocity " << d.velocity << " (" << d.max_velocity << "), spin "
                 << d.spin << " (" << d.max_spin << ")\n";
     }
-    for (std::size_t c = 0; c < sa.pairs().touching.size(); ++c) {
-      touching += sa.pairs().touching[c];
-      sliding += sa.pairs().touching[c] && sa.pairs().history[c].sliding;
-    }
+    sa.for_each_touching([&](const ContactView& c) {
+      ++touching;
+      sliding += c.history.sliding;
+    });
   }
   std::cout << "[permutation] " << specs.size() << " spheres, " << touching / 1000.0 << " touching and "
             << sliding / 1000.0 << " sliding contacts per step on average, "

@@ -222,12 +222,10 @@ DriftOutcome drift_run(const State& scene, double f, double duration, int sample
       t.push_back(sim.state().time);
       e.push_back(b.total());
       out.mean_ke += b.kinetic_translational + b.kinetic_rotational;
-      const PairList& pl = sim.pairs();
-      for (std::size_t c = 0; c < pl.touching.size(); ++c)
-        if (pl.touching[c]) {
-          touching += 1;
-          sliding += pl.history[c].sliding;
-        }
+      sim.for_each_touching([&](const ContactView& c) {
+        touching += 1;
+        sliding += c.history.sliding;
+      });
     }
     if (k < out.steps) sim.step();
   }

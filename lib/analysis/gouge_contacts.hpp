@@ -4,8 +4,8 @@
 // list whose spheres overlap at the current positions (the force pass's own test, |d| < r_i
 // + r_j), with at least one sphere in the selection.
 //
-// This file is the only place in lib/analysis that reads the pair list. When the engine
-// offers a contact visitor, only gouge_contacts() below changes.
+// gouge_contacts() below lists them from the engine's one contact walk
+// (Simulation::for_each_touching); nothing in lib/analysis reads the pair list.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -21,7 +21,7 @@ struct ContactSample {
   double overlap;        // r_i + r_j - |branch| (> 0)
   bool sliding;          // the Coulomb cap was active in the last force pass (stored history)
   // With ContactDetail::forces only (zero otherwise): the contact law evaluated at the current
-  // state without advancing the springs (Simulation::touching_pair_forces).
+  // state without advancing the springs (Simulation::for_each_touching_load).
   Vec3 contact_point = Vec3::Zero();
   double fn = 0.0;                  // normal force, elastic plus damping; positive is repulsive
   Vec3 ft = Vec3::Zero();           // friction force on i (on j: its negative)

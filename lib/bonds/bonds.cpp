@@ -36,47 +36,126 @@ bool BondTable::bonded(Index a, Index b) const {
                             partners_.begin() + partner_start_[a + 1], b);
 }
 
-void BondTable::accumulate(Particles& p, const Box& box, int threads) const {
-  const bool parallel = threads > 1;
-  // Energy of bond k, with d = x_b - x_a, s = |d| - |rest| and ref_c = q_c rest (the rest
-  // vector carried by particle c's orientation):
-  //   E = (kn - ks)/2 s^2 + ks/4 (|d - ref_a|^2 + |d - ref_b|^2).
-  // For small deformations this is kn along the bond and ks across it. Each term is unchanged
-  // by a rigid rotation of the pair, and forces and torques are its exact derivatives, so
-  // energy and angular momentum are conserved even when a and b turn differently.
-  // Serially each bond adds into its two particles; in parallel the bonds fill buffers that
-  // each particle then sums over its bonds in the same (ascending) order: identical results.
+// Energy of bond k, with d = x_b - x_a, s = |d| - |rest| and ref_c = q_c rest (the rest
+// vector carried by particle c's orientation):
+//   E = (kn - ks)/2 s^2 + ks/4 (|d - ref_a|^2 + |d - ref_b|^2).
+// For small deformations this is kn along the bond and ks across it. Each term is unchanged
+// by a rigid rotation of the pair, and forces and torques are its exact derivatives, so
+// energy and angular momentum are conserved even when a and b turn differently.
+inline BondTable::Load BondTable::load(std::size_t k, const Particles& p, const Box& box) const {
+  const Index a = i[k], b = j[k];
+  const Vec3 d = box.min_image(p.position[b] - p.position[a]);
+  const double len = d.norm();
+  const double stretch = len - rest_length_[k];
+  const double central = kn[k] - ks[k];
+  Load out;
+  out.force_on_a = (central * stretch / len) * d;  // toward b when stretched
+  Vec3* torque[2] = {&out.torque_on_a, &out.torque_on_b};
+  int end = 0;
+  for (const Index c : {a, b}) {
+    const Quat& q = p.orientation[c];
+    const Vec3 ref = q.w() == 1.0 ? rest[k] : Vec3(q * rest[k]);  // block spheres never turn
+    out.force_on_a += 0.5 * ks[k] * (d - ref);
+    *torque[end++] = 0.5 * ks[k] * ref.cross(d);
+  }
+  return out;
+}
+
+inline void BondTable::add_load(Particles& p, std::size_t k, const Load& l) const {
+  const Index a = i[k], b = j[k];
+  p.torque[a] += l.torque_on_a;
+  p.torque[b] += l.torque_on_b;
+  p.force[a] += l.force_on_a;
+  p.force[b] -= l.force_on_a;
+}
+
+// load() for W bonds at a time, spelled out operation by operation in the scalar code's order
+// (no FMA), for bonds whose spheres both have the identity orientation (ref = rest); a group
+// with a turned sphere goes through load(). The loads are added bond by bond in the serial
+// order, so the result has the scalar bits.
+template <class L>
+void BondTable::accumulate_lanes(Particles& p, const Box& box) const {
+  using R = typename L::Real;
+  constexpr int W = L::width;
+  static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double),
+                "the lanes gather Vec3 and Quat arrays as doubles");
+  const double* x = reinterpret_cast<const double*>(p.position.data());
+  const double* q = reinterpret_cast<const double*>(p.orientation.data());  // x, y, z, w
+  const double* rest_xyz = reinterpret_cast<const double*>(rest.data());
+  const auto k = [](double v) { return L::broadcast(v); };
+  alignas(64) std::int32_t ids_a[W], ids_b[W], bond[W];
+  alignas(64) double f[3][W], ta[3][W], tb[3][W];
   const std::size_t n = active_.size();
-  const Index np = static_cast<Index>(particle_bond_start_.size()) - 1;
-#pragma omp parallel for schedule(static) num_threads(threads) if (parallel)
-  for (std::size_t n_k = 0; n_k < n; ++n_k) {
-    const std::size_t k = active_[n_k];
-    const Index a = i[k], b = j[k];
-    const Vec3 d = box.min_image(p.position[b] - p.position[a]);
-    const double len = d.norm();
-    const double stretch = len - rest[k].norm();
-    const double central = kn[k] - ks[k];
-    Vec3 f = (central * stretch / len) * d;  // on a, toward b when stretched
-    Vec3 torque[2];
-    int end = 0;
-    for (const Index c : {a, b}) {
-      const Quat& q = p.orientation[c];
-      const Vec3 ref = q.w() == 1.0 ? rest[k] : Vec3(q * rest[k]);  // block spheres never turn
-      f += 0.5 * ks[k] * (d - ref);
-      torque[end++] = 0.5 * ks[k] * ref.cross(d);
+  std::size_t first = 0;
+  for (; first + W <= n; first += W) {
+    for (int l = 0; l < W; ++l) {
+      bond[l] = static_cast<std::int32_t>(active_[first + l]);
+      ids_a[l] = i[bond[l]];
+      ids_b[l] = j[bond[l]];
     }
-    if (parallel) {
-      force_buffer_[n_k] = f;
-      torque_buffer_[2 * n_k] = torque[0];
-      torque_buffer_[2 * n_k + 1] = torque[1];
-    } else {
-      p.torque[a] += torque[0];
-      p.torque[b] += torque[1];
-      p.force[a] += f;
-      p.force[b] -= f;
+    const R one = k(1.0);
+    if (L::any(L::gather(q, ids_a, 4, 3) != one) || L::any(L::gather(q, ids_b, 4, 3) != one)) {
+      for (int l = 0; l < W; ++l) add_load(p, bond[l], load(bond[l], p, box));
+      continue;
+    }
+    R d[3];
+    for (int a = 0; a < 3; ++a) {
+      d[a] = L::gather(x, ids_b, 3, a) - L::gather(x, ids_a, 3, a);
+      if (box.periodic[a]) {  // Box::min_image
+        const R half = k(0.5 * box.edges[a]), edge = k(box.edges[a]);
+        d[a] = L::select(d[a] > half, d[a] - edge, L::select(d[a] < k(0.0) - half, d[a] + edge, d[a]));
+      }
+    }
+    const R len = L::sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]);
+    const R stretch = len - L::gather(rest_length_.data(), bond, 1, 0);
+    const R kn_b = L::gather(kn.data(), bond, 1, 0), ks_b = L::gather(ks.data(), bond, 1, 0);
+    const R radial = (kn_b - ks_b) * stretch / len;
+    const R shear = k(0.5) * ks_b;
+    R r[3];
+    for (int a = 0; a < 3; ++a) r[a] = L::gather(rest_xyz, bond, 3, a);
+    const R torque[3] = {shear * (r[1] * d[2] - r[2] * d[1]), shear * (r[2] * d[0] - r[0] * d[2]),
+                         shear * (r[0] * d[1] - r[1] * d[0])};
+    for (int a = 0; a < 3; ++a) {
+      R fa = radial * d[a];
+      fa = fa + shear * (d[a] - r[a]);  // sphere a's reference
+      fa = fa + shear * (d[a] - r[a]);  // sphere b's, the same rest vector
+      L::store(f[a], fa);
+      L::store(ta[a], torque[a]);
+      L::store(tb[a], torque[a]);
+    }
+    for (int l = 0; l < W; ++l) {
+      const Load one_bond{Vec3(f[0][l], f[1][l], f[2][l]), Vec3(ta[0][l], ta[1][l], ta[2][l]),
+                          Vec3(tb[0][l], tb[1][l], tb[2][l])};
+      add_load(p, bond[l], one_bond);
     }
   }
-  if (!parallel) return;
+  for (; first < n; ++first) add_load(p, active_[first], load(active_[first], p, box));
+}
+
+void BondTable::accumulate(Particles& p, const Box& box, int threads, SimdPath path) const {
+  const bool parallel = threads > 1;
+  // Serially each bond adds into its two particles; in parallel the bonds fill buffers that
+  // each particle then sums over its bonds in the same (ascending) order: identical results.
+  if (!parallel) {
+#ifdef __AVX512F__
+    if (path == SimdPath::avx512) return accumulate_lanes<lanes::Avx512>(p, box);
+#endif
+#ifdef __AVX2__
+    if (path == SimdPath::avx2) return accumulate_lanes<lanes::Avx2>(p, box);
+#endif
+    for (const std::uint32_t k : active_) add_load(p, k, load(k, p, box));
+    return;
+  }
+  (void)path;
+  const std::size_t n = active_.size();
+  const Index np = static_cast<Index>(particle_bond_start_.size()) - 1;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::size_t n_k = 0; n_k < n; ++n_k) {
+    const Load l = load(active_[n_k], p, box);
+    force_buffer_[n_k] = l.force_on_a;
+    torque_buffer_[2 * n_k] = l.torque_on_a;
+    torque_buffer_[2 * n_k + 1] = l.torque_on_b;
+  }
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (Index x = 0; x < np; ++x) {
     for (Index r = particle_bond_start_[x]; r < particle_bond_start_[x + 1]; ++r) {
@@ -104,6 +183,8 @@ double BondTable::energy(const Particles& p, const Box& box) const {
 }
 
 void BondTable::select_active(const Particles& p) {
+  rest_length_.resize(size());
+  for (std::size_t k = 0; k < size(); ++k) rest_length_[k] = rest[k].norm();
   active_.clear();
   for (std::size_t k = 0; k < size(); ++k)
     if (!(p.is_kinematic(i[k]) && p.is_kinematic(j[k]))) active_.push_back(static_cast<std::uint32_t>(k));

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/box.hpp"
+#include "core/lanes.hpp"
 #include "core/particles.hpp"
 
 namespace gouge {
@@ -26,8 +27,9 @@ struct BondTable {
   // so a rigidly rotating pair stores no energy; forces and torques derive from one energy,
   // conserving energy and angular momentum (details in bonds.cpp).
   // select_active must have been called for the current particle order.
-  // threads > 1 runs it on that many threads (a local count; identical results either way).
-  void accumulate(Particles& p, const Box& box, int threads) const;
+  // threads > 1 runs it on that many threads (a local count); one thread may run it in SIMD
+  // lanes (path). Identical results either way.
+  void accumulate(Particles& p, const Box& box, int threads, SimdPath path = SimdPath::scalar) const;
   // The same energy without touching forces (all bonds, for diagnostics).
   double energy(const Particles& p, const Box& box) const;
 
@@ -39,8 +41,18 @@ struct BondTable {
   void remap(const std::vector<Index>& new_of_old);
 
  private:
+  // What bond k exerts at the current positions and orientations (on b: minus the force).
+  struct Load {
+    Vec3 force_on_a, torque_on_a, torque_on_b;
+  };
+  Load load(std::size_t k, const Particles& p, const Box& box) const;
+  void add_load(Particles& p, std::size_t k, const Load& l) const;
+  template <class Lanes>
+  void accumulate_lanes(Particles& p, const Box& box) const;
+
   std::vector<Index> partner_start_, partners_;
   std::vector<std::uint32_t> active_;
+  std::vector<double> rest_length_;  // |rest|, as accumulate would compute it every step
   std::vector<Index> particle_bond_start_;
   std::vector<std::uint32_t> particle_bonds_;
   mutable std::vector<Vec3> force_buffer_, torque_buffer_;

@@ -53,6 +53,8 @@ void SimConfig::register_keys(ConfigSchema& s) {
                        " must not exceed contact.mu_static = " + format_double(contact.mu_static));
   });
   s.add("run.threads", &threads, "OpenMP threads", Range{1, 256}, false);
+  s.add("run.kernel", &kernel, "contact kernel (same results on every path)", {"auto", "avx512", "avx2", "scalar"},
+        false);
   s.add("run.skip_idle_rotations", &skip_idle_rotations,
         "do not advance spin and orientation of spheres nothing can turn (frictionless, unbonded, not spinning)",
         false);

@@ -48,6 +48,9 @@ struct SimConfig {
   Vec3 gravity = Vec3::Zero();
   GuardSettings guard;
   long threads = 1;
+  // Contact kernel: auto (the widest this build and CPU have), avx512, avx2 or scalar (the
+  // contact law's own code, the reference). All give the same bits.
+  std::string kernel = "auto";
   // Leave spin and orientation alone where nothing can turn a sphere (same numbers, less work);
   // false integrates them everywhere, for measuring what the skip saves.
   bool skip_idle_rotations = true;

@@ -12,12 +12,25 @@
 
 #include "core/error.hpp"
 #include "core/small_angle.hpp"
+#include "engine/contact_kernel.hpp"
 
 namespace gouge {
 
 namespace {
 
 std::string id_text(const Particles& p, Index i) { return "particle id " + std::to_string(p.id[i]); }
+
+// Runs pass() on a team of `threads` (each member calls it once), or directly on one thread:
+// a parallel region costs a trip through the OpenMP runtime even when it runs one thread.
+template <class Pass>
+void run_team(int threads, const Pass& pass) {
+  if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+    pass();
+  } else {
+    pass();
+  }
+}
 
 // Rotates q by the spin w over dt: q <- exp(w dt / 2) q (w in the lab frame).
 void rotate_orientation(Quat& q, const Vec3& w, double dt) {
@@ -30,8 +43,84 @@ void rotate_orientation(Quat& q, const Vec3& w, double dt) {
   q.normalize();
 }
 
+// rotate_orientation() for the spheres rows[0..count), W at a time, operation by operation in
+// the order Eigen evaluates it (its SSE quaternion product, Geometry/arch/Geometry_SIMD.h, and
+// normalize() as q / sqrt((x^2 + z^2) + (y^2 + w^2)), its packet sum), so that every lane gives
+// rotate_orientation()'s bits (tests/test_contact_kernel.cpp compares them). The tail that
+// does not fill a group goes through rotate_orientation() itself.
+template <class L>
+void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows, std::size_t count, double dt,
+                         int threads) {
+  using R = typename L::Real;
+  constexpr int W = L::width;
+  static_assert(sizeof(Quat) == 4 * sizeof(double), "the lanes gather Quat arrays as doubles");
+  const double* w = reinterpret_cast<const double*>(spin);
+  double* q = reinterpret_cast<double*>(orientation);
+  const auto k = [](double v) { return L::broadcast(v); };
+  const std::size_t groups = count / W;
+  const auto turn = [&](std::size_t g) {
+    const Index* ids = rows + g * W;
+    const R w0 = L::gather(w, ids, 3, 0), w1 = L::gather(w, ids, 3, 1), w2 = L::gather(w, ids, 3, 2);
+    const R rate = L::sqrt((w0 * w0 + w1 * w1) + w2 * w2);
+    const auto turning = rate != k(0.0);
+    if (!L::any(turning)) return;
+    const R a = k(0.5) * rate * k(dt);
+    // sin_cos(): the series below 1e-2, libm above (per lane, rarely taken)
+    const R a2 = a * a;
+    R sn = a * (k(1.0) - a2 / k(6.0) * (k(1.0) - a2 / k(20.0)));
+    R cs = k(1.0) - a2 / k(2.0) * (k(1.0) - a2 / k(12.0));
+    const R abs_a = L::select(a < k(0.0), k(0.0) - a, a);
+    const auto big = lanes::both(turning, lanes::negate(abs_a < k(1e-2)));
+    if (L::any(big)) {
+      alignas(64) double t[W], sv[W], cv[W];
+      L::store(t, a);
+      L::store(sv, sn);
+      L::store(cv, cs);
+      const unsigned m = L::bits(big);
+      for (int l = 0; l < W; ++l)
+        if (m >> l & 1u) {
+          sv[l] = std::sin(t[l]);
+          cv[l] = std::cos(t[l]);
+        }
+      sn = L::load(sv);
+      cs = L::load(cv);
+    }
+    const R f = sn / rate;
+    const R ax = f * w0, ay = f * w1, az = f * w2, aw = cs;
+    const R bx = L::gather(q, ids, 4, 0), by = L::gather(q, ids, 4, 1), bz = L::gather(q, ids, 4, 2),
+            bw = L::gather(q, ids, 4, 3);
+    R x = (aw * bx + ay * bz) - (az * by - ax * bw);
+    R y = (aw * by + ay * bw) + (az * bx - ax * bz);
+    R z = (aw * bz - ay * bx) + (az * bw + ax * by);
+    R u = (aw * bw - ay * by) - (az * bz + ax * bx);
+    const R norm2 = (x * x + z * z) + (y * y + u * u);
+    const auto positive = norm2 > k(0.0);
+    const R norm = L::sqrt(norm2);
+    x = L::select(positive, x / norm, x);
+    y = L::select(positive, y / norm, y);
+    z = L::select(positive, z / norm, z);
+    u = L::select(positive, u / norm, u);
+    alignas(64) double out[4][W];
+    L::store(out[0], x);
+    L::store(out[1], y);
+    L::store(out[2], z);
+    L::store(out[3], u);
+    const unsigned m = L::bits(turning);
+    for (int l = 0; l < W; ++l)
+      if (m >> l & 1u)
+        for (int c = 0; c < 4; ++c) q[4 * ids[l] + c] = out[c][l];
+  };
+  if (threads > 1) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::size_t g = 0; g < groups; ++g) turn(g);
+  } else {
+    for (std::size_t g = 0; g < groups; ++g) turn(g);
+  }
+  for (std::size_t r = groups * W; r < count; ++r) rotate_orientation(orientation[rows[r]], spin[rows[r]], dt);
+}
+
 // Geometry of a touching pair at centre offset d = x_j - x_i (minimum image) and distance
-// |d| = dist, shared by the force pass and touching_pair_forces() so both see the same contact.
+// |d| = dist, shared by the force pass and for_each_touching_load() so both see the same contact.
 // arm_i, arm_j: distances from the centres to the contact point.
 struct PairContact {
   ContactGeometry g;
@@ -69,6 +158,7 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
 #ifdef _OPENMP
   threads_ = static_cast<int>(s_.config.threads);
 #endif
+  kernel_ = choose_simd_path(s_.config.kernel);
   validate_scene();
   Particles& p = s_.particles;
   const std::size_t n = p.size();
@@ -95,6 +185,7 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   s_.bonds.select_active(p);
   select_rotating();
   choose_time_step();
+  prepare_kicks();
   build_neighbors();
   restore_history();
   if (!s_.forces_valid) refresh_forces();
@@ -165,6 +256,9 @@ void Simulation::select_rotating() {
     advance_orientation_[i] =
         !(p.flags[i] & kFixedOrientation) && (advance_spin_[i] || spinning || p.is_kinematic(k));
   }
+  orientation_rows_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (advance_orientation_[i]) orientation_rows_.push_back(static_cast<Index>(i));
 }
 
 void Simulation::choose_time_step() {
@@ -212,6 +306,19 @@ void Simulation::choose_time_step() {
     throw UsageError("time step " + format_double(dt_) + " exceeds time.safety_fraction = " +
                      format_double(t.safety_fraction) + " of the critical step " +
                      format_double(critical_dt_) + "; set time.allow_unstable = true to run it anyway");
+}
+
+// The half-step factors of the kicks, dt/2 / m and dt/2 / I: the same numbers the kick would
+// compute every step, computed once (dt is fixed for the life of the simulation).
+void Simulation::prepare_kicks() {
+  const Particles& p = s_.particles;
+  const double half = 0.5 * dt_;
+  velocity_kick_.assign(p.size(), 0.0);
+  spin_kick_.assign(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    velocity_kick_[i] = half * inv_mass_[i];
+    if (advance_spin_[i]) spin_kick_[i] = half / p.inertia[i];
+  }
 }
 
 void Simulation::build_neighbors() {
@@ -308,7 +415,6 @@ template <class Law>
     if (pairs_.touching[k]) {
       pairs_.touching[k] = 0;
       pairs_.history[k] = TangentialHistory{};
-      pairs_.normal_force[k] = 0.0;
     }
     return false;
   }
@@ -319,8 +425,6 @@ template <class Law>
   const ContactForce cf = law.evaluate(g, pairs_.history[k]);
   const Vec3 arm_cross_f = g.normal.cross(cf.tangential_force);
   pairs_.touching[k] = 1;
-  pairs_.force_on_i[k] = cf.force_on_i;
-  pairs_.normal_force[k] = cf.normal_force;
   out.force_on_i = cf.force_on_i;
   out.torque_on_i = ai * arm_cross_f;
   out.torque_on_j = aj * arm_cross_f;
@@ -343,8 +447,7 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   double best = 0.0;
   Index best_pair = -1;
-#pragma omp parallel num_threads(threads_) if (threads_ > 1)
-  {
+  const auto pass = [&] {
 #ifdef _OPENMP
     const int member = omp_get_thread_num(), team = omp_get_num_threads();
 #else
@@ -367,6 +470,7 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
         for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
           if (pairs_.partner[k] < b) continue;
           if (!evaluate_pair(law, row, k, spring_dt, c)) continue;
+          pairs_.force_on_i[k] = c.force_on_i;
           pairs_.torque_on_i[k] = c.torque_on_i;
           pairs_.torque_on_j[k] = c.torque_on_j;
           track(c, k);
@@ -418,14 +522,180 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
       best = local_best;
       best_pair = local_pair;
     }
-  }
-  max_overlap_ = best;
+  };
+  run_team(threads_, pass);
+  note_largest_overlap(best, best_pair);
+}
+
+void Simulation::note_largest_overlap(double fraction, Index pair) {
+  max_overlap_ = fraction;
   overlap_i_ = overlap_j_ = -1;
-  if (best_pair >= 0) {
-    overlap_j_ = pairs_.partner[best_pair];
-    overlap_i_ = static_cast<Index>(std::upper_bound(pairs_.start.begin(), pairs_.start.end(), best_pair) -
+  if (pair >= 0) {
+    overlap_j_ = pairs_.partner[pair];
+    overlap_i_ = static_cast<Index>(std::upper_bound(pairs_.start.begin(), pairs_.start.end(), pair) -
                                     pairs_.start.begin() - 1);
   }
+}
+
+// pair_pass() with the law in lanes: the filter walks the candidates exactly as pair_pass does
+// and collects the touching pairs (no branch on touching: each candidate is written to the
+// next free slot, which advances only if it touches) into a chunk of W; a full chunk goes
+// through the lanes at once, and its results are added in the chunk's order, which is the
+// walk order. Every particle therefore receives the same additions in the same order as in
+// pair_pass(), and the law gives the same bits in a lane as in the scalar code.
+template <class L>
+void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt) {
+  constexpr int W = L::width;
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "the lanes gather Vec3 arrays as doubles");
+  Particles& p = s_.particles;
+  const LaneSources src{reinterpret_cast<const double*>(p.velocity.data()),
+                        reinterpret_cast<const double*>(p.angular_velocity.data()), p.radius.data(),
+                        inv_mass_.data()};
+  const int blocks = static_cast<int>(row_block_.size()) - 1;
+  double best = 0.0;
+  Index best_pair = -1;
+  const auto pass = [&] {
+#ifdef _OPENMP
+    const int member = omp_get_thread_num(), team = omp_get_num_threads();
+#else
+    const int member = 0, team = 1;
+#endif
+    double local_best = 0.0;
+    Index local_pair = -1;
+    const auto track = [&](double fraction, Index k) {
+      if (fraction > local_best || (fraction == local_best && k < local_pair)) {
+        local_best = fraction;
+        local_pair = k;
+      }
+    };
+    // Local copies: the pass's stores (bytes among them) could otherwise alias them.
+    const Box box = s_.box;
+    const Vec3* x = p.position.data();
+    const double* radius = p.radius.data();
+    const Index* partner = pairs_.partner.data();
+    std::uint8_t* touching = pairs_.touching.data();
+    TangentialHistory* history = pairs_.history.data();
+    ContactChunk<W> chunk;
+    LaneResults<W> r;
+    // Pair k = (i, j) into the next free slot, kept only if the spheres touch; a pair that has
+    // just separated forgets its spring (as in evaluate_pair).
+    const auto offer = [&](Index i, const Vec3& xi, double ri, Index k, Index j) {
+      const Vec3 d = box.min_image(x[j] - xi);
+      const double rs = ri + radius[j];
+      const double dist2 = d.squaredNorm();
+      const std::uint8_t touch = dist2 < rs * rs;
+      if (touching[k] > touch) history[k] = TangentialHistory{};
+      touching[k] = touch;
+      const int c = chunk.count;
+      chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 0;
+      chunk.dx[c] = d[0], chunk.dy[c] = d[1], chunk.dz[c] = d[2], chunk.dist2[c] = dist2;
+      const TangentialHistory& h = history[k];
+      chunk.sx[c] = h.spring[0], chunk.sy[c] = h.spring[1], chunk.sz[c] = h.spring[2];
+      chunk.sliding[c] = h.sliding ? 1.0 : 0.0;
+      chunk.count = c + touch;
+    };
+    // A pair evaluated in the cross-block phase, kept (if it touches) for its place in the walk.
+    const auto offer_buffered = [&](Index i, Index k, Index j) {
+      const int c = chunk.count;
+      chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 1;
+      chunk.dx[c] = 1.0, chunk.dy[c] = 0.0, chunk.dz[c] = 0.0, chunk.dist2[c] = 1.0;
+      chunk.sx[c] = chunk.sy[c] = chunk.sz[c] = chunk.sliding[c] = 0.0;
+      chunk.count = c + touching[k];
+    };
+    const auto keep_spring = [&](int c, Index k) {
+      history[k].spring = Vec3(r.sx[c], r.sy[c], r.sz[c]);
+      history[k].sliding = r.sliding[c] != 0.0;
+    };
+    // Cross-block pairs: results into the pair buffers.
+    const auto buffer_results = [&] {
+      for (int c = 0; c < chunk.count; ++c) {
+        const Index k = chunk.pair[c];
+        pairs_.force_on_i[k] = Vec3(r.fx[c], r.fy[c], r.fz[c]);
+        pairs_.torque_on_i[k] = Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
+        pairs_.torque_on_j[k] = Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
+        keep_spring(c, k);
+        track(r.overlap_fraction[c], k);
+      }
+    };
+    // A block's own pairs: results straight into both particles, buffered ones into i.
+    const auto add_results = [&] {
+      for (int c = 0; c < chunk.count; ++c) {
+        const Index k = chunk.pair[c], i = chunk.i[c];
+        if (chunk.buffered[c]) {
+          p.force[i] += pairs_.force_on_i[k];
+          p.torque[i] += pairs_.torque_on_i[k];
+          continue;
+        }
+        const Index j = chunk.j[c];
+        const Vec3 f(r.fx[c], r.fy[c], r.fz[c]);
+        p.force[i] += f;
+        p.torque[i] += Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
+        p.force[j] -= f;
+        p.torque[j] += Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
+        keep_spring(c, k);
+        track(r.overlap_fraction[c], k);
+      }
+    };
+    const auto run_chunk = [&](const auto& use_results) {
+      if (chunk.count == 0) return;
+      chunk.pad();
+      contact_lanes<L>(lane_form, chunk, src, spring_dt, r);
+      use_results();
+      chunk.count = 0;
+    };
+
+    const bool alone = blocks == 1;  // one block: no pair has its partner in a later block
+    for (int blk = member; blk < blocks && !alone; blk += team) {
+      const Index a = row_block_[blk], b = row_block_[blk + 1];
+      for (Index i = a; i < b; ++i) {
+        const Vec3 xi = x[i];
+        const double ri = radius[i];
+        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+          if (partner[k] < b) continue;
+          offer(i, xi, ri, k, partner[k]);
+          if (chunk.count == W) run_chunk(buffer_results);
+        }
+      }
+      run_chunk(buffer_results);
+    }
+#pragma omp barrier
+    for (int blk = member; blk < blocks; blk += team) {
+      const Index a = row_block_[blk], b = row_block_[blk + 1];
+      const Index first_own_pair = pairs_.first(a);
+      for (Index i = a; i < b; ++i) {
+        Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+        for (Index q = pairs_.reverse_start[i]; q < pairs_.reverse_start[i + 1] && !alone; ++q) {
+          const Index k = pairs_.reverse_pair[q];
+          if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
+          if (!touching[k]) continue;
+          f -= pairs_.force_on_i[k];
+          tq += pairs_.torque_on_j[k];
+        }
+        p.force[i] = f;
+        p.torque[i] = tq;
+      }
+      for (Index i = a; i < b; ++i) {
+        const Vec3 xi = x[i];
+        const double ri = radius[i];
+        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+          const Index j = partner[k];
+          if (j >= b)
+            offer_buffered(i, k, j);
+          else
+            offer(i, xi, ri, k, j);
+          if (chunk.count == W) run_chunk(add_results);
+        }
+      }
+      run_chunk(add_results);
+    }
+#pragma omp critical
+    if (local_best > best || (local_best == best && local_pair >= 0 && (best_pair < 0 || local_pair < best_pair))) {
+      best = local_best;
+      best_pair = local_pair;
+    }
+  };
+  run_team(threads_, pass);
+  note_largest_overlap(best, best_pair);
 }
 
 template <class Law>
@@ -473,64 +743,61 @@ void Simulation::wall_pass(const Law& law, double spring_dt) {
 void Simulation::compute_forces(double spring_dt) {
   std::visit(
       [&](const auto& law) {
-        pair_pass(law, spring_dt);
+        LaneLaw lane_form;
+        const bool use_lanes = kernel_ != SimdPath::scalar && lane_law(law, lane_form);
+#ifdef __AVX512F__
+        if (use_lanes && kernel_ == SimdPath::avx512) pair_pass_lanes<lanes::Avx512>(lane_form, spring_dt);
+#endif
+#ifdef __AVX2__
+        if (use_lanes && kernel_ == SimdPath::avx2) pair_pass_lanes<lanes::Avx2>(lane_form, spring_dt);
+#endif
+        if (!use_lanes) pair_pass(law, spring_dt);
         wall_pass(law, spring_dt);
       },
       law_);
+  s_.bonds.accumulate(s_.particles, s_.box, threads_, kernel_);
+}
+
+inline void Simulation::add_body_forces(Index i, bool gravity) {
   Particles& p = s_.particles;
-  s_.bonds.accumulate(p, s_.box, threads_);
-  const Vec3 g = s_.config.gravity;
-  const double nu = s_.config.damping.viscous;
-  const bool has_gravity = g.squaredNorm() > 0.0;
-  if (has_gravity || nu > 0.0) {
-    const Index n = static_cast<Index>(p.size());
-#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1)
-    for (Index i = 0; i < n; ++i) {
-      if (p.is_kinematic(i)) continue;
-      if (has_gravity) p.force[i] += p.mass[i] * g;
-      if (damped_[i]) {
-        p.force[i] -= nu * p.mass[i] * p.velocity[i];
-        p.torque[i] -= nu * p.inertia[i] * p.angular_velocity[i];
-      }
-    }
+  if (p.is_kinematic(i)) return;
+  if (gravity) p.force[i] += p.mass[i] * s_.config.gravity;
+  if (damped_[i]) {
+    const double nu = s_.config.damping.viscous;
+    p.force[i] -= nu * p.mass[i] * p.velocity[i];
+    p.torque[i] -= nu * p.inertia[i] * p.angular_velocity[i];
   }
 }
 
 void Simulation::refresh_forces() {
   compute_forces(0.0);
+  const bool gravity = s_.config.gravity.squaredNorm() > 0.0;
+  if (gravity || s_.config.damping.viscous > 0.0)
+    for (Index i = 0; i < static_cast<Index>(s_.particles.size()); ++i) add_body_forces(i, gravity);
   check_overlap();
 }
 
-std::vector<PairForce> Simulation::touching_pair_forces() const {
+void Simulation::for_each_touching_load(
+    const std::function<void(const ContactView&, const ContactLoad&)>& visit) const {
   const Particles& p = s_.particles;
-  std::vector<PairForce> out;
   std::visit(
       [&](const auto& law) {
-        for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
-          for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-            const Index j = pairs_.partner[k];
-            const Vec3 d = s_.box.min_image(p.position[j] - p.position[i]);
-            const double rs = p.radius[i] + p.radius[j];
-            if (d.squaredNorm() >= rs * rs) continue;  // the force pass's touching test
-            const PairContact c =
-                pair_contact(d, d.norm(), p.radius[i], p.radius[j], p.velocity[i], p.angular_velocity[i],
-                             p.velocity[j], p.angular_velocity[j], inv_mass_[i] + inv_mass_[j], 0.0);
-            TangentialHistory spring = pairs_.history[k];  // a copy: the stored spring stays as it is
-            const ContactForce cf = law.evaluate(c.g, spring);
-            PairForce f;
-            f.i = i;
-            f.j = j;
-            f.branch = d;
-            f.normal = c.g.normal;
-            f.overlap = c.g.overlap;
-            f.contact_point = p.position[i] + c.arm_i * c.g.normal;
-            f.normal_force = cf.normal_force;
-            f.tangential_force = cf.tangential_force;
-            out.push_back(f);
-          }
+        for_each_touching([&](const ContactView& v) {
+          const Index i = v.i, j = v.j;
+          const PairContact c =
+              pair_contact(v.branch, v.branch.norm(), p.radius[i], p.radius[j], p.velocity[i],
+                           p.angular_velocity[i], p.velocity[j], p.angular_velocity[j], inv_mass_[i] + inv_mass_[j], 0.0);
+          TangentialHistory spring = v.history;  // a copy: the stored spring stays as it is
+          const ContactForce cf = law.evaluate(c.g, spring);
+          ContactLoad load;
+          load.normal = c.g.normal;
+          load.contact_point = p.position[i] + c.arm_i * c.g.normal;
+          load.normal_force = cf.normal_force;
+          load.tangential_force = cf.tangential_force;
+          visit(v, load);
+        });
       },
       law_);
-  return out;
 }
 
 void Simulation::check_overlap() const {
@@ -546,23 +813,41 @@ void Simulation::check_overlap() const {
 void Simulation::step() {
   Particles& p = s_.particles;
   const Index n = static_cast<Index>(p.size());
-  const double dt = dt_, half = 0.5 * dt_;
+  const double dt = dt_;
+  const bool lane_rotations = kernel_ != SimdPath::scalar;
   Index escaped = -1;
   double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const std::vector<Vec3>& reference = pairs_.reference_positions();
   const bool have_reference = reference.size() == p.size();
-#pragma omp parallel for schedule(static) reduction(max : escaped, moved2) num_threads(threads_) if (threads_ > 1)
-  for (Index i = 0; i < n; ++i) {
+  const auto advance = [&](Index i, Index& escaped, double& moved2) {
     if (!p.is_kinematic(i)) {
-      p.velocity[i] += (half * inv_mass_[i]) * p.force[i];
-      if (advance_spin_[i]) p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
+      p.velocity[i] += velocity_kick_[i] * p.force[i];
+      if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
     }
     p.position[i] += dt * p.velocity[i];
-    if (advance_orientation_[i]) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
+    if (!lane_rotations && advance_orientation_[i]) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
     s_.box.wrap(p.position[i], p.image[i]);
     if (!s_.box.contains(p.position[i])) escaped = std::max(escaped, i);
     if (have_reference) moved2 = std::max(moved2, s_.box.min_image(p.position[i] - reference[i]).squaredNorm());
+  };
+  if (threads_ > 1) {
+#pragma omp parallel for schedule(static) reduction(max : escaped, moved2) num_threads(threads_)
+    for (Index i = 0; i < n; ++i) advance(i, escaped, moved2);
+  } else {
+    for (Index i = 0; i < n; ++i) advance(i, escaped, moved2);
   }
+  // Each orientation depends only on its own sphere's new spin, so the lanes may turn them
+  // after the loop.
+#ifdef __AVX512F__
+  if (kernel_ == SimdPath::avx512)
+    rotate_orientations<lanes::Avx512>(p.orientation.data(), p.angular_velocity.data(), orientation_rows_.data(),
+                                       orientation_rows_.size(), dt, threads_);
+#endif
+#ifdef __AVX2__
+  if (kernel_ == SimdPath::avx2)
+    rotate_orientations<lanes::Avx2>(p.orientation.data(), p.angular_velocity.data(), orientation_rows_.data(),
+                                     orientation_rows_.size(), dt, threads_);
+#endif
   ++s_.step;
   s_.time += dt;
   if (escaped >= 0) {
@@ -577,11 +862,21 @@ void Simulation::step() {
   compute_forces(dt);
   check_overlap();
 
-#pragma omp parallel for schedule(static) num_threads(threads_) if (threads_ > 1)
-  for (Index i = 0; i < n; ++i) {
-    if (p.is_kinematic(i)) continue;
-    p.velocity[i] += (half * inv_mass_[i]) * p.force[i];
-    if (advance_spin_[i]) p.angular_velocity[i] += (half / p.inertia[i]) * p.torque[i];
+  // Body forces join the contact and bond forces here, in the loop of the second kick (the
+  // same additions in the same order as a separate pass, one walk over the particles less).
+  const bool gravity = s_.config.gravity.squaredNorm() > 0.0;
+  const bool body_forces = gravity || s_.config.damping.viscous > 0.0;
+  const auto kick = [&](Index i) {
+    if (p.is_kinematic(i)) return;
+    if (body_forces) add_body_forces(i, gravity);
+    p.velocity[i] += velocity_kick_[i] * p.force[i];
+    if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
+  };
+  if (threads_ > 1) {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+    for (Index i = 0; i < n; ++i) kick(i);
+  } else {
+    for (Index i = 0; i < n; ++i) kick(i);
   }
   diag_.max_overlap_fraction = max_overlap_;
 }

@@ -1,15 +1,20 @@
 // Advances a State in time: neighbour search, contact, wall, bond and body forces, and
 // velocity-Verlet integration of translation and rotation, with run-time guards.
 #pragma once
+#include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "contact/contact_law.hpp"
+#include "core/lanes.hpp"
 #include "engine/state.hpp"
 #include "neighbor/pair_list.hpp"
 #include "walls/walls.hpp"
 
 namespace gouge {
+
+struct LaneLaw;  // engine/contact_kernel.hpp
 
 struct EnergyBudget {
   double kinetic_translational = 0, kinetic_rotational = 0;
@@ -19,12 +24,29 @@ struct EnergyBudget {
   }
 };
 
-// One touching pair as the contact law sees it at the current positions, velocities and springs.
-struct PairForce {
-  Index i, j;               // storage indices (i < j in pair-list order)
-  Vec3 branch;              // x_j - x_i, minimum image
-  Vec3 normal;              // branch / |branch|
-  double overlap;           // r_i + r_j - |branch|
+// A touching pair at the current positions (|x_j - x_i| < r_i + r_j, the force pass's own
+// test): what code outside the engine may know about a contact. The pair list behind it is
+// private to the engine, so its layout can change without touching analysis or tests.
+struct ContactView {
+  Index i, j;                 // storage rows; the walk visits rows ascending, partners ascending
+  Vec3 branch;                // x_j - x_i, minimum image
+  double overlap;             // r_i + r_j - |branch| (> 0)
+  TangentialHistory history;  // spring and sliding flag as the last force pass left them
+};
+
+// A sphere touching a plane wall at the current positions (its centre nearer to the plane than
+// its radius, the wall pass's own test).
+struct WallContactView {
+  int wall;                   // index into State::walls
+  Index particle;             // storage row
+  double overlap;             // r - distance of the centre from the plane (> 0)
+  TangentialHistory history;  // spring and sliding flag as the last force pass left them
+};
+
+// The contact law evaluated at the current state on a copy of the spring, with no time
+// advance (spring_dt = 0): a contact's load for analysis, without side effects.
+struct ContactLoad {
+  Vec3 normal;              // branch * (1 / |branch|), as the force pass computes it
   Vec3 contact_point;       // x_i + (r_i - overlap / 2) normal, where the force pass applies it
   double normal_force;      // elastic plus damping; positive is repulsive
   Vec3 tangential_force;    // friction force on i (on j: its negative)
@@ -53,15 +75,20 @@ class Simulation {
   double dt() const { return dt_; }
   double critical_dt() const { return critical_dt_; }
   EnergyBudget energy() const;
-  const PairList& pairs() const { return pairs_; }
-  const WallContacts& wall_contacts() const { return wall_contacts_; }
+  // Calls visit(const ContactView&) for every touching pair: the one walk over particle
+  // contacts for everything outside the engine.
+  template <class Visit>
+  void for_each_touching(Visit&& visit) const;
+  // The same walk with each contact's load: visit(const ContactView&, const ContactLoad&).
+  void for_each_touching_load(const std::function<void(const ContactView&, const ContactLoad&)>& visit) const;
+  std::size_t candidate_pair_count() const { return pairs_.pair_count(); }
+  // Calls visit(const WallContactView&) for every sphere touching a wall.
+  template <class Visit>
+  void for_each_wall_touching(Visit&& visit) const;
   const StepDiagnostics& diagnostics() const { return diag_; }
 
   // Recomputes forces at the current positions without advancing the tangential springs.
   void refresh_forces();
-  // Every touching pair's force by the force pass's own geometry and law, evaluated on copies
-  // of the springs with no time advance (spring_dt = 0): analysis without side effects.
-  std::vector<PairForce> touching_pair_forces() const;
 
  private:
   void validate_scene() const;
@@ -72,7 +99,10 @@ class Simulation {
   void select_rotating();
   void build_neighbors();
   void restore_history();
+  void prepare_kicks();
+  // Contact, wall and bond forces; body forces (gravity, background damping) come after them.
   void compute_forces(double spring_dt);
+  void add_body_forces(Index i, bool gravity);
   struct PairContribution {
     Vec3 force_on_i, torque_on_i, torque_on_j;
     double overlap_fraction;
@@ -90,6 +120,10 @@ class Simulation {
   template <class Law>
   bool evaluate_pair(const Law& law, const RowParticle& row, Index k, double spring_dt, PairContribution& out);
   template <class Law> void pair_pass(const Law& law, double spring_dt);
+  // The pair pass of pair_pass() through the lanes (same walk, same order of additions).
+  template <class Lanes> void pair_pass_lanes(const LaneLaw& lane_form, double spring_dt);
+  // Records the largest overlap fraction of a pair pass and the pair that has it.
+  void note_largest_overlap(double fraction, Index pair);
   template <class Law> void wall_pass(const Law& law, double spring_dt);
   // Splits the rows into threads_ contiguous blocks of about equal pair count.
   void balance_row_blocks();
@@ -105,13 +139,52 @@ class Simulation {
   // Spin and orientation are advanced only where something can turn the particle (see
   // select_rotating); elsewhere they stay exactly what they were.
   std::vector<std::uint8_t> advance_spin_, advance_orientation_;
+  std::vector<Index> orientation_rows_;  // the rows where advance_orientation_ is set, ascending
+  std::vector<double> velocity_kick_, spin_kick_;  // dt/2 / m (0 if kinematic), dt/2 / I where spin advances
   std::vector<Vec3> wall_point_at_build_;
   std::vector<Index> row_block_;  // thread t owns rows [row_block_[t], row_block_[t+1])
+  // Which code evaluates the pair law and the bonds: the scalar reference (the law itself, one
+  // pair at a time) or lanes (engine/contact_kernel.hpp); all give the same bits.
+  SimdPath kernel_ = SimdPath::scalar;
   int threads_ = 1;
   double dt_ = 0.0, critical_dt_ = 0.0;
   double max_overlap_ = 0.0;
   Index overlap_i_ = -1, overlap_j_ = -1;
   StepDiagnostics diag_;
 };
+
+template <class Visit>
+void Simulation::for_each_touching(Visit&& visit) const {
+  const Particles& p = s_.particles;
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+      const Index j = pairs_.partner[k];
+      ContactView c;
+      c.branch = s_.box.min_image(p.position[j] - p.position[i]);
+      const double rs = p.radius[i] + p.radius[j];
+      const double dist2 = c.branch.squaredNorm();
+      if (dist2 >= rs * rs) continue;
+      c.i = i;
+      c.j = j;
+      c.overlap = rs - std::sqrt(dist2);
+      c.history = pairs_.history[k];
+      visit(static_cast<const ContactView&>(c));
+    }
+}
+
+template <class Visit>
+void Simulation::for_each_wall_touching(Visit&& visit) const {
+  const Particles& p = s_.particles;
+  for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+    const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
+    WallContactView c;
+    c.wall = wall_contacts_.wall[k];
+    c.particle = wall_contacts_.particle[k];
+    c.overlap = p.radius[c.particle] - (p.position[c.particle] - w.point).dot(w.normal);
+    if (!(c.overlap > 0.0)) continue;
+    c.history = wall_contacts_.history[k];
+    visit(static_cast<const WallContactView&>(c));
+  }
+}
 
 }  // namespace gouge

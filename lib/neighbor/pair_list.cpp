@@ -67,7 +67,6 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   force_on_i.assign(m, Vec3::Zero());
   torque_on_i.assign(m, Vec3::Zero());
   torque_on_j.assign(m, Vec3::Zero());
-  normal_force.assign(m, 0.0);
 
   reverse_start.assign(n + 1, 0);
   for (Index j : partner) ++reverse_start[j + 1];

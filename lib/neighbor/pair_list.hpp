@@ -29,10 +29,11 @@ class PairList {
   // Per-pair data, index-aligned: CSR rows by i, partners ascending within a row.
   std::vector<Index> start, partner;
   std::vector<TangentialHistory> history;
-  // Per-pair results of the last force pass.
+  // Whether the pair touched in the last force pass (a contact that separates forgets its spring).
   std::vector<std::uint8_t> touching;
+  // Results of the last force pass for pairs across a thread-block edge only (the others are
+  // added straight into the particles).
   std::vector<Vec3> force_on_i, torque_on_i, torque_on_j;
-  std::vector<double> normal_force;
   // Transposed rows: for particle j, the pairs (ascending) in which it is the partner.
   std::vector<Index> reverse_start, reverse_pair;
 

@@ -1,0 +1,128 @@
+// Small SIMD value types for the contact kernel: W doubles side by side, with the few
+// operations the kernel needs (the scalar path is the contact law itself, not a lane type).
+// Every operation is the IEEE one of the scalar code (add, mul, div, sqrt are correctly
+// rounded in both; no FMA, no reciprocal estimates), so a lane computes exactly the bits the
+// scalar reference computes for the same contact.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "core/error.hpp"
+
+#if defined(__AVX2__) || defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace gouge::lanes {
+
+#ifdef __AVX2__
+struct Avx2 {
+  struct Real {
+    __m256d v;
+  };
+  struct Mask {
+    __m256d m;  // all-ones lanes are set
+  };
+  using Ids = const std::int32_t*;
+  static constexpr int width = 4;
+  static Real load(const double* p) { return {_mm256_loadu_pd(p)}; }
+  static void store(double* p, Real a) { _mm256_storeu_pd(p, a.v); }
+  static Real broadcast(double v) { return {_mm256_set1_pd(v)}; }
+  static Real gather(const double* base, Ids ids, int stride, int field) {
+    const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ids));
+    const __m128i at = _mm_add_epi32(_mm_mullo_epi32(i, _mm_set1_epi32(stride)), _mm_set1_epi32(field));
+    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    return {_mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, at, all, 8)};  // explicit source: see Avx512
+  }
+  static Real sqrt(Real a) { return {_mm256_sqrt_pd(a.v)}; }
+  static Real select(Mask m, Real a, Real b) { return {_mm256_blendv_pd(b.v, a.v, m.m)}; }
+  static bool any(Mask m) { return _mm256_movemask_pd(m.m) != 0; }
+  static unsigned bits(Mask m) { return static_cast<unsigned>(_mm256_movemask_pd(m.m)); }
+};
+inline Avx2::Real operator+(Avx2::Real a, Avx2::Real b) { return {_mm256_add_pd(a.v, b.v)}; }
+inline Avx2::Real operator-(Avx2::Real a, Avx2::Real b) { return {_mm256_sub_pd(a.v, b.v)}; }
+inline Avx2::Real operator*(Avx2::Real a, Avx2::Real b) { return {_mm256_mul_pd(a.v, b.v)}; }
+inline Avx2::Real operator/(Avx2::Real a, Avx2::Real b) { return {_mm256_div_pd(a.v, b.v)}; }
+inline Avx2::Mask operator<(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
+inline Avx2::Mask operator>(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+inline Avx2::Mask operator!=(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
+#endif
+
+#ifdef __AVX512F__
+struct Avx512 {
+  struct Real {
+    __m512d v;
+  };
+  using Mask = __mmask8;
+  using Ids = const std::int32_t*;
+  static constexpr int width = 8;
+  static Real load(const double* p) { return {_mm512_loadu_pd(p)}; }
+  static void store(double* p, Real a) { _mm512_storeu_pd(p, a.v); }
+  static Real broadcast(double v) { return {_mm512_set1_pd(v)}; }
+  static Real gather(const double* base, Ids ids, int stride, int field) {
+    const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ids));
+    const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(i, _mm256_set1_epi32(stride)), _mm256_set1_epi32(field));
+    // The masked forms with an explicit source: GCC 12's plain forms pass an undefined
+    // vector through and warn (-Wmaybe-uninitialized) wherever they are inlined.
+    return {_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, at, base, 8)};
+  }
+  static Real sqrt(Real a) { return {_mm512_mask_sqrt_pd(a.v, 0xff, a.v)}; }
+  static Real select(Mask m, Real a, Real b) { return {_mm512_mask_blend_pd(m, b.v, a.v)}; }
+  static bool any(Mask m) { return m != 0; }
+  static unsigned bits(Mask m) { return m; }
+};
+inline Avx512::Real operator+(Avx512::Real a, Avx512::Real b) { return {_mm512_add_pd(a.v, b.v)}; }
+inline Avx512::Real operator-(Avx512::Real a, Avx512::Real b) { return {_mm512_sub_pd(a.v, b.v)}; }
+inline Avx512::Real operator*(Avx512::Real a, Avx512::Real b) { return {_mm512_mul_pd(a.v, b.v)}; }
+inline Avx512::Real operator/(Avx512::Real a, Avx512::Real b) { return {_mm512_div_pd(a.v, b.v)}; }
+// __mmask8 is an integer: && and ! on it would not work lane-wise, hence both() and negate().
+inline __mmask8 operator<(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ); }
+inline __mmask8 operator>(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ); }
+inline __mmask8 operator!=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ); }
+#endif
+
+// Lane-wise and / not, spelled the same for both lane types.
+#ifdef __AVX2__
+inline Avx2::Mask both(Avx2::Mask a, Avx2::Mask b) { return {_mm256_and_pd(a.m, b.m)}; }
+inline Avx2::Mask negate(Avx2::Mask a) { return {_mm256_xor_pd(a.m, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))}; }
+#endif
+#ifdef __AVX512F__
+inline __mmask8 both(__mmask8 a, __mmask8 b) { return a & b; }
+inline __mmask8 negate(__mmask8 a) { return static_cast<__mmask8>(~a); }
+#endif
+
+}  // namespace gouge::lanes
+
+namespace gouge {
+
+// Which code runs a vectorised loop: the scalar reference, or 4 (AVX2) or 8 (AVX-512) lanes.
+// All give the same bits.
+enum class SimdPath { scalar, avx2, avx512 };
+
+// The path a setting (run.kernel: auto, avx512, avx2, scalar) names on this build and CPU;
+// a path the build or the CPU lacks is a UsageError.
+inline SimdPath choose_simd_path(const std::string& setting) {
+#ifdef __AVX512F__
+  const bool avx512 = __builtin_cpu_supports("avx512f");
+#else
+  const bool avx512 = false;
+#endif
+#ifdef __AVX2__
+  const bool avx2 = __builtin_cpu_supports("avx2");
+#else
+  const bool avx2 = false;
+#endif
+  if (setting == "scalar") return SimdPath::scalar;
+  if (setting == "avx512" || (setting == "auto" && avx512)) {
+    if (!avx512) throw UsageError("run.kernel = avx512: this build or CPU has no AVX-512 (build with -march=native)");
+    return SimdPath::avx512;
+  }
+  if (setting == "avx2" || (setting == "auto" && avx2)) {
+    if (!avx2) throw UsageError("run.kernel = avx2: this build or CPU has no AVX2");
+    return SimdPath::avx2;
+  }
+  if (setting != "auto") throw UsageError("run.kernel '" + setting + "' is none of auto, avx512, avx2, scalar");
+  return SimdPath::scalar;
+}
+
+}  // namespace gouge

@@ -1,0 +1,235 @@
+// The pair contact law W touching pairs at a time (AVX-512: 8, AVX2: 4). The lane code spells
+// out, operation by operation and in the same order, what pair_contact() and
+// ContactLaw::evaluate() compute through Eigen (dot products as (x0 y0 + x1 y1) + x2 y2, no
+// FMA: the build has -ffp-contract=off), with masked selects where the scalar code branches.
+// Every lane therefore gives the scalar reference's bits; tests/test_contact_kernel.cpp checks
+// that on frictional packings with sliding contacts.
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+#include "contact/contact_law.hpp"
+#include "core/lanes.hpp"
+
+namespace gouge {
+
+// Up to W touching pairs in walk order, as the filter found them: the pair, its rows, the
+// branch vector and its squared length, and a copy of the spring. A slot marked `buffered`
+// is a pair already evaluated in the pass's cross-block phase: its lanes are computed and
+// dropped, and the scatter adds the buffered result in its place in the walk order.
+template <int W>
+struct ContactChunk {
+  alignas(64) std::int32_t i[W], j[W], pair[W];
+  alignas(64) double dx[W], dy[W], dz[W], dist2[W];
+  alignas(64) double sx[W], sy[W], sz[W], sliding[W];
+  std::uint8_t buffered[W];
+  int count = 0;
+
+  // Fills the slots from count on with copies of the last pair, so that every lane gathers
+  // from valid rows; their results are never used.
+  void pad() {
+    for (int c = count; c < W; ++c) {
+      const int l = count - 1;
+      i[c] = i[l], j[c] = j[l], pair[c] = pair[l];
+      dx[c] = dx[l], dy[c] = dy[l], dz[c] = dz[l], dist2[c] = dist2[l];
+      sx[c] = sx[l], sy[c] = sy[l], sz[c] = sz[l], sliding[c] = sliding[l];
+    }
+  }
+};
+
+// Results for W pairs, one array per component.
+template <int W>
+struct LaneResults {
+  alignas(64) double fx[W], fy[W], fz[W];  // force on i
+  alignas(64) double tix[W], tiy[W], tiz[W];  // torque on i
+  alignas(64) double tjx[W], tjy[W], tjz[W];  // torque on j
+  alignas(64) double sx[W], sy[W], sz[W], sliding[W];  // the advanced spring
+  alignas(64) double overlap_fraction[W];
+};
+
+// Where the lanes gather the particles' data (the engine's own arrays, Vec3 as 3 doubles).
+struct LaneSources {
+  const double *velocity, *spin, *radius, *inverse_mass;
+};
+
+// The parameters of the two shipped laws, flat. Hertz selects HertzNormal + MindlinShear,
+// otherwise LinearNormal + LinearShear; both with RestitutionDamping and TangentialSpring.
+struct LaneLaw {
+  bool hertz = false;
+  double kn = 0, kt = 0;  // linear
+  bool scale_by_radius = false;
+  double four_thirds_e = 0, two_e = 0, eight_g = 0;  // Hertz-Mindlin, folded as the scalar code folds them
+  bool undamped = true;            // RestitutionDamping::beta == 0
+  double damping_factor_beta = 0;  // factor * beta
+  double mu_static = 0, mu_dynamic = 0;
+};
+// Only the shipped laws have a lane form (false: run the scalar reference for this law).
+inline bool lane_law(const LinearLaw& law, LaneLaw& out) {
+  out.hertz = false;
+  out.kn = law.normal.kn;
+  out.kt = law.tangential.stiffness.kt;
+  // One flag in the lane form: both parts must agree (make_contact_model sets both from one key).
+  if (law.normal.scale_by_radius != law.tangential.stiffness.scale_by_radius) return false;
+  out.scale_by_radius = law.normal.scale_by_radius;
+  out.undamped = law.damping.beta == 0.0;
+  out.damping_factor_beta = law.damping.factor * law.damping.beta;
+  out.mu_static = law.tangential.mu_static;
+  out.mu_dynamic = law.tangential.mu_dynamic;
+  return true;
+}
+inline bool lane_law(const HertzMindlinLaw& law, LaneLaw& out) {
+  out.hertz = true;
+  out.four_thirds_e = 4.0 / 3.0 * law.normal.effective_modulus;
+  out.two_e = 2.0 * law.normal.effective_modulus;
+  out.eight_g = 8.0 * law.tangential.stiffness.effective_shear_modulus;
+  out.undamped = law.damping.beta == 0.0;
+  out.damping_factor_beta = law.damping.factor * law.damping.beta;
+  out.mu_static = law.tangential.mu_static;
+  out.mu_dynamic = law.tangential.mu_dynamic;
+  return true;
+}
+template <class Law>
+bool lane_law(const Law&, LaneLaw&) {
+  return false;
+}
+
+// The law for the W pairs of chunk b.
+template <class L>
+[[gnu::always_inline]] inline void contact_lanes(const LaneLaw& law, const ContactChunk<L::width>& b,
+                                                 const LaneSources& src, double spring_dt,
+                                                 LaneResults<L::width>& out) {
+  using R = typename L::Real;
+  constexpr int W = L::width;
+  const auto gather3 = [&](const double* base, const std::int32_t* ids, int f) { return L::gather(base, ids, 3, f); };
+  const auto gather1 = [&](const double* base, const std::int32_t* ids) { return L::gather(base, ids, 1, 0); };
+  const auto k = [](double v) { return L::broadcast(v); };
+  const auto dot = [](R a0, R a1, R a2, R b0, R b1, R b2) { return (a0 * b0 + a1 * b1) + a2 * b2; };
+
+  const R d0 = L::load(b.dx), d1 = L::load(b.dy), d2 = L::load(b.dz);
+  const R ri = gather1(src.radius, b.i), rj = gather1(src.radius, b.j);
+  const R vi0 = gather3(src.velocity, b.i, 0), vi1 = gather3(src.velocity, b.i, 1), vi2 = gather3(src.velocity, b.i, 2);
+  const R vj0 = gather3(src.velocity, b.j, 0), vj1 = gather3(src.velocity, b.j, 1), vj2 = gather3(src.velocity, b.j, 2);
+  const R wi0 = gather3(src.spin, b.i, 0), wi1 = gather3(src.spin, b.i, 1), wi2 = gather3(src.spin, b.i, 2);
+  const R wj0 = gather3(src.spin, b.j, 0), wj1 = gather3(src.spin, b.j, 1), wj2 = gather3(src.spin, b.j, 2);
+  const R inv_m = gather1(src.inverse_mass, b.i) + gather1(src.inverse_mass, b.j);
+
+  // pair_contact()
+  const R dist = L::sqrt(L::load(b.dist2));
+  const R rs = ri + rj;
+  const R inv_dist = k(1.0) / dist;
+  const R n0 = d0 * inv_dist, n1 = d1 * inv_dist, n2 = d2 * inv_dist;
+  const R overlap = rs - dist;
+  const R arm_i = ri - k(0.5) * overlap, arm_j = rj - k(0.5) * overlap;
+  // vrel = (v_j - a_j w_j x n) - (v_i + a_i w_i x n)
+  const R vr0 = (vj0 - arm_j * (wj1 * n2 - wj2 * n1)) - (vi0 + arm_i * (wi1 * n2 - wi2 * n1));
+  const R vr1 = (vj1 - arm_j * (wj2 * n0 - wj0 * n2)) - (vi1 + arm_i * (wi2 * n0 - wi0 * n2));
+  const R vr2 = (vj2 - arm_j * (wj0 * n1 - wj1 * n0)) - (vi2 + arm_i * (wi0 * n1 - wi1 * n0));
+  const R vn = dot(vr0, vr1, vr2, n0, n1, n2);
+  const R vt0 = vr0 - vn * n0, vt1 = vr1 - vn * n1, vt2 = vr2 - vn * n2;
+  const R twist = k(0.5) * dot(wi0 + wj0, wi1 + wj1, wi2 + wj2, n0, n1, n2) * k(spring_dt);
+
+  // Normal part and damping (ContactLaw::evaluate)
+  R force, stiffness, kt;
+  if (law.hertz) {
+    const R root = L::sqrt(ri * rj / rs * overlap);
+    force = k(law.four_thirds_e) * root * overlap;
+    stiffness = k(law.two_e) * root;
+    kt = k(law.eight_g) * root;
+  } else {
+    stiffness = law.scale_by_radius ? k(law.kn) * rs * k(0.25) : k(law.kn);
+    force = stiffness * overlap;
+    kt = law.scale_by_radius ? k(law.kt) * rs * k(0.25) : k(law.kt);
+  }
+  const R damping = law.undamped ? k(0.0) : k(law.damping_factor_beta) * L::sqrt(stiffness / inv_m);
+  const R fn = force - damping * vn;
+  const R fn_cap = L::select(fn < k(0.0), k(0.0), fn);  // std::max(fn, 0.0)
+
+  // TangentialSpring::evaluate: keep the spring in the tangent plane, restore its length, turn it.
+  R s0 = L::load(b.sx), s1 = L::load(b.sy), s2 = L::load(b.sz);
+  const R len2 = dot(s0, s1, s2, s0, s1, s2);
+  const auto loaded = len2 > k(0.0);
+  if (L::any(loaded)) {
+    const R along = dot(n0, n1, n2, s0, s1, s2);
+    R p0 = s0 - n0 * along, p1 = s1 - n1 * along, p2 = s2 - n2 * along;
+    const R x = along * along / len2;
+    const R series = k(1.0) + x * (k(0.5) + k(0.375) * x);
+    // The exact restore only when a loaded lane needs it (the contact turned a lot this step).
+    const auto needs_exact = lanes::both(loaded, lanes::negate(x < k(1e-4)));
+    R scale = series;
+    if (L::any(needs_exact)) {
+      const R proj2 = dot(p0, p1, p2, p0, p1, p2);
+      const R exact = L::select(proj2 > k(0.0), L::sqrt(len2 / proj2), k(1.0));
+      scale = L::select(needs_exact, exact, series);
+    }
+    p0 = p0 * scale;
+    p1 = p1 * scale;
+    p2 = p2 * scale;
+    // sin_cos(): the series below 1e-2, libm above (per lane, rarely taken)
+    const R a2 = twist * twist;
+    R sn = twist * (k(1.0) - a2 / k(6.0) * (k(1.0) - a2 / k(20.0)));
+    R cs = k(1.0) - a2 / k(2.0) * (k(1.0) - a2 / k(12.0));
+    const R abs_twist = L::select(twist < k(0.0), k(0.0) - twist, twist);
+    const auto big = lanes::both(loaded, lanes::negate(abs_twist < k(1e-2)));
+    if (L::any(big)) {
+      alignas(64) double t[W], sv[W], cv[W];
+      L::store(t, twist);
+      L::store(sv, sn);
+      L::store(cv, cs);
+      const unsigned m = L::bits(big);
+      for (int l = 0; l < W; ++l)
+        if (m >> l & 1u) {
+          sv[l] = std::sin(t[l]);
+          cv[l] = std::cos(t[l]);
+        }
+      sn = L::load(sv);
+      cs = L::load(cv);
+    }
+    const auto turns = lanes::both(loaded, twist != k(0.0));
+    const R q0 = p0 * cs + (n1 * p2 - n2 * p1) * sn;
+    const R q1 = p1 * cs + (n2 * p0 - n0 * p2) * sn;
+    const R q2 = p2 * cs + (n0 * p1 - n1 * p0) * sn;
+    s0 = L::select(loaded, L::select(turns, q0, p0), s0);
+    s1 = L::select(loaded, L::select(turns, q1, p1), s1);
+    s2 = L::select(loaded, L::select(turns, q2, p2), s2);
+  }
+  s0 = s0 + vt0 * k(spring_dt);
+  s1 = s1 + vt1 * k(spring_dt);
+  s2 = s2 + vt2 * k(spring_dt);
+
+  // Coulomb cap
+  R f0 = kt * s0, f1 = kt * s1, f2 = kt * s2;
+  const R was_sliding = L::load(b.sliding);
+  const R limit = L::select(was_sliding != k(0.0), k(law.mu_dynamic), k(law.mu_static)) * fn_cap;
+  const R f_sq = dot(f0, f1, f2, f0, f1, f2);
+  const auto slides = f_sq > limit * limit;
+  if (L::any(slides)) {
+    const R cap = k(law.mu_dynamic) * fn_cap / L::sqrt(f_sq);
+    const R c0 = f0 * cap, c1 = f1 * cap, c2 = f2 * cap;
+    const auto stiff = kt > k(0.0);
+    s0 = L::select(slides, L::select(stiff, c0 / kt, k(0.0)), s0);
+    s1 = L::select(slides, L::select(stiff, c1 / kt, k(0.0)), s1);
+    s2 = L::select(slides, L::select(stiff, c2 / kt, k(0.0)), s2);
+    f0 = L::select(slides, c0, f0);
+    f1 = L::select(slides, c1, f1);
+    f2 = L::select(slides, c2, f2);
+  }
+
+  // force on i = F_t - fn n; torques from the tangential force alone
+  L::store(out.fx, f0 - fn * n0);
+  L::store(out.fy, f1 - fn * n1);
+  L::store(out.fz, f2 - fn * n2);
+  const R a0 = n1 * f2 - n2 * f1, a1 = n2 * f0 - n0 * f2, a2x = n0 * f1 - n1 * f0;
+  L::store(out.tix, arm_i * a0);
+  L::store(out.tiy, arm_i * a1);
+  L::store(out.tiz, arm_i * a2x);
+  L::store(out.tjx, arm_j * a0);
+  L::store(out.tjy, arm_j * a1);
+  L::store(out.tjz, arm_j * a2x);
+  L::store(out.sx, s0);
+  L::store(out.sy, s1);
+  L::store(out.sz, s2);
+  L::store(out.sliding, L::select(slides, k(1.0), k(0.0)));
+  L::store(out.overlap_fraction, overlap / L::select(rj < ri, rj, ri));  // std::min(ri, rj)
+}
+
+}  // namespace gouge

@@ -1,0 +1,109 @@
+// The SIMD paths (AVX-512, AVX2: contact law, orientation update) against the scalar reference
+// (the contact law's own code), and 1 against 2 and 3 threads: the same trajectory, forces,
+// orientations and contact history bit for bit, on dense frictional packings where many
+// contacts slide, for the linear law (absolute and radius-scaled stiffness) and for
+// Hertz-Mindlin. The bonds' lanes are compared on the prepared quick state by
+// tests/cli/test_determinism.sh.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <iostream>
+
+#include "core/error.hpp"
+#include "scene_builders.hpp"
+
+using namespace gouge;
+using namespace gouge::test;
+
+namespace {
+
+State packing(const std::string& model, bool scaled, double spin) {
+  const int n = 4;
+  const double a = 0.92, L = n * a * std::sqrt(2.0);
+  State s;
+  s.box = periodic_box(Vec3(L, L, L));
+  s.config = linear_config(1e5, 5e4, 0.5, 0.5);
+  s.config.contact.mu_dynamic = 0.4;
+  s.config.contact.model = model;
+  s.config.contact.scale_by_radius = scaled;
+  if (scaled) s.config.contact.kn = s.config.contact.kt = 4e5;  // k = E (r_i + r_j) / 4 ~ 1e5
+  s.config.contact.youngs_modulus = 2.2e6;                      // Hertz: similar overlaps
+  s.config.guard.max_overlap = 0.4;
+  add_specs(s, fcc_specs(n, a, 0.35, 0.5, 0.5, spin, 5), identity_order(4 * n * n * n));
+  return s;
+}
+
+struct Outcome {
+  State end;
+  std::size_t sliding = 0;
+};
+
+Outcome run(State s, const std::string& kernel, long threads, int steps) {
+  s.config.kernel = kernel;
+  s.config.threads = threads;
+  Simulation sim(std::move(s));
+  sim.run(steps);
+  Outcome out{sim.snapshot()};
+  for (const auto& c : out.end.contacts) out.sliding += c.history.sliding;
+  return out;
+}
+
+bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0; }
+bool same_bits(const Quat& a, const Quat& b) {
+  return std::memcmp(a.coeffs().data(), b.coeffs().data(), sizeof(double) * 4) == 0;
+}
+
+// Particles and contacts that differ in any bit.
+std::size_t differences(const State& a, const State& b) {
+  std::size_t n = 0;
+  const Particles &p = a.particles, &q = b.particles;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    n += !same_bits(p.position[i], q.position[i]) || !same_bits(p.velocity[i], q.velocity[i]) ||
+         !same_bits(p.angular_velocity[i], q.angular_velocity[i]) || !same_bits(p.force[i], q.force[i]) ||
+         !same_bits(p.torque[i], q.torque[i]) || !same_bits(p.orientation[i], q.orientation[i]);
+  if (a.contacts.size() != b.contacts.size()) return n + 1000000;
+  for (std::size_t c = 0; c < a.contacts.size(); ++c) {
+    const ContactRecord &x = a.contacts[c], &y = b.contacts[c];
+    n += x.a != y.a || x.b != y.b || !same_bits(x.history.spring, y.history.spring) ||
+         x.history.sliding != y.history.sliding;
+  }
+  return n;
+}
+
+bool available(const std::string& kernel) {
+  try {
+    run(packing("linear", false, 0.0), kernel, 1, 0);
+    return true;
+  } catch (const UsageError&) {
+    return false;
+  }
+}
+
+void expect_all_paths_identical(const std::string& model, bool scaled, double spin) {
+  const int steps = 200;
+  const Outcome reference = run(packing(model, scaled, spin), "scalar", 1, steps);
+  std::cout << "[kernel] " << model << (scaled ? " scaled" : "") << " spin " << spin << ": "
+            << reference.end.contacts.size() << " contacts, " << reference.sliding << " sliding after " << steps
+            << " steps\n";
+  EXPECT_GT(reference.sliding, 50u) << "friction must be active";
+  for (const std::string kernel : {"scalar", "avx2", "avx512"}) {
+    if (!available(kernel)) {
+      std::cout << "[kernel] " << kernel << ": not in this build or CPU, skipped\n";
+      continue;
+    }
+    for (long threads : {1L, 2L, 3L}) {
+      if (kernel == "scalar" && threads == 1) continue;
+      EXPECT_EQ(differences(reference.end, run(packing(model, scaled, spin), kernel, threads, steps).end), 0u)
+          << kernel << " on " << threads << " threads differs from the scalar reference";
+    }
+  }
+}
+
+}  // namespace
+
+TEST(ContactKernel, LinearLawAllPathsBitIdentical) { expect_all_paths_identical("linear", false, 1.0); }
+TEST(ContactKernel, ScaledLinearLawAllPathsBitIdentical) { expect_all_paths_identical("linear", true, 1.0); }
+TEST(ContactKernel, HertzMindlinAllPathsBitIdentical) { expect_all_paths_identical("hertz", false, 1.0); }
+// Spins fast enough that a contact turns by more than 1e-2 rad in a step: the lanes that take
+// libm's sin and cos instead of the series.
+TEST(ContactKernel, FastSpinsAllPathsBitIdentical) { expect_all_paths_identical("linear", false, 80.0); }

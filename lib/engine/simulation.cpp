@@ -58,7 +58,7 @@ void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows,
   double* q = reinterpret_cast<double*>(orientation);
   const auto k = [](double v) { return L::broadcast(v); };
   const std::size_t groups = count / W;
-  const auto turn = [&](std::size_t g) {
+  const auto turn = [&](std::size_t g) __attribute__((always_inline)) {
     const Index* ids = rows + g * W;
     const R w0 = L::gather(w, ids, 3, 0), w1 = L::gather(w, ids, 3, 1), w2 = L::gather(w, ids, 3, 2);
     const R rate = L::sqrt((w0 * w0 + w1 * w1) + w2 * w2);
@@ -819,7 +819,8 @@ void Simulation::step() {
   double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const std::vector<Vec3>& reference = pairs_.reference_positions();
   const bool have_reference = reference.size() == p.size();
-  const auto advance = [&](Index i, Index& escaped, double& moved2) {
+  // Inlined into both loops (a call per particle would pass escaped and moved2 through memory).
+  const auto advance = [&](Index i, Index& escaped, double& moved2) __attribute__((always_inline)) {
     if (!p.is_kinematic(i)) {
       p.velocity[i] += velocity_kick_[i] * p.force[i];
       if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
@@ -866,7 +867,7 @@ void Simulation::step() {
   // same additions in the same order as a separate pass, one walk over the particles less).
   const bool gravity = s_.config.gravity.squaredNorm() > 0.0;
   const bool body_forces = gravity || s_.config.damping.viscous > 0.0;
-  const auto kick = [&](Index i) {
+  const auto kick = [&](Index i) __attribute__((always_inline)) {
     if (p.is_kinematic(i)) return;
     if (body_forces) add_body_forces(i, gravity);
     p.velocity[i] += velocity_kick_[i] * p.force[i];

@@ -34,6 +34,16 @@ struct Avx2 {
     const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
     return {_mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, at, all, 8)};  // explicit source: see Avx512
   }
+  // Lanes where the byte at base + (ids * stride + field) * 8 (the low byte of that 8-byte
+  // word) is non-zero: a flag stored as a byte in an array of records.
+  static Mask gather_flag(const double* base, Ids ids, int stride, int field) {
+    const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ids));
+    const __m128i at = _mm_add_epi32(_mm_mullo_epi32(i, _mm_set1_epi32(stride)), _mm_set1_epi32(field));
+    const __m256i words = _mm256_mask_i32gather_epi64(_mm256_setzero_si256(), reinterpret_cast<const long long*>(base),
+                                                      at, _mm256_set1_epi64x(-1), 8);
+    const __m256i zero = _mm256_cmpeq_epi64(_mm256_and_si256(words, _mm256_set1_epi64x(0xff)), _mm256_setzero_si256());
+    return {_mm256_castsi256_pd(_mm256_xor_si256(zero, _mm256_set1_epi64x(-1)))};
+  }
   static Real sqrt(Real a) { return {_mm256_sqrt_pd(a.v)}; }
   static Real select(Mask m, Real a, Real b) { return {_mm256_blendv_pd(b.v, a.v, m.m)}; }
   static bool any(Mask m) { return _mm256_movemask_pd(m.m) != 0; }
@@ -65,6 +75,12 @@ struct Avx512 {
     // The masked forms with an explicit source: GCC 12's plain forms pass an undefined
     // vector through and warn (-Wmaybe-uninitialized) wherever they are inlined.
     return {_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, at, base, 8)};
+  }
+  static Mask gather_flag(const double* base, Ids ids, int stride, int field) {
+    const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ids));
+    const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(i, _mm256_set1_epi32(stride)), _mm256_set1_epi32(field));
+    const __m512i words = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), 0xff, at, base, 8);
+    return _mm512_test_epi64_mask(words, _mm512_set1_epi64(0xff));
   }
   static Real sqrt(Real a) { return {_mm512_mask_sqrt_pd(a.v, 0xff, a.v)}; }
   static Real select(Mask m, Real a, Real b) { return {_mm512_mask_blend_pd(m, b.v, a.v)}; }

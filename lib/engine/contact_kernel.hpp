@@ -14,14 +14,13 @@
 namespace gouge {
 
 // Up to W touching pairs in walk order, as the filter found them: the pair, its rows, the
-// branch vector and its squared length, and a copy of the spring. A slot marked `buffered`
+// branch vector and its squared length (the lanes gather the springs by pair). A slot marked `buffered`
 // is a pair already evaluated in the pass's cross-block phase: its lanes are computed and
 // dropped, and the scatter adds the buffered result in its place in the walk order.
 template <int W>
 struct ContactChunk {
   alignas(64) std::int32_t i[W], j[W], pair[W];
   alignas(64) double dx[W], dy[W], dz[W], dist2[W];
-  alignas(64) double sx[W], sy[W], sz[W], sliding[W];
   std::uint8_t buffered[W];
   int count = 0;
 
@@ -32,7 +31,6 @@ struct ContactChunk {
       const int l = count - 1;
       i[c] = i[l], j[c] = j[l], pair[c] = pair[l];
       dx[c] = dx[l], dy[c] = dy[l], dz[c] = dz[l], dist2[c] = dist2[l];
-      sx[c] = sx[l], sy[c] = sy[l], sz[c] = sz[l], sliding[c] = sliding[l];
     }
   }
 };
@@ -50,7 +48,9 @@ struct LaneResults {
 // Where the lanes gather the particles' data (the engine's own arrays, Vec3 as 3 doubles).
 struct LaneSources {
   const double *velocity, *spin, *radius, *inverse_mass;
+  const double* history;  // the pair list's TangentialHistory records: spring x, y, z, then the sliding byte
 };
+static_assert(sizeof(TangentialHistory) == 4 * sizeof(double), "the lanes gather histories as 4 doubles");
 
 // The parameters of the two shipped laws, flat. Hertz selects HertzNormal + MindlinShear,
 // otherwise LinearNormal + LinearShear; both with RestitutionDamping and TangentialSpring.
@@ -145,7 +145,8 @@ template <class L>
   const R fn_cap = L::select(fn < k(0.0), k(0.0), fn);  // std::max(fn, 0.0)
 
   // TangentialSpring::evaluate: keep the spring in the tangent plane, restore its length, turn it.
-  R s0 = L::load(b.sx), s1 = L::load(b.sy), s2 = L::load(b.sz);
+  R s0 = L::gather(src.history, b.pair, 4, 0), s1 = L::gather(src.history, b.pair, 4, 1),
+    s2 = L::gather(src.history, b.pair, 4, 2);
   const R len2 = dot(s0, s1, s2, s0, s1, s2);
   const auto loaded = len2 > k(0.0);
   if (L::any(loaded)) {
@@ -198,8 +199,8 @@ template <class L>
 
   // Coulomb cap
   R f0 = kt * s0, f1 = kt * s1, f2 = kt * s2;
-  const R was_sliding = L::load(b.sliding);
-  const R limit = L::select(was_sliding != k(0.0), k(law.mu_dynamic), k(law.mu_static)) * fn_cap;
+  const auto was_sliding = L::gather_flag(src.history, b.pair, 4, 3);
+  const R limit = L::select(was_sliding, k(law.mu_dynamic), k(law.mu_static)) * fn_cap;
   const R f_sq = dot(f0, f1, f2, f0, f1, f2);
   const auto slides = f_sq > limit * limit;
   if (L::any(slides)) {

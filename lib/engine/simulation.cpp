@@ -550,7 +550,7 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt) {
   Particles& p = s_.particles;
   const LaneSources src{reinterpret_cast<const double*>(p.velocity.data()),
                         reinterpret_cast<const double*>(p.angular_velocity.data()), p.radius.data(),
-                        inv_mass_.data()};
+                        inv_mass_.data(), reinterpret_cast<const double*>(pairs_.history.data())};
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   double best = 0.0;
   Index best_pair = -1;
@@ -589,9 +589,6 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt) {
       const int c = chunk.count;
       chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 0;
       chunk.dx[c] = d[0], chunk.dy[c] = d[1], chunk.dz[c] = d[2], chunk.dist2[c] = dist2;
-      const TangentialHistory& h = history[k];
-      chunk.sx[c] = h.spring[0], chunk.sy[c] = h.spring[1], chunk.sz[c] = h.spring[2];
-      chunk.sliding[c] = h.sliding ? 1.0 : 0.0;
       chunk.count = c + touch;
     };
     // A pair evaluated in the cross-block phase, kept (if it touches) for its place in the walk.
@@ -599,7 +596,6 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt) {
       const int c = chunk.count;
       chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 1;
       chunk.dx[c] = 1.0, chunk.dy[c] = 0.0, chunk.dz[c] = 0.0, chunk.dist2[c] = 1.0;
-      chunk.sx[c] = chunk.sy[c] = chunk.sz[c] = chunk.sliding[c] = 0.0;
       chunk.count = c + touching[k];
     };
     const auto keep_spring = [&](int c, Index k) {

@@ -138,8 +138,7 @@ TangentialRun tangential_oscillator(double zeta) {
     sim.step();
     out.t.push_back(sim.state().time);
     out.x.push_back(sim.state().particles.position[0].x() - 5.0);
-    const WallContacts& wc = sim.wall_contacts();
-    for (std::size_t c = 0; c < wc.size(); ++c) out.slid = out.slid || (wc.touching[c] && wc.history[c].sliding);
+    sim.for_each_wall_touching([&](const WallContactView& c) { out.slid = out.slid || c.history.sliding; });
   }
   return out;
 }

@@ -17,7 +17,14 @@ using namespace gouge::test;
 
 namespace {
 
-State packing(const std::string& model, bool scaled, double spin) {
+// Dampings beyond the lane form's velocity dashpot (it runs the scalar law for them).
+struct Dampings {
+  double restitution = 1.0;
+  std::string scheme = "velocity";
+  double tangential = 0.0;
+};
+
+State packing(const std::string& model, bool scaled, double spin, const Dampings& d = {}) {
   const int n = 4;
   const double a = 0.92, L = n * a * std::sqrt(2.0);
   State s;
@@ -29,6 +36,9 @@ State packing(const std::string& model, bool scaled, double spin) {
   if (scaled) s.config.contact.kn = s.config.contact.kt = 4e5;  // k = E (r_i + r_j) / 4 ~ 1e5
   s.config.contact.youngs_modulus = 2.2e6;                      // Hertz: similar overlaps
   s.config.guard.max_overlap = 0.4;
+  s.config.contact.restitution = d.restitution;
+  s.config.contact.damping_scheme = d.scheme;
+  s.config.contact.tangential_damping = d.tangential;
   add_specs(s, fcc_specs(n, a, 0.35, 0.5, 0.5, spin, 5), identity_order(4 * n * n * n));
   return s;
 }
@@ -79,9 +89,9 @@ bool available(const std::string& kernel) {
   }
 }
 
-void expect_all_paths_identical(const std::string& model, bool scaled, double spin) {
+void expect_all_paths_identical(const std::string& model, bool scaled, double spin, const Dampings& d = {}) {
   const int steps = 200;
-  const Outcome reference = run(packing(model, scaled, spin), "scalar", 1, steps);
+  const Outcome reference = run(packing(model, scaled, spin, d), "scalar", 1, steps);
   std::cout << "[kernel] " << model << (scaled ? " scaled" : "") << " spin " << spin << ": "
             << reference.end.contacts.size() << " contacts, " << reference.sliding << " sliding after " << steps
             << " steps\n";
@@ -93,7 +103,7 @@ void expect_all_paths_identical(const std::string& model, bool scaled, double sp
     }
     for (long threads : {1L, 2L, 3L}) {
       if (kernel == "scalar" && threads == 1) continue;
-      EXPECT_EQ(differences(reference.end, run(packing(model, scaled, spin), kernel, threads, steps).end), 0u)
+      EXPECT_EQ(differences(reference.end, run(packing(model, scaled, spin, d), kernel, threads, steps).end), 0u)
           << kernel << " on " << threads << " threads differs from the scalar reference";
     }
   }
@@ -107,3 +117,7 @@ TEST(ContactKernel, HertzMindlinAllPathsBitIdentical) { expect_all_paths_identic
 // Spins fast enough that a contact turns by more than 1e-2 rad in a step: the lanes that take
 // libm's sin and cos instead of the series.
 TEST(ContactKernel, FastSpinsAllPathsBitIdentical) { expect_all_paths_identical("linear", false, 80.0); }
+TEST(ContactKernel, OverlapDashpotAndTangentialDampingAllPathsBitIdentical) {
+  expect_all_paths_identical("linear", false, 1.0, Dampings{0.5, "overlap", 0.3});
+  expect_all_paths_identical("hertz", false, 1.0, Dampings{0.7, "velocity", 0.2});
+}

@@ -63,8 +63,15 @@ struct LaneLaw {
   double damping_factor_beta = 0;  // factor * beta
   double mu_static = 0, mu_dynamic = 0;
 };
+// The lane form has the velocity dashpot and the plain tangential spring only: the overlap
+// dashpot (contact.damping_scheme = overlap) and the tangential dashpot run the scalar law.
+template <class Law>
+bool lane_form_covers(const Law& law) {
+  return !(law.damping.by_overlap && law.damping.beta != 0.0) && law.tangential.damping_ratio == 0.0;
+}
 // Only the shipped laws have a lane form (false: run the scalar reference for this law).
 inline bool lane_law(const LinearLaw& law, LaneLaw& out) {
+  if (!lane_form_covers(law)) return false;
   out.hertz = false;
   out.kn = law.normal.kn;
   out.kt = law.tangential.stiffness.kt;
@@ -78,6 +85,7 @@ inline bool lane_law(const LinearLaw& law, LaneLaw& out) {
   return true;
 }
 inline bool lane_law(const HertzMindlinLaw& law, LaneLaw& out) {
+  if (!lane_form_covers(law)) return false;
   out.hertz = true;
   out.four_thirds_e = 4.0 / 3.0 * law.normal.effective_modulus;
   out.two_e = 2.0 * law.normal.effective_modulus;

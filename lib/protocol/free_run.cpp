@@ -29,7 +29,7 @@ SystemSample SystemSample::of(const Simulation& sim) {
   }
   const std::vector<std::uint8_t> everyone(p.size(), 1);
   out.contacts = static_cast<double>(gouge_contacts(sim, everyone, ContactDetail::topology).size());
-  for (std::uint8_t t : sim.wall_contacts().touching) out.wall_contacts += t;
+  sim.for_each_wall_touching([&](const WallContactView&) { out.wall_contacts += 1; });
   return out;
 }
 

@@ -4,6 +4,7 @@
 // rounded in both; no FMA, no reciprocal estimates), so a lane computes exactly the bits the
 // scalar reference computes for the same contact.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -106,6 +107,34 @@ inline Avx2::Mask negate(Avx2::Mask a) { return {_mm256_xor_pd(a.m, _mm256_casts
 inline __mmask8 both(__mmask8 a, __mmask8 b) { return a & b; }
 inline __mmask8 negate(__mmask8 a) { return static_cast<__mmask8>(~a); }
 #endif
+
+// sin_cos (core/small_angle.hpp) lane by lane for the lanes in `active`: the same series below
+// |a| = 1e-2 and libm above (rarely taken), so every lane gets the scalar function's bits.
+template <class L>
+[[gnu::always_inline]] inline void sin_cos(typename L::Real a, typename L::Mask active, typename L::Real& sn,
+                                           typename L::Real& cs) {
+  using R = typename L::Real;
+  constexpr int W = L::width;
+  const auto k = [](double v) { return L::broadcast(v); };
+  const R a2 = a * a;
+  sn = a * (k(1.0) - a2 / k(6.0) * (k(1.0) - a2 / k(20.0)));
+  cs = k(1.0) - a2 / k(2.0) * (k(1.0) - a2 / k(12.0));
+  const R abs_a = L::select(a < k(0.0), k(0.0) - a, a);
+  const auto big = both(active, negate(abs_a < k(1e-2)));
+  if (!L::any(big)) return;
+  alignas(64) double t[W], sv[W], cv[W];
+  L::store(t, a);
+  L::store(sv, sn);
+  L::store(cv, cs);
+  const unsigned m = L::bits(big);
+  for (int l = 0; l < W; ++l)
+    if (m >> l & 1u) {
+      sv[l] = std::sin(t[l]);
+      cv[l] = std::cos(t[l]);
+    }
+  sn = L::load(sv);
+  cs = L::load(cv);
+}
 
 }  // namespace gouge::lanes
 

@@ -107,7 +107,6 @@ template <class L>
                                                  const LaneSources& src, double spring_dt,
                                                  LaneResults<L::width>& out) {
   using R = typename L::Real;
-  constexpr int W = L::width;
   const auto gather3 = [&](const double* base, const std::int32_t* ids, int f) { return L::gather(base, ids, 3, f); };
   const auto gather1 = [&](const double* base, const std::int32_t* ids) { return L::gather(base, ids, 1, 0); };
   const auto k = [](double v) { return L::broadcast(v); };
@@ -173,26 +172,8 @@ template <class L>
     p0 = p0 * scale;
     p1 = p1 * scale;
     p2 = p2 * scale;
-    // sin_cos(): the series below 1e-2, libm above (per lane, rarely taken)
-    const R a2 = twist * twist;
-    R sn = twist * (k(1.0) - a2 / k(6.0) * (k(1.0) - a2 / k(20.0)));
-    R cs = k(1.0) - a2 / k(2.0) * (k(1.0) - a2 / k(12.0));
-    const R abs_twist = L::select(twist < k(0.0), k(0.0) - twist, twist);
-    const auto big = lanes::both(loaded, lanes::negate(abs_twist < k(1e-2)));
-    if (L::any(big)) {
-      alignas(64) double t[W], sv[W], cv[W];
-      L::store(t, twist);
-      L::store(sv, sn);
-      L::store(cv, cs);
-      const unsigned m = L::bits(big);
-      for (int l = 0; l < W; ++l)
-        if (m >> l & 1u) {
-          sv[l] = std::sin(t[l]);
-          cv[l] = std::cos(t[l]);
-        }
-      sn = L::load(sv);
-      cs = L::load(cv);
-    }
+    R sn, cs;
+    lanes::sin_cos<L>(twist, loaded, sn, cs);
     const auto turns = lanes::both(loaded, twist != k(0.0));
     const R q0 = p0 * cs + (n1 * p2 - n2 * p1) * sn;
     const R q1 = p1 * cs + (n2 * p0 - n0 * p2) * sn;

@@ -65,26 +65,8 @@ void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows,
     const auto turning = rate != k(0.0);
     if (!L::any(turning)) return;
     const R a = k(0.5) * rate * k(dt);
-    // sin_cos(): the series below 1e-2, libm above (per lane, rarely taken)
-    const R a2 = a * a;
-    R sn = a * (k(1.0) - a2 / k(6.0) * (k(1.0) - a2 / k(20.0)));
-    R cs = k(1.0) - a2 / k(2.0) * (k(1.0) - a2 / k(12.0));
-    const R abs_a = L::select(a < k(0.0), k(0.0) - a, a);
-    const auto big = lanes::both(turning, lanes::negate(abs_a < k(1e-2)));
-    if (L::any(big)) {
-      alignas(64) double t[W], sv[W], cv[W];
-      L::store(t, a);
-      L::store(sv, sn);
-      L::store(cv, cs);
-      const unsigned m = L::bits(big);
-      for (int l = 0; l < W; ++l)
-        if (m >> l & 1u) {
-          sv[l] = std::sin(t[l]);
-          cv[l] = std::cos(t[l]);
-        }
-      sn = L::load(sv);
-      cs = L::load(cv);
-    }
+    R sn, cs;
+    lanes::sin_cos<L>(a, turning, sn, cs);
     const R f = sn / rate;
     const R ax = f * w0, ay = f * w1, az = f * w2, aw = cs;
     const R bx = L::gather(q, ids, 4, 0), by = L::gather(q, ids, 4, 1), bz = L::gather(q, ids, 4, 2),

@@ -88,23 +88,15 @@ FreeRun::FreeRun(Invocation& inv, const ConfigSchema& schema, LoadedCheckpoint l
                      settings.drive.group + "' driven), which detects no slips");
   require_restarts_for_resume(resume, output_);
   provenance_.add_parent(files_.in);
-  sim_ = std::make_unique<Simulation>(simulation_of(std::move(loaded.state), settings.config, files_.in));
-  const std::int64_t first = sim_->state().step;
-  if (steps > 0) run_time = steps * sim_->dt();
-  plan_ = RunPlan{first, first + steps_for(run_time, sim_->dt(), "--duration"), run_time,
-                  provenance_.parents.front().sha256, provenance_.config_ini};
-  state_file_ = files_.in;
-  const std::string restart = restart_path(files_.out);
-  if (resume) {
-    if (std::optional<RunRecord> stored = matching_restart(restart, plan_)) {
-      LoadedCheckpoint at = read_checkpoint(restart);
-      sim_ = std::make_unique<Simulation>(simulation_of(std::move(at.state), settings.config, restart));
-      plan_ = stored->plan;
-      h5::File f = h5::File::open_read(restart);
-      series_.take_rows_of(TimeSeries::read_observables(f, restart), restart);
-      state_file_ = restart;
-      resumed_ = true;
-    }
+  RunStart start = start_run(std::move(loaded.state), settings.config, files_.in, files_.out, provenance_, run_time,
+                             steps, resume, "--duration");
+  sim_ = std::move(start.sim);
+  plan_ = start.plan;
+  state_file_ = start.state_file;
+  resumed_ = start.resumed;
+  if (resumed_) {
+    const h5::File f = h5::File::open_read(state_file_);
+    series_.take_rows_of(TimeSeries::read_observables(f, state_file_), state_file_);
   }
   time_step_.dt = sim_->dt();
   first_step_of_process_ = sim_->state().step;

@@ -68,6 +68,27 @@ std::int64_t steps_for(double run_time, double dt, const std::string& what) {
   return std::llround(steps);
 }
 
+RunStart start_run(State state, const SimConfig& config, const std::string& in, const std::string& out,
+                   const Provenance& provenance, double run_time, long steps, bool resume, const std::string& what) {
+  RunStart r;
+  r.sim = std::make_unique<Simulation>(simulation_of(std::move(state), config, in));
+  const std::int64_t first = r.sim->state().step;
+  if (steps > 0) run_time = steps * r.sim->dt();
+  r.plan = RunPlan{first, first + steps_for(run_time, r.sim->dt(), what), run_time, provenance.parents.front().sha256,
+                   provenance.config_ini};
+  r.state_file = in;
+  const std::string restart = restart_path(out);
+  if (!resume) return r;
+  if (std::optional<RunRecord> stored = matching_restart(restart, r.plan)) {
+    LoadedCheckpoint at = read_checkpoint(restart);
+    r.sim = std::make_unique<Simulation>(simulation_of(std::move(at.state), config, restart));
+    r.plan = stored->plan;
+    r.state_file = restart;
+    r.resumed = true;
+  }
+  return r;
+}
+
 ShearSession::ShearSession(Invocation& inv, const ConfigSchema& schema, LoadedCheckpoint loaded,
                            ShearSettings& settings, ShearFiles files, double run_time, bool resume, long steps)
     : settings_(settings),
@@ -76,23 +97,13 @@ ShearSession::ShearSession(Invocation& inv, const ConfigSchema& schema, LoadedCh
       parameters_(schema.persistent_values()) {
   require_restarts_for_resume(resume, settings_.output);
   provenance_.add_parent(files_.in);
-  sim_ = std::make_unique<Simulation>(simulation_of(std::move(loaded.state), settings_.config, files_.in));
-  start_time_ = sim_->state().time;
-  const std::int64_t first = sim_->state().step;
-  if (steps > 0) run_time = steps * sim_->dt();
-  plan_ = RunPlan{first, first + steps_for(run_time, sim_->dt(), "a run time"), run_time,
-                  provenance_.parents.front().sha256, provenance_.config_ini};
-  state_file_ = files_.in;
-  const std::string restart = restart_path(files_.out);
-  if (resume) {
-    if (std::optional<RunRecord> stored = matching_restart(restart, plan_)) {
-      LoadedCheckpoint at = read_checkpoint(restart);
-      sim_ = std::make_unique<Simulation>(simulation_of(std::move(at.state), settings_.config, restart));
-      plan_ = stored->plan;
-      state_file_ = restart;
-      resumed_ = true;
-    }
-  }
+  start_time_ = loaded.state.time;
+  RunStart start = start_run(std::move(loaded.state), settings_.config, files_.in, files_.out, provenance_, run_time,
+                             steps, resume, "a run time");
+  sim_ = std::move(start.sim);
+  plan_ = start.plan;
+  state_file_ = start.state_file;
+  resumed_ = start.resumed;
   first_step_of_process_ = sim_->state().step;
   drive_ = std::make_unique<ShearDrive>(settings_.drive, sim_->state());
   read_parts(state_file_, {drive_.get()});

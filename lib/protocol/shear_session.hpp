@@ -49,6 +49,18 @@ Simulation simulation_of(State state, const SimConfig& config, const std::string
 // The number of steps of `run_time` at dt, refused when it does not fit (or is not finite).
 std::int64_t steps_for(double run_time, double dt, const std::string& what);
 
+// Where a run of `run_time` (or of `steps` when positive) from the input `in` starts: its
+// simulation and plan, or, with `resume` and a rolling restart of OUT written for this very
+// plan, the restart's state and stored plan. `what` names the run length in errors.
+struct RunStart {
+  std::unique_ptr<Simulation> sim;
+  RunPlan plan;
+  std::string state_file;  // where the state came from: `in` or the restart
+  bool resumed = false;
+};
+RunStart start_run(State state, const SimConfig& config, const std::string& in, const std::string& out,
+                   const Provenance& provenance, double run_time, long steps, bool resume, const std::string& what);
+
 class ShearSession {
  public:
   // After load_configured (and --print-config): builds the run of `run_time` (or of `steps`

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <vector>
 
 #include "scene_builders.hpp"
 
@@ -41,7 +42,12 @@ double restitution_of_impact(const SimConfig& config, double r1, double r2, doub
     sim.step();
     const double g = wall ? p.position[a].x() - 8 - r1 : (p.position[b] - p.position[a]).norm() - r1 - r2;
     if (g < 0) touched = true;
-    if (touched && g >= 0) return relative_velocity() / v;
+    // One step more: the first step apart still carries the dashpot's share of that step
+    // (StepDashpot::release), half of it in the kick that ends the step and half in the next.
+    if (touched && g >= 0) {
+      sim.step();
+      return relative_velocity() / v;
+    }
   }
   ADD_FAILURE() << "the spheres never separated";
   return 0.0;
@@ -73,27 +79,40 @@ RestitutionError restitution_error(SimConfig config, double e) {
 
 }  // namespace
 
-// At the default step (time.dt_fraction 0.1) the overlap dashpot (contact.damping_scheme =
-// overlap, OverlapDashpot in lib/contact/damping.hpp) keeps the restitution of every impact
-// within 0.5 % of the closed form for e = 0.3 .. 0.9, whatever the touch phase and the masses;
-// the default force c v at the step misses it by several per cent, so the scene does resolve
-// the first-order error this test is about.
+// At the default step (time.dt_fraction 0.1) both dashpot schemes (StepDashpot, the default,
+// and OverlapDashpot, contact.damping_scheme = overlap, in lib/contact/damping.hpp) keep the
+// restitution of every impact within 0.5 % of the closed form for e = 0.3 .. 0.9, whatever the
+// touch phase and the masses.
 TEST(ContactDamping, RestitutionAtTheDefaultStep) {
   for (const double kt : {1e5, 0.0}) {  // the tangential mode sets the critical step, or the normal one
-    SimConfig velocity = linear_config(1e5, kt, 0.0, 1.0);  // the default scheme
-    SimConfig overlap = velocity;
+    SimConfig step = linear_config(1e5, kt, 0.0, 1.0);  // the default scheme
+    SimConfig overlap = step;
     overlap.contact.damping_scheme = "overlap";
     for (const double e : {0.3, 0.5, 0.7, 0.9}) {
-      const RestitutionError a = restitution_error(overlap, e), b = restitution_error(velocity, e);
-      std::cout << "[restitution] kt " << kt << " e " << e << ": overlap scheme worst " << 100 * a.worst
-                << " %, mean " << 100 * a.mean << " %; velocity scheme worst " << 100 * b.worst << " %, mean "
+      const RestitutionError a = restitution_error(step, e), b = restitution_error(overlap, e);
+      std::cout << "[restitution] kt " << kt << " e " << e << ": default scheme worst " << 100 * a.worst
+                << " %, mean " << 100 * a.mean << " %; overlap scheme worst " << 100 * b.worst << " %, mean "
                 << 100 * b.mean << " %\n";
       EXPECT_LT(a.worst, 0.005) << "kt " << kt << ", e " << e;
-      if (e <= 0.5) {
-        EXPECT_GT(b.worst, 0.02) << "the velocity scheme should err at this step (kt " << kt << ")";
-      }
+      EXPECT_LT(b.worst, 0.005) << "kt " << kt << ", e " << e;
     }
   }
+}
+
+// The default scheme is second order: halving the step divides the worst restitution error by
+// about four (the plain force c v_{n-1/2} is first order, a factor of two). The coarse step
+// shows that the impacts resolve the error at all.
+TEST(ContactDamping, RestitutionErrorIsSecondOrder) {
+  SimConfig config = linear_config(1e5, 1e5, 0.0, 1.0);
+  std::vector<double> worst;
+  for (const double f : {0.4, 0.2, 0.1}) {
+    config.time.dt_fraction = f;
+    worst.push_back(restitution_error(config, 0.3).worst);
+    std::cout << "[restitution order] dt_fraction " << f << ": worst " << 100 * worst.back() << " %\n";
+  }
+  EXPECT_GT(worst[0], 0.02) << "the coarse step must err measurably";
+  EXPECT_GT(worst[0] / worst[1], 3.0);
+  EXPECT_GT(worst[1] / worst[2], 3.0);
 }
 
 // Undamped contacts do not see the damping scheme at all.

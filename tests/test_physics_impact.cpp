@@ -69,12 +69,10 @@ ImpactResult two_sphere_impact(const SimConfig& config, double r1, double r2, do
 // 465, or Tsuji et al., Powder Technol. 71 (1992) 239):
 //   t_c = pi / omega_d,   omega_d = sqrt(k/m* - (c / 2m*)^2),
 //   e   = exp(-(c / 2m*) t_c) = exp(-beta pi / sqrt(1 - beta^2)), exactly the configured e.
-// Time step: with the dashpot applied as c v at each step (contact.damping_scheme = velocity,
-// the default) the restitution error is of first order in dt (the force jumps at touch and
-// separation); the overlap scheme removes that for impacts (tests/test_contact_damping.cpp
-// tests it at the default step). This test is about the closed form itself, so it runs at dt_fraction = 0.002 (omega_0
-// dt ~ 2e-3, ~1000 steps per contact), where either scheme is far inside the tolerances
-// (0.5 % for e, 1 % for t_c).
+// Time step: this test is about the closed form itself, so it runs at dt_fraction = 0.002
+// (omega_0 dt ~ 2e-3, ~1000 steps per contact), far inside the tolerances (0.5 % for e, 1 % for
+// t_c) for either dashpot scheme; tests/test_contact_damping.cpp checks the restitution at the
+// default step and its order in dt.
 TEST(PhysicsImpact, LinearRestitutionAndDuration) {
   const double kn = 1e5, r1 = 0.5, r2 = 0.3, v = 1.0;
   const double m1 = sphere_mass(1.0, r1), m2 = sphere_mass(1.0, r2), meff = m1 * m2 / (m1 + m2);

@@ -63,8 +63,9 @@ struct ImpactCase {
   double tc, peak;  // closed-form duration and peak overlap (peak 0: not compared)
 };
 
-// scheme: contact.damping_scheme ("velocity", the default force c v at the step, or "overlap",
-// the dashpot impulse of each step); the law column names the second "linear_overlap".
+// scheme: contact.damping_scheme ("velocity", the default dashpot force at the step with its
+// touch and release shares, or "overlap", the dashpot impulse of each step from the overlaps);
+// the law column names the second "linear_overlap".
 ImpactCase linear_case(double e, const std::string& scheme = "velocity") {
   SimConfig c;
   c.contact.damping_scheme = scheme;
@@ -137,6 +138,9 @@ ImpactOutcome impact(const SimConfig& config, double dt, double phase) {
     g_prev = g;
     t_prev = t;
   }
+  // The first step apart still carries the dashpot's share of that step (StepDashpot in
+  // lib/contact/damping.hpp), half of it in the kick of the next step.
+  if (t_sep >= 0) sim.step();
   const double seconds = seconds_since(start), cpu = cpu_seconds() - cpu0;
   if (t_sep < 0) throw std::runtime_error("impact: the spheres never separated");
   return {(p.velocity[b] - p.velocity[a]).x() / kSpeed, t_sep - t_touch, peak, seconds, cpu};
@@ -154,7 +158,7 @@ struct ErrorStats {
 
 void run_impacts(const std::vector<double>& fractions, int phases, int repeats, std::ostream& csv) {
   std::vector<ImpactCase> cases;
-  for (double e : {0.3, 0.7, 1.0}) cases.push_back(linear_case(e));
+  for (double e : {0.3, 0.5, 0.7, 0.9, 1.0}) cases.push_back(linear_case(e));
   for (double e : {0.3, 0.5, 0.7, 0.9}) cases.push_back(linear_case(e, "overlap"));
   cases.push_back(hertz_case());
   csv << "law,e,dt_fraction,dt,steps_per_contact,phases,tc_theory,e_mean,e_err_mean,e_err_rms,e_err_max,"

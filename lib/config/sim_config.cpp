@@ -31,9 +31,10 @@ void SimConfig::register_keys(ConfigSchema& s) {
   s.add("contact.restitution", &contact.restitution,
         "normal coefficient of restitution (1 = no contact damping)", Range{0.0, 1.0, true});
   s.add("contact.damping_scheme", &contact.damping_scheme,
-        "how a step applies the normal dashpot: velocity (c times the closing speed; restitution first order in dt) "
-        "or overlap (its impulse from the overlap change across the step: restitution of binary impacts within 0.5 % "
-        "at the default step, but enduring contacts in a packing are softened by about beta omega_n dt)",
+        "how a step applies the normal dashpot: velocity (c times the normal velocity predicted at the step, with the "
+        "shares of a contact's first and last windows; restitution second order in dt, within 0.25 % at the default "
+        "step) or overlap (its impulse from the overlap change across the step: as accurate for binary impacts, but "
+        "enduring contacts in a packing are softened by about beta omega_n dt)",
         {"velocity", "overlap"});
   s.add("contact.tangential_damping", &contact.tangential_damping,
         "damping ratio zeta_t of a dashpot beside the tangential spring, c_t = 2 zeta_t sqrt(k_t m*) (0 = none; "

@@ -26,6 +26,14 @@ struct ContactLaw {
     return {tr.force_on_i - fn * g.normal, fn, tr.force_on_i};
   }
 
+  // The normal force (positive: repulsive) on a pair in the first step after its contact
+  // ended (g.overlap <= 0): only a dashpot's share of the step (RestitutionDamping).
+  double release_force(const ContactGeometry& g) const {
+    ContactGeometry last = g;
+    last.overlap = g.overlap + g.normal_velocity * g.dt;  // on the straight line of the drift
+    if (last.overlap <= 0.0) return 0.0;
+    return damping.release_force(g, normal.evaluate(last));
+  }
   // Elastic energy held by a contact in this geometry with this history (normal spring plus
   // tangential spring, 1/2 kt |s|^2, which equals 1/2 |F_t|^2 / kt after the Coulomb cap).
   // Computed on demand (energy budgets), never in the force pass.

@@ -8,6 +8,46 @@
 
 namespace gouge {
 
+// The dashpot force c d' of one velocity-Verlet step (the default scheme), second order in dt.
+//
+// Velocity Verlet applies the force of step n over the window from half a step before to half
+// a step after it. Three first-order errors of the plain force -c v_{n-1/2} are removed:
+//  - Lag: the half-step velocity is half a step old. The velocity at the step is predicted as
+//    v_{n-1/2} + dt/2 F_{n-1} / m from each sphere's whole force of the last step
+//    (g.step_normal_velocity), plus half a step of this pair's own change of elastic force
+//    (k times the overlap's rise over the step), which for an impact is most of what the
+//    centred (v_{n-1/2} + v_{n+1/2}) / 2 adds. A contact at rest feels no damping.
+//  - Touch: the spheres touch only for part of the window of the first step and part of the
+//    window before it, whose step did not touch. With the overlap on a straight line between
+//    steps (d_{n-1} = d_n + v dt, exact for the drift), the two windows hold the contact for
+//    1/2 + d_n / (d_n - d_{n-1}) of a step, which the first step applies.
+//  - Release: likewise the last step's window is in contact only until the overlap reaches 0,
+//    and the window after it, whose step no longer touches, for the rest. The first step apart
+//    (release()) knows the last overlap exactly, d_{n-1} = d_n + v dt, and applies the
+//    difference, d_{n-1} / (d_{n-1} - d_n) - 1/2 of a step (negative when the last window was
+//    over-counted): a dashpot force on spheres that no longer touch, central, no torque.
+// The plain force errs by up to c |v| dt / 2 at each end, up to 5 % in the restitution at the
+// default step; deep and resting contacts see only the predicted velocity.
+struct StepDashpot {
+  // The centred velocity for an overlap that rose by `rise` over the step (elastic force 0
+  // while apart: rise = max(d_n, 0) - max(d_{n-1}, 0)).
+  static double centred_velocity(const ContactGeometry& g, double stiffness, double rise) {
+    return g.step_normal_velocity + 0.5 * g.dt * g.inverse_mass_sum * stiffness * rise;
+  }
+  static double force(const ContactGeometry& g, const NormalResponse& nr, double c) {
+    const double d = g.overlap, before = d + g.normal_velocity * g.dt;
+    const double v = centred_velocity(g, nr.tangent_stiffness, d - std::max(before, 0.0));
+    if (before >= 0.0) return -c * v;
+    return c * d / g.dt - 0.5 * c * v;  // touch: c (d_n - 0) exactly, then half a window
+  }
+  // g: the geometry of the first step apart (overlap <= 0), c as at the last overlap.
+  static double release(const ContactGeometry& g, double c) {
+    const double d = g.overlap, before = d + g.normal_velocity * g.dt;
+    if (before <= 0.0) return 0.0;  // not in contact at the last step along the drift
+    return -c * 0.5 * (before + d) / g.dt;
+  }
+};
+
 // The dashpot impulse of one velocity-Verlet step, from the overlaps at the steps around it.
 //
 // Velocity Verlet applies the force evaluated at step n over the window from half a step
@@ -96,9 +136,19 @@ struct RestitutionDamping {
   double force(const ContactGeometry& g, const NormalResponse& nr) const {
     if (beta == 0.0) return 0.0;
     const double c = coefficient(nr.tangent_stiffness, g.inverse_mass_sum);
-    if (!by_overlap || g.dt == 0.0) return -c * g.normal_velocity;
+    if (g.dt == 0.0) return -c * g.normal_velocity;
+    if (!by_overlap) return StepDashpot::force(g, nr, c);
     return OverlapDashpot::force(g, nr, c);
   }
+  // The damping force (positive: repulsive) on a pair in the first step after its contact
+  // ended (g.overlap <= 0), with nr the normal response at the last overlap; see StepDashpot.
+  double release_force(const ContactGeometry& g, const NormalResponse& nr) const {
+    if (beta == 0.0 || by_overlap || g.dt == 0.0) return 0.0;
+    return StepDashpot::release(g, coefficient(nr.tangent_stiffness, g.inverse_mass_sum));
+  }
+  // Whether release_force() can be non-zero: the engine then keeps the velocities at the step
+  // and evaluates pairs in the step after they separate.
+  bool acts_on_release() const { return beta > 0.0 && !by_overlap; }
 };
 
 }  // namespace gouge

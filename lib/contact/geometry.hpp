@@ -11,6 +11,10 @@ struct ContactGeometry {
   double effective_radius;     // R* = r_i r_j / (r_i + r_j); r_i for a wall
   double inverse_mass_sum;     // 1/m* = 1/m_i + 1/m_j; 1/m_i for a wall or a kinematic partner
   double normal_velocity;      // (v_j - v_i) . n at the contact point; negative while approaching
+  // The same at the step's own time: the half-step velocities plus half a step of last step's
+  // force, the dashpot's velocity (RestitutionDamping). Equal to normal_velocity where no
+  // prediction is made (analysis of a state, undamped laws).
+  double step_normal_velocity;
   Vec3 tangential_velocity;    // tangential part of that relative velocity
   double twist_angle;          // rotation of the contact frame about n during this step (rad)
   double dt;

@@ -63,11 +63,12 @@ struct LaneLaw {
   double damping_factor_beta = 0;  // factor * beta
   double mu_static = 0, mu_dynamic = 0;
 };
-// The lane form has the velocity dashpot and the plain tangential spring only: the overlap
-// dashpot (contact.damping_scheme = overlap) and the tangential dashpot run the scalar law.
+// The lane form has the undamped normal spring and the plain tangential spring only: damped
+// laws (either dashpot scheme, which also acts in the step after a contact ends) and the
+// tangential dashpot run the scalar law.
 template <class Law>
 bool lane_form_covers(const Law& law) {
-  return !(law.damping.by_overlap && law.damping.beta != 0.0) && law.tangential.damping_ratio == 0.0;
+  return law.damping.beta == 0.0 && law.tangential.damping_ratio == 0.0;
 }
 // Only the shipped laws have a lane form (false: run the scalar reference for this law).
 inline bool lane_law(const LinearLaw& law, LaneLaw& out) {

@@ -121,6 +121,7 @@ struct PairContact {
   c.arm_j = rj - 0.5 * g.overlap;
   const Vec3 vrel = (vj - c.arm_j * wj.cross(g.normal)) - (vi + c.arm_i * wi.cross(g.normal));
   g.normal_velocity = vrel.dot(g.normal);
+  g.step_normal_velocity = g.normal_velocity;
   g.tangential_velocity = vrel - g.normal_velocity * g.normal;
   g.radius_i = ri;
   g.radius_j = rj;
@@ -168,6 +169,8 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   select_rotating();
   choose_time_step();
   prepare_kicks();
+  if (std::visit([](const auto& law) { return law.damping.acts_on_release(); }, law_))
+    step_velocity_.assign(n, Vec3::Zero());
   build_neighbors();
   restore_history();
   if (!s_.forces_valid) refresh_forces();
@@ -244,8 +247,10 @@ void Simulation::select_rotating() {
 }
 
 namespace {
-// Steps per damped contact at dt_fraction 1: omega_n dt = 1.5 (0.15 at the default fraction).
-constexpr double kDampedNormalStep = 1.5;
+// The normal mode of a damped contact at dt_fraction 1: omega_n dt = 1.2 (0.12 at the default
+// fraction), where an impact's restitution is within 0.5 % of e for e >= 0.3 with either
+// damping scheme (tests/test_contact_damping.cpp, docs/accuracy.md).
+constexpr double kDampedNormalStep = 1.2;
 }  // namespace
 
 void Simulation::choose_time_step() {
@@ -269,7 +274,7 @@ void Simulation::choose_time_step() {
           const double kn = law.normal.stiffness_bound(r_max, r_max, max_overlap);
           const double kt = law.tangential.stiffness.bound(r_max, r_max, max_overlap);
           omega2 = std::max(2.0 * kn, (rotating ? 7.0 : 2.0) * kt) / m_min;
-          if (law.damping.beta > 0.0 && law.damping.by_overlap) omega2_damped_normal = 2.0 * kn / m_min;
+          if (law.damping.beta > 0.0) omega2_damped_normal = 2.0 * kn / m_min;
         },
         law_);
   }
@@ -289,10 +294,9 @@ void Simulation::choose_time_step() {
     if (!std::isfinite(critical_dt_))
       throw UsageError("time.dt must be given: nothing in the scene sets a critical time step");
     dt_ = t.dt_fraction * critical_dt_;
-    // With the overlap dashpot an impact's restitution is within 0.5 % of the closed form for
-    // omega_n dt <= 0.15 (lib/contact/damping.hpp, tests/test_contact_damping.cpp): the default
-    // fraction 0.1 gives that when the tangential mode sets the critical step (kt near kn);
-    // otherwise the step resolves the normal mode as finely as the fraction asks of 1.5 / omega_n.
+    // With contact damping the step also resolves the normal mode (kDampedNormalStep): the
+    // default fraction 0.1 gives omega_n dt <= 0.12 by itself when the tangential mode sets the
+    // critical step (kt near kn: 0.107); a frictionless or soft-shear scene takes a finer step.
     if (omega2_damped_normal > 0.0)
       dt_ = std::min(dt_, t.dt_fraction * kDampedNormalStep / std::sqrt(omega2_damped_normal));
   }
@@ -385,6 +389,7 @@ void Simulation::restore_history() {
     auto it = by_key.find({wall_contacts_.wall[k], p.id[wall_contacts_.particle[k]]});
     if (it == by_key.end()) continue;
     wall_contacts_.history[k] = s_.wall_contacts[it->second].history;
+    wall_contacts_.touching[k] = 1;  // stored contacts are the touching ones
     wall_used[it->second] = 1;
   }
   for (std::size_t c = 0; c < s_.wall_contacts.size(); ++c)
@@ -405,15 +410,26 @@ template <class Law>
   const Vec3 d = s_.box.min_image(p.position[j] - row.x);
   const double ri = row.r, rj = p.radius[j], rs = ri + rj;
   const double dist2 = d.squaredNorm();
+  const auto geometry = [&] {
+    PairContact c = pair_contact(d, std::sqrt(dist2), ri, rj, row.v, row.w, p.velocity[j],
+                                 p.angular_velocity[j], row.inv_m + inv_mass_[j], spring_dt);
+    if (!step_velocity_.empty()) c.g.step_normal_velocity = (step_velocity_[j] - row.u).dot(c.g.normal);
+    return c;
+  };
   if (dist2 >= rs * rs) {
-    if (pairs_.touching[k]) {
-      pairs_.touching[k] = 0;
-      pairs_.history[k] = TangentialHistory{};
-    }
-    return false;
+    if (!pairs_.touching[k]) return false;
+    pairs_.touching[k] = 0;
+    pairs_.history[k] = TangentialHistory{};
+    if (step_velocity_.empty()) return false;
+    // Just separated: the dashpot's share of this step (StepDashpot), central, no torque.
+    const ContactGeometry g = geometry().g;
+    out.force_on_i = -law.release_force(g) * g.normal;
+    out.torque_on_i = out.torque_on_j = Vec3::Zero();
+    out.overlap_fraction = 0.0;
+    released_[k] = 1;
+    return true;
   }
-  const PairContact c = pair_contact(d, std::sqrt(dist2), ri, rj, row.v, row.w, p.velocity[j],
-                                     p.angular_velocity[j], row.inv_m + inv_mass_[j], spring_dt);
+  const PairContact c = geometry();
   const ContactGeometry& g = c.g;
   const double ai = c.arm_i, aj = c.arm_j;
   const ContactForce cf = law.evaluate(g, pairs_.history[k]);
@@ -441,6 +457,9 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   double best = 0.0;
   Index best_pair = -1;
+  // Pairs that separated in this pass but still carry a dashpot force (evaluate_pair).
+  if (!step_velocity_.empty()) released_.assign(pairs_.partner.size(), 0);
+  const auto was_released = [&](Index k) { return !released_.empty() && released_[k]; };
   const auto pass = [&] {
 #ifdef _OPENMP
     const int member = omp_get_thread_num(), team = omp_get_num_threads();
@@ -485,7 +504,7 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
         for (Index r = pairs_.reverse_start[i]; r < pairs_.reverse_start[i + 1]; ++r) {
           const Index k = pairs_.reverse_pair[r];
           if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
-          if (!pairs_.touching[k]) continue;
+          if (!pairs_.touching[k] && !was_released(k)) continue;
           f -= pairs_.force_on_i[k];
           tq += pairs_.torque_on_j[k];
         }
@@ -497,7 +516,7 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
         for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
           const Index j = pairs_.partner[k];
           if (j >= b) {  // evaluated above
-            if (!pairs_.touching[k]) continue;
+            if (!pairs_.touching[k] && !was_released(k)) continue;
             p.force[i] += pairs_.force_on_i[k];
             p.torque[i] += pairs_.torque_on_i[k];
             continue;
@@ -697,25 +716,37 @@ void Simulation::wall_pass(const Law& law, double spring_dt) {
     const Index i = wall_contacts_.particle[k];
     const double ri = p.radius[i];
     const double gap = (p.position[i] - w.point).dot(w.normal);
-    if (gap >= ri) {
+    const bool was_touching = wall_contacts_.touching[k];
+    if (gap >= ri && !(was_touching && !step_velocity_.empty())) {
       wall_contacts_.history[k] = TangentialHistory{};
       wall_contacts_.normal_force[k] = 0.0;
       wall_contacts_.touching[k] = 0;
       continue;
     }
-    wall_contacts_.touching[k] = 1;
     ContactGeometry g;
     g.normal = -w.normal;
     g.overlap = ri - gap;
     const double arm = gap;  // the contact point lies on the wall plane
     const Vec3 vrel = w.velocity - (p.velocity[i] + arm * p.angular_velocity[i].cross(g.normal));
     g.normal_velocity = vrel.dot(g.normal);
+    g.step_normal_velocity =
+        step_velocity_.empty() ? g.normal_velocity : (w.velocity - step_velocity_[i]).dot(g.normal);
     g.tangential_velocity = vrel - g.normal_velocity * g.normal;
     g.radius_i = g.radius_j = ri;
     g.effective_radius = ri;
     g.inverse_mass_sum = inv_mass_[i];
     g.twist_angle = 0.0;  // the wall does not turn
     g.dt = spring_dt;
+    if (gap >= ri) {  // just separated: the dashpot's share of this step (StepDashpot)
+      wall_contacts_.history[k] = TangentialHistory{};
+      wall_contacts_.touching[k] = 0;
+      wall_contacts_.normal_force[k] = 0.0;
+      const Vec3 f = -law.release_force(g) * g.normal;
+      p.force[i] += f;
+      w.force -= f;
+      continue;
+    }
+    wall_contacts_.touching[k] = 1;
     const ContactForce cf = law.evaluate(g, wall_contacts_.history[k]);
     p.force[i] += cf.force_on_i;
     p.torque[i] += arm * g.normal.cross(cf.tangential_force);
@@ -809,12 +840,14 @@ void Simulation::step() {
   double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const std::vector<Vec3>& reference = pairs_.reference_positions();
   const bool have_reference = reference.size() == p.size();
+  const bool predict_velocity = !step_velocity_.empty();
   // Inlined into both loops (a call per particle would pass escaped and moved2 through memory).
   const auto advance = [&](Index i, Index& escaped, double& moved2) __attribute__((always_inline)) {
     if (!p.is_kinematic(i)) {
       p.velocity[i] += velocity_kick_[i] * p.force[i];
       if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
     }
+    if (predict_velocity) step_velocity_[i] = p.velocity[i] + velocity_kick_[i] * p.force[i];
     p.position[i] += dt * p.velocity[i];
     if (!lane_rotations && advance_orientation_[i]) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
     s_.box.wrap(p.position[i], p.image[i]);

@@ -110,12 +110,13 @@ class Simulation {
   // The row particle's data, loaded once per row: the compiler cannot keep it in registers
   // across the pair loop's stores by itself (they might alias).
   struct RowParticle {
-    Vec3 x, v, w;
+    Vec3 x, v, w, u;  // u: step_velocity_ (v where that is not kept)
     double r, inv_m;
   };
   RowParticle row_particle(Index i) const {
     const Particles& p = s_.particles;
-    return {p.position[i], p.velocity[i], p.angular_velocity[i], p.radius[i], inv_mass_[i]};
+    return {p.position[i], p.velocity[i], p.angular_velocity[i],
+            step_velocity_.empty() ? p.velocity[i] : step_velocity_[i], p.radius[i], inv_mass_[i]};
   }
   template <class Law>
   bool evaluate_pair(const Law& law, const RowParticle& row, Index k, double spring_dt, PairContribution& out);
@@ -141,6 +142,10 @@ class Simulation {
   std::vector<std::uint8_t> advance_spin_, advance_orientation_;
   std::vector<Index> orientation_rows_;  // the rows where advance_orientation_ is set, ascending
   std::vector<double> velocity_kick_, spin_kick_;  // dt/2 / m (0 if kinematic), dt/2 / I where spin advances
+  // Velocities at the step's time, v_{n-1/2} + dt/2 F_{n-1} / m, for the contact dashpot
+  // (lib/contact/damping.hpp); kept only when the law damps contacts.
+  std::vector<Vec3> step_velocity_;
+  std::vector<std::uint8_t> released_;  // per candidate pair, this pass: separated, dashpot force stored
   std::vector<Vec3> wall_point_at_build_;
   std::vector<Index> row_block_;  // thread t owns rows [row_block_[t], row_block_[t+1])
   // Which code evaluates the pair law and the bonds: the scalar reference (the law itself, one

@@ -8,7 +8,7 @@ set -euo pipefail
 "$PYTHON" "$EXAMPLES/bonded_pack_scene.py" --out scene.h5 >/dev/null
 # Let the packing fall onto the sliding base first, so the checkpoint holds real history.
 # Settings given on the command line here must travel on through /parameters.
-"$BIN/shear" -q --in scene.h5 --out start.h5 --steps 2500 --time.dt_fraction 0.08 --damping.viscous 0.5
+"$BIN/shear" -q --in scene.h5 --out start.h5 --steps 3500 --time.dt_fraction 0.08 --damping.viscous 0.5
 "$BIN/shear" -q --in start.h5 --out straight.h5 --steps 1000
 "$BIN/shear" -q --in start.h5 --out mid.h5 --steps 500
 "$BIN/shear" -q --in mid.h5 --out restarted.h5 --steps 500
@@ -54,8 +54,8 @@ with h5py.File("straight.h5", "r") as a, h5py.File("restarted.h5", "r") as b:
         stored = b["parameters"].attrs[key]
         if (stored.decode() if isinstance(stored, bytes) else str(stored)) != value:
             failures.append(f"restarted.h5 /parameters {key} = {stored!r}, expected {value}")
-    if int(a["gouge/state"].attrs["step"]) != 3500:
-        failures.append(f"straight run ends at step {a['gouge/state'].attrs['step']}, expected 3500")
+    if int(a["gouge/state"].attrs["step"]) != 4500:
+        failures.append(f"straight run ends at step {a['gouge/state'].attrs['step']}, expected 4500")
 
 if failures:
     print("\n".join("FAIL: " + m for m in failures))

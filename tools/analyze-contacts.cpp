@@ -4,18 +4,19 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "analysis/contact_network.hpp"
 #include "analysis/contact_statistics.hpp"
-#include "cli/file_guard.hpp"
 #include "cli/frontend.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "io/checkpoint.hpp"
 #include "io/network_file.hpp"
 #include "io/xdmf.hpp"
-#include "io/text_file.hpp"
+#include "io/temporary_file.hpp"
+#include "cli/signals.hpp"
 
 using namespace gouge;
 
@@ -64,47 +65,47 @@ std::string bin_name(double lo, double hi) {
   return buf;
 }
 
-void write_csv(const std::string& path, const std::vector<Frame>& frames, const ContactStatisticsSettings& cs,
-               const std::string& groups, const Provenance& prov) {
-  write_text_file(path, [&](std::ostream& out) {
-    out << "# analyze-contacts: contact statistics per frame of the spheres in groups '" << groups << "'\n";
-    out << "# a contact: two spheres overlapping at the frame's positions, at least one in the groups;\n";
-    out << "# coordination = selected ends / selected spheres; rattlers: selected spheres with fewer than "
-        << cs.rattler_below << " contacts, removed repeatedly;\n";
-    out << "# weak: fn < mean fn, strong: fn >= mean fn; p_a_b: probability density of fn / mean fn in [a, b);\n";
-    out << "# tail_rate: beta of P(f) ~ exp(-beta f) for f = fn / mean fn >= " << cs.tail_from
-        << " (maximum likelihood, 0 with fewer than 10 contacts there)\n";
-    out << "# units:";
-    for (const Column& c : columns()) out << " " << c.name << " [" << c.unit << "];";
-    out << " p_* [1]; " << units::kSystemName << "\n";
-    std::istringstream text(prov.text());
-    for (std::string line; std::getline(text, line);) out << "# " << line << "\n";
-    out << "file";
-    for (const Column& c : columns()) out << "," << c.name;
-    const double w = cs.histogram_max / cs.histogram_bins;
-    for (int b = 0; b < cs.histogram_bins; ++b) out << "," << bin_name(b * w, (b + 1) * w);
-    out << "\n";
-    char buf[40];
-    for (const Frame& f : frames) {
-      out << f.path;
-      for (const Column& c : columns()) {
-        std::snprintf(buf, sizeof buf, "%.10g", c.get(f));
-        out << "," << buf;
-      }
-      for (double h : f.stats.histogram) {
-        std::snprintf(buf, sizeof buf, "%.6g", h);
-        out << "," << buf;
-      }
-      out << "\n";
+std::string csv_text(const std::vector<Frame>& frames, const ContactStatisticsSettings& cs, const std::string& groups,
+                     const Provenance& prov) {
+  std::ostringstream out;
+  out << "# analyze-contacts: contact statistics per frame of the spheres in groups '" << groups << "'\n";
+  out << "# a contact: two spheres overlapping at the frame's positions, at least one in the groups;\n";
+  out << "# coordination = selected ends / selected spheres; rattlers: selected spheres with fewer than "
+      << cs.rattler_below << " contacts, removed repeatedly;\n";
+  out << "# weak: fn < mean fn, strong: fn >= mean fn; p_a_b: probability density of fn / mean fn in [a, b);\n";
+  out << "# tail_rate: beta of P(f) ~ exp(-beta f) for f = fn / mean fn >= " << cs.tail_from
+      << " (maximum likelihood, 0 with fewer than 10 contacts there)\n";
+  out << "# units:";
+  for (const Column& c : columns()) out << " " << c.name << " [" << c.unit << "];";
+  out << " p_* [1]; " << units::kSystemName << "\n";
+  std::istringstream text(prov.text());
+  for (std::string line; std::getline(text, line);) out << "# " << line << "\n";
+  out << "file";
+  for (const Column& c : columns()) out << "," << c.name;
+  const double w = cs.histogram_max / cs.histogram_bins;
+  for (int b = 0; b < cs.histogram_bins; ++b) out << "," << bin_name(b * w, (b + 1) * w);
+  out << "\n";
+  char buf[40];
+  for (const Frame& f : frames) {
+    out << f.path;
+    for (const Column& c : columns()) {
+      std::snprintf(buf, sizeof buf, "%.10g", c.get(f));
+      out << "," << buf;
     }
-  });
+    for (double h : f.stats.histogram) {
+      std::snprintf(buf, sizeof buf, "%.6g", h);
+      out << "," << buf;
+    }
+    out << "\n";
+  }
+  return out.str();
 }
 
-void write_h5(const std::string& path, const std::vector<Frame>& frames, const ContactStatisticsSettings& cs,
-              const std::string& groups, const Provenance& prov) {
+std::string h5_table(const std::string& path, const std::vector<Frame>& frames, const ContactStatisticsSettings& cs,
+                     const std::string& groups, const Provenance& prov) {
   const hsize_t n = frames.size(), bins = cs.histogram_bins;
   const std::string g = "/contact_statistics";
-  write_atomically(path, [&](const h5::File& f) {
+  return h5_image(path, [&](const h5::File& f) {
     write_h5md_header(f, prov);
     for (const Column& c : columns()) {
       std::vector<double> v;
@@ -155,7 +156,7 @@ int main(int argc, char** argv) {
   long bins = cs.histogram_bins;
   auto& s = fe.schema();
   config.register_keys(s);
-  s.add_inputs("in", &inputs, "input checkpoints (HDF5), one or more: --in A.h5 B.h5 ...");
+  s.add_inputs("in", &inputs, "input checkpoints (HDF5), one or more: --in A.h5 B.h5 ...", xdmf_sidecar_of);
   s.add_output("out", &out, "statistics table per frame: .csv or .h5");
   s.add_output("network", &network, "contact network output of a single frame (HDF5, with an .xdmf sidecar)",
                xdmf_sidecar_of);
@@ -171,16 +172,12 @@ int main(int argc, char** argv) {
     if (!network.empty() && inputs.size() > 1) throw UsageError("--network takes a single --in frame");
     if (!out.empty() && !ends_with(out, ".csv") && !ends_with(out, ".h5"))
       throw UsageError("--out " + out + ": the table is written as .csv or .h5");
-    {  // an input's XDMF sidecar belongs to it: no output may replace it either
-      std::vector<FileUse> read, written;
-      declared_file_uses(s, read, written);
-      for (const auto& i : inputs) read.push_back({"--in (its .xdmf sidecar)", xdmf_path_for(i)});
-      check_file_uses(read, written);
-    }
     cs.histogram_bins = static_cast<int>(bins);
     Provenance prov = inv.provenance();
     std::vector<Frame> frames;
+    std::optional<ContactNetwork> net;  // written with the table, at the end: together or not at all
     for (const std::string& path : inputs) {
+      if (stop_requested()) throw Interrupted(stop_signal());
       LoadedCheckpoint loaded = read_checkpoint(path);
       inv.apply_base_known(loaded.parameters, path);  // scene, drive, servo and slip keys do not concern it
       if (inv.stop_after_print_config()) return;
@@ -196,13 +193,7 @@ int main(int argc, char** argv) {
                       "%.6g, sliding %.4f\n",
                       path.c_str(), sim.state().time, st.contacts, st.coordination, st.coordination_no_rattlers,
                       st.rattlers, st.weak, st.strong, st.mean_fn, st.sliding_fraction);
-        if (!network.empty()) {
-          const ContactNetwork net = contact_network(sim, split_groups(groups), contacts);
-          prov.add_parent(path);
-          write_contact_network(network, net, prov);
-          if (!inv.quiet()) std::printf("wrote %s and %s\n", network.c_str(), xdmf_path_for(network).c_str());
-          continue;
-        }
+        if (!network.empty()) net = contact_network(sim, split_groups(groups), contacts);
       } catch (const UsageError&) {
         throw;
       } catch (const Error& e) {
@@ -210,11 +201,14 @@ int main(int argc, char** argv) {
       }
       prov.add_parent(path);
     }
-    if (out.empty()) return;
-    if (ends_with(out, ".csv"))
-      write_csv(out, frames, cs, groups, prov);
-    else
-      write_h5(out, frames, cs, groups, prov);
-    if (!inv.quiet()) std::printf("wrote %s (%zu frames)\n", out.c_str(), frames.size());
+    if (stop_requested()) throw Interrupted(stop_signal());
+    // Written outside the frames' try: a full disk is not the input's fault.
+    PendingOutputs written;
+    if (net) add_contact_network(written, network, *net, prov);
+    if (!out.empty())
+      written.add(out, ends_with(out, ".csv") ? csv_text(frames, cs, groups, prov) : h5_table(out, frames, cs, groups, prov));
+    written.publish();
+    if (net && !inv.quiet()) std::printf("wrote %s and %s\n", network.c_str(), xdmf_path_for(network).c_str());
+    if (!out.empty() && !inv.quiet()) std::printf("wrote %s (%zu frames)\n", out.c_str(), frames.size());
   });
 }

@@ -6,7 +6,6 @@
 #include "core/units.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
-#include "io/text_file.hpp"
 #include "protocol/modulus_probe.hpp"
 #include "scene/gouge_scene.hpp"
 
@@ -37,7 +36,7 @@ int main(int argc, char** argv) {
   config.register_keys(s);
   scene.register_keys(s);
   probe.register_keys(s);
-  s.add_input("in", &in, "input checkpoint (HDF5)");
+  s.add_input("in", &in, "input checkpoint (HDF5)", xdmf_sidecar_of);
   s.add_output("out", &out, "result file (HDF5; root attributes in model units)");
   s.add_output("csv", &csv, "result as CSV (quantity, value, unit, SI value, SI unit)");
   return fe.main(argc, argv, [&](Invocation& inv) {
@@ -52,6 +51,8 @@ int main(int argc, char** argv) {
         return run_modulus_probe(sim, scene, probe, !inv.quiet());
       } catch (const UsageError&) {
         throw;
+      } catch (const Interrupted&) {
+        throw;  // the user's signal, not the state's fault
       } catch (const Error& e) {
         throw Error(in + ": " + e.what());  // the result belongs to this state: name it
       }
@@ -59,8 +60,7 @@ int main(int argc, char** argv) {
     for (const std::string& w : r.warnings) std::fprintf(stderr, "probe-modulus: warning: %s: %s\n", in.c_str(), w.c_str());
     Provenance prov = inv.provenance();
     prov.add_parent(in);
-    if (!csv.empty()) write_text_file(csv, [&](std::ostream& o) { write_modulus_csv(o, r, probe, prov); });
-    if (!out.empty()) write_modulus_result(out, r, probe, prov);
+    write_modulus_outputs(out, csv, r, probe, prov);
     using namespace units;
     std::printf(
         "%s: K %.4g (%.3g GPa), G %.4g (%.3g GPa), rho %.4g (%.4g kg/m^3), c %.4g L0/t0 (%.3g m/s); relaxation fn "

@@ -1,5 +1,7 @@
 #include "analysis/series.hpp"
 
+#include <cmath>
+
 #include "config/units.hpp"
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
@@ -63,12 +65,19 @@ void TimeSeries::take_rows_of(const TimeSeries& stored, const std::string& path)
 
 void TimeSeries::write(const std::string& path, const Provenance& provenance,
                        const std::function<void(const h5::File&)>& extra) const {
-  write_atomically(path, [&](const h5::File& f) {
-    write_h5md_header(f, provenance);
-    write_observables(f);
-    provenance.write(f);
-    if (extra) extra(f);
-  });
+  PendingOutputs out;
+  add_to(out, path, provenance, extra);
+  out.publish();
+}
+
+void TimeSeries::add_to(PendingOutputs& out, const std::string& path, const Provenance& provenance,
+                        const std::function<void(const h5::File&)>& extra) const {
+  out.add(path, h5_image(path, [&](const h5::File& f) {
+            write_h5md_header(f, provenance);
+            write_observables(f);
+            provenance.write(f);
+            if (extra) extra(f);
+          }));
 }
 
 void TimeSeries::write_observables(const h5::File& f) const {
@@ -88,6 +97,16 @@ TimeSeries TimeSeries::read(const std::string& path) {
   return read_observables(f, path);
 }
 
+namespace {
+// Equal sample for sample, NaN included (a damaged time is reported by the caller's checks).
+bool same_clock(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!(a[k] == b[k]) && !(std::isnan(a[k]) && std::isnan(b[k]))) return false;
+  return true;
+}
+}  // namespace
+
 TimeSeries TimeSeries::read_observables(const h5::File& f, const std::string& path) {
   if (!h5::exists(f, "/observables")) throw Error(path + ": no /observables group (not a time series)");
   std::vector<SeriesColumn> stored;
@@ -97,11 +116,17 @@ TimeSeries TimeSeries::read_observables(const h5::File& f, const std::string& pa
   for (std::size_t c = 0; c < ts.names.size(); ++c) {
     const std::string g = "/observables/" + ts.names[c];
     ts.columns[c] = h5::read_doubles(f, g + "/value", {0});
-    if (c == 0) {
-      ts.time = h5::read_doubles(f, g + "/time", {ts.columns[0].size()});
-      ts.step = h5::read_ints(f, g + "/step", {ts.columns[0].size()});
-    } else if (ts.columns[c].size() != ts.time.size()) {
+    if (c > 0 && ts.columns[c].size() != ts.time.size())
       throw Error(path + ": observable " + ts.names[c] + " has a different length");
+    // Every observable keeps its own time and step (H5MD); the table has one clock, so each
+    // must equal the first's: a reader of mu must not be handed another column's time.
+    std::vector<double> time = h5::read_doubles(f, g + "/time", {ts.columns[c].size()});
+    std::vector<std::int64_t> step = h5::read_ints(f, g + "/step", {ts.columns[c].size()});
+    if (c == 0) {
+      ts.time = std::move(time);
+      ts.step = std::move(step);
+    } else if (!same_clock(time, ts.time) || step != ts.step) {
+      throw Error(path + ": observable " + ts.names[c] + " has another time or step than " + ts.names[0]);
     }
   }
   return ts;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "io/provenance.hpp"
+#include "io/temporary_file.hpp"
 
 namespace gouge {
 
@@ -32,6 +33,9 @@ struct TimeSeries {
   // Atomic; extra writes further groups (slip events, say) into the same file.
   void write(const std::string& path, const Provenance& provenance,
              const std::function<void(const h5::File&)>& extra = {}) const;
+  // The same file added to a set the caller publishes together (a run's end state and series).
+  void add_to(PendingOutputs& out, const std::string& path, const Provenance& provenance,
+              const std::function<void(const h5::File&)>& extra = {}) const;
   static TimeSeries read(const std::string& path);
   // The /observables groups alone, in an open file (a rolling restart carries the series so far).
   void write_observables(const h5::File& f) const;

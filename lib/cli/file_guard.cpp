@@ -96,9 +96,13 @@ void check_file_uses(const std::vector<FileUse>& inputs, const std::vector<FileU
   for (const auto& o : out) {
     check_writable_place(o);
     for (const auto& i : in)
-      if (same_file(o, i))
-        throw UsageError(o.use->path + ": " + o.use->option + " would write over the input " + i.use->option + " " +
-                         i.use->path + " (inputs are never overwritten)");
+      if (same_file(o, i)) {
+        // A numbered family is named by the member that is the input, not by its pattern.
+        const std::string& named = o.use->pattern ? i.use->path : o.use->path;
+        const std::string family = o.use->pattern ? " (" + o.use->path + ")" : "";
+        throw UsageError(named + ": " + o.use->option + family + " would write over the input " + i.use->option +
+                         " " + i.use->path + " (inputs are never overwritten)");
+      }
   }
   for (std::size_t a = 0; a < out.size(); ++a)
     for (std::size_t b = a + 1; b < out.size(); ++b)
@@ -119,6 +123,8 @@ void declared_file_uses(const ConfigSchema& schema, std::vector<FileUse>& inputs
     for (const std::string& path : e.paths()) {
       if (e.role == FileRole::input) {
         inputs.push_back({option, path});
+        for (const auto& derive : e.derived)
+          for (const auto& d : derive(path)) inputs.push_back({option + " (its sidecar)", d.path, d.pattern});
         continue;
       }
       outputs.push_back({option, path});

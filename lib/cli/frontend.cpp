@@ -269,6 +269,12 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
     Invocation inv(tool_, schema_, args, values, cli.count("quiet") > 0, print_config, config_path);
     if (!print_config) inv.check_files();
     body(inv);
+    // A signal that no loop of the tool saw (it came while the last outputs were written, or
+    // the tool has none): still not a success, so that make stops.
+    if (!rethrow_ && stop_requested()) {
+      std::cerr << tool_ << ": stopped by signal " << stop_signal() << " as it finished (its outputs are complete)\n";
+      return 128 + stop_signal();
+    }
     return 0;
   } catch (const Interrupted& e) {
     if (rethrow_) throw;

@@ -141,16 +141,20 @@ void ConfigSchema::add_rule(std::vector<std::string> keys, std::function<void()>
   rules_.push_back({std::move(keys), std::move(check)});
 }
 
-void ConfigSchema::add_input(const std::string& key, std::string* target, const std::string& help) {
+void ConfigSchema::add_input(const std::string& key, std::string* target, const std::string& help,
+                             DeriveOutputs companions) {
   add(key, target, help, {}, false);
   entries_.back().role = FileRole::input;
   entries_.back().paths = [target] { return target->empty() ? std::vector<std::string>{} : std::vector<std::string>{*target}; };
+  if (companions) entries_.back().derived.push_back(std::move(companions));
 }
 
-void ConfigSchema::add_inputs(const std::string& key, std::vector<std::string>* target, const std::string& help) {
+void ConfigSchema::add_inputs(const std::string& key, std::vector<std::string>* target, const std::string& help,
+                              DeriveOutputs companions) {
   add(key, target, help, false);
   entries_.back().role = FileRole::input;
   entries_.back().paths = [target] { return *target; };
+  if (companions) entries_.back().derived.push_back(std::move(companions));
 }
 
 void ConfigSchema::add_output(const std::string& key, std::string* target, const std::string& help,

@@ -42,7 +42,7 @@ class ConfigSchema {
     std::function<std::string()> get;
     bool multiple = false;  // a list: several values after one option (files, say)
     FileRole role = FileRole::none;
-    std::vector<DeriveOutputs> derived;  // outputs only: further files named after this one
+    std::vector<DeriveOutputs> derived;  // further files named after this one (an input's companions)
     std::string unit;                    // model unit of the value ("" for none), from config/units
     std::function<std::vector<std::string>()> paths;  // files: the names given (none when empty)
   };
@@ -61,9 +61,13 @@ class ConfigSchema {
   void add(const std::string& key, std::vector<std::string>* target, const std::string& help,
            bool persistent = false);
   // A file the tool reads (never written over by any output of the same command).
-  void add_input(const std::string& key, std::string* target, const std::string& help);
+  // `companions` names files that belong to it and are protected as it is (a checkpoint's
+  // XDMF sidecar: replacing it would leave the checkpoint without its ParaView view).
+  void add_input(const std::string& key, std::string* target, const std::string& help,
+                 DeriveOutputs companions = {});
   // Several files the tool reads: `--key A.h5 B.h5 ...`.
-  void add_inputs(const std::string& key, std::vector<std::string>* target, const std::string& help);
+  void add_inputs(const std::string& key, std::vector<std::string>* target, const std::string& help,
+                  DeriveOutputs companions = {});
   // A file the tool writes; `derived` names the files written beside it (evaluated after the
   // command line and --config are applied, so it may read other settings).
   void add_output(const std::string& key, std::string* target, const std::string& help,

@@ -491,12 +491,18 @@ void write_checkpoint(const std::string& path, const State& state,
                       const std::vector<const CheckpointPart*>& parts) {
   // The checkpoint and its sidecar appear together or not at all.
   PendingOutputs out;
+  add_checkpoint(out, path, state, parameters, provenance, parts);
+  out.publish();
+}
+
+void add_checkpoint(PendingOutputs& out, const std::string& path, const State& state,
+                    const std::map<std::string, std::string>& parameters, const Provenance& provenance,
+                    const std::vector<const CheckpointPart*>& parts) {
   out.add(path, h5_image(path, [&](const h5::File& f) {
             write_state(f, state, parameters, provenance);
             for (const auto* part : parts) part->write(f);
           }));
   out.add(xdmf_path_for(path), xdmf_sidecar_text(path, state));
-  out.publish();
 }
 
 LoadedCheckpoint read_checkpoint(const std::string& path, const std::vector<CheckpointPart*>& parts) {

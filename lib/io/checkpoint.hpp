@@ -11,6 +11,7 @@
 #include "engine/state.hpp"
 #include "io/h5.hpp"
 #include "io/provenance.hpp"
+#include "io/temporary_file.hpp"
 
 namespace gouge {
 
@@ -53,6 +54,12 @@ LoadedCheckpoint read_checkpoint(const std::string& path,
 void write_checkpoint(const std::string& path, const State& state,
                       const std::map<std::string, std::string>& parameters, const Provenance& provenance,
                       const std::vector<const CheckpointPart*>& parts = {});
+
+// The same as a part of a larger set of files published together (a run's end state and its
+// series): the checkpoint and its sidecar are added to `out`, which the caller publishes.
+void add_checkpoint(PendingOutputs& out, const std::string& path, const State& state,
+                    const std::map<std::string, std::string>& parameters, const Provenance& provenance,
+                    const std::vector<const CheckpointPart*>& parts = {});
 
 // The H5MD root group (/h5md: version, author, creator, the gouge module) of every output.
 void write_h5md_header(const h5::File& f, const Provenance& provenance);

@@ -8,6 +8,13 @@
 namespace gouge {
 
 void write_contact_network(const std::string& path, const ContactNetwork& net, const Provenance& provenance) {
+  PendingOutputs out;  // the network and its sidecar appear together
+  add_contact_network(out, path, net, provenance);
+  out.publish();
+}
+
+void add_contact_network(PendingOutputs& out, const std::string& path, const ContactNetwork& net,
+                         const Provenance& provenance) {
   const hsize_t c = net.contacts.size();
   std::vector<double> points(6 * c), branch(3 * c), contact_point(3 * c), fn(c), ft(c);
   std::vector<std::int64_t> segments(2 * c), rows(2 * c), ids(2 * c);
@@ -37,7 +44,6 @@ void write_contact_network(const std::string& path, const ContactNetwork& net, c
   for (const auto& g : net.groups) groups += (groups.empty() ? "" : ",") + g;
 
   const std::string g = "/contact_network";
-  PendingOutputs out;  // the network and its sidecar appear together
   out.add(path, h5_image(path, [&](const h5::File& f) {
     write_h5md_header(f, provenance);
 
@@ -62,7 +68,6 @@ void write_contact_network(const std::string& path, const ContactNetwork& net, c
     provenance.write(f);
   }));
   out.add(xdmf_path_for(path), network_xdmf_text(path, c, net.time));
-  out.publish();
 }
 
 }  // namespace gouge

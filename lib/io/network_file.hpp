@@ -6,10 +6,14 @@
 
 #include "analysis/contact_network.hpp"
 #include "io/provenance.hpp"
+#include "io/temporary_file.hpp"
 
 namespace gouge {
 
 // Atomic like every output: a failed write leaves `path` as it was.
 void write_contact_network(const std::string& path, const ContactNetwork& net, const Provenance& provenance);
+// The network and its sidecar added to a set of files the caller publishes together.
+void add_contact_network(PendingOutputs& out, const std::string& path, const ContactNetwork& net,
+                         const Provenance& provenance);
 
 }  // namespace gouge

@@ -21,11 +21,16 @@ TimeSeries read_checked_series(const h5::File& f, const std::string& path) {
   const auto& mu = series.column("mu");
   // mu is undefined (NaN) where the layer lost its load (load_lost = 1); anywhere else NaN is damage.
   const std::vector<double>* lost = series.has_column("load_lost") ? &series.column("load_lost") : nullptr;
+  // The slip detector reads the kinetic energy too (the events' ke_peak).
+  const std::vector<double>* ke =
+      series.has_column("gouge_kinetic_energy") ? &series.column("gouge_kinetic_energy") : nullptr;
   for (std::size_t k = 0; k < series.rows(); ++k) {
     const bool undefined = lost && (*lost)[k] == 1.0 && std::isnan(mu[k]);
     if ((!std::isfinite(mu[k]) && !undefined) || !std::isfinite(series.time[k]))
       throw Error(path + ": mu or time is not finite at sample " + std::to_string(k) +
                   (lost ? " (and the layer had its load there)" : ""));
+    if (ke && !std::isfinite((*ke)[k]))
+      throw Error(path + ": gouge_kinetic_energy is not finite at sample " + std::to_string(k));
     if (k > 0 && !(series.time[k] > series.time[k - 1]))
       throw Error(path + ": time does not increase at sample " + std::to_string(k));
   }

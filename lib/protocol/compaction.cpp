@@ -6,6 +6,7 @@
 #include "cli/signals.hpp"
 #include "core/error.hpp"
 #include "engine/simulation.hpp"
+#include "protocol/run_plan.hpp"
 
 namespace gouge {
 
@@ -44,8 +45,8 @@ CompactedLayer compact_layer(BuiltScene built, const SimConfig& config, const Go
   const std::vector<Index> gouge = group_members(sim.state().particles, groups::kGouge);
   if (gouge.empty()) throw Error("the scene has no gouge spheres to compact");
 
-  const std::int64_t check = std::max<std::int64_t>(1, std::llround(c.check_every / sim.dt()));
-  const std::int64_t last = std::llround(c.max_duration / sim.dt());
+  const std::int64_t check = steps_of(c.check_every, sim.dt(), "pack.check_every");
+  const std::int64_t last = steps_for(c.max_duration, sim.dt(), "pack.max_duration");
   Progress progress(show_progress, 0, last);
   install_stop_handlers();
   int calm_checks = 0;

@@ -1,14 +1,12 @@
 #include "protocol/free_run.hpp"
 
 #include <cstdio>
-#include <filesystem>
 
 #include "analysis/gouge_contacts.hpp"
 #include "cli/progress.hpp"
 #include "cli/signals.hpp"
 #include "config/units.hpp"
 #include "core/error.hpp"
-#include "io/xdmf.hpp"
 
 namespace gouge {
 
@@ -122,7 +120,7 @@ FreeRunResult FreeRun::run(bool show_progress) {
   // k counts steps from the start of the run (not of this process), as in a shearing run.
   const std::int64_t total = plan_.end_step - plan_.first_step;
   const std::int64_t resumed_at = sim.state().step - plan_.first_step;
-  const std::int64_t sample_every = steps_of(output_.series_every, dt);
+  const std::int64_t sample_every = steps_of(output_.series_every, dt, "output.series_every");
   const CheckpointSchedule schedule(output_, dt, sim.state().time, resumed_at, total);
   const std::string stem = output_stem(files_.out);
   install_stop_handlers();
@@ -156,17 +154,11 @@ FreeRunResult FreeRun::run(bool show_progress) {
 }
 
 void FreeRun::write_outputs() const {
-  write_state(files_.out);
-  if (files_.series.empty()) return;
-  try {
-    series_.write(files_.series, provenance_);
-  } catch (...) {
-    // All outputs of a command appear together or not at all.
-    std::error_code ignored;
-    std::filesystem::remove(files_.out, ignored);
-    std::filesystem::remove(xdmf_path_for(files_.out), ignored);
-    throw;
-  }
+  // All outputs of a command appear together or not at all (as ShearSession::write_outputs).
+  PendingOutputs out;
+  add_checkpoint(out, files_.out, sim_->snapshot(), parameters_, provenance_, parts());
+  if (!files_.series.empty()) series_.add_to(out, files_.series, provenance_);
+  out.publish();
 }
 
 void FreeRun::print_report(const FreeRunResult& result, double seconds) const {

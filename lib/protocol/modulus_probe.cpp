@@ -10,9 +10,11 @@
 #include "analysis/line_fit.hpp"
 #include "analysis/stress.hpp"
 #include "cli/progress.hpp"
+#include "cli/signals.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "io/checkpoint.hpp"
+#include "io/temporary_file.hpp"
 #include "drive/row_motion.hpp"
 
 namespace gouge {
@@ -131,6 +133,8 @@ struct Stepper {
   std::int64_t first;
   long done = 0;
   void operator()(Simulation& sim, RowMotion& row) {
+    // SIGINT/SIGTERM end the probe (exit 128 + signal, nothing written), not a shorter one.
+    if (stop_requested()) throw Interrupted(stop_signal());
     row.before_step(sim);
     sim.step();
     ++done;
@@ -391,32 +395,49 @@ void write_curve(const h5::File& f, const std::string& g, const ProbeCurve& c) {
   put("boundary_shear_stress", c.boundary_shear_stress, units::kStressName);
 }
 
+// The layout of RESULT.h5 (docs/checkpoint-format.md, "Modulus probe file").
+void write_result_file(const h5::File& f, const ModulusProbeResult& r, const ModulusProbeSettings& s,
+                       const Provenance& provenance) {
+  write_h5md_header(f, provenance);
+  h5::create_group(f, "/units");
+  for (const ProbeQuantity& q : probe_quantities(r, s)) {
+    h5::set_attr(f, "/", q.name, q.value);
+    h5::set_attr(f, "/units", q.name, q.unit);
+  }
+  std::string warnings;  // one text, "" when there are none (an empty string array is awkward in HDF5)
+  for (const std::string& w : r.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
+  h5::set_attr(f, "/", "warnings", warnings);
+  write_curve(f, "/probe/cycle", r.cycle.curve);
+  if (r.check_cycle.amplitude > 0) write_curve(f, "/probe/check_cycle", r.check_cycle.curve);
+  write_curve(f, "/probe/control", r.control);
+  const hsize_t n = r.relax_time.size();
+  h5::write(f, "/probe/relaxation/time", r.relax_time, {{n}});
+  h5::set_attr(f, "/probe/relaxation/time", "unit", std::string(units::kTimeName));
+  h5::write(f, "/probe/relaxation/mean_fn", r.relax_fn, {{n}});
+  h5::set_attr(f, "/probe/relaxation/mean_fn", "unit", std::string(units::kForceName));
+  h5::write(f, "/probe/relaxation/mean_ft", r.relax_ft, {{n}});
+  h5::set_attr(f, "/probe/relaxation/mean_ft", "unit", std::string(units::kForceName));
+  provenance.write(f);
+}
+
 }  // namespace
 
 void write_modulus_result(const std::string& path, const ModulusProbeResult& r, const ModulusProbeSettings& s,
                           const Provenance& provenance) {
-  write_atomically(path, [&](const h5::File& f) {
-    write_h5md_header(f, provenance);
-    h5::create_group(f, "/units");
-    for (const ProbeQuantity& q : probe_quantities(r, s)) {
-      h5::set_attr(f, "/", q.name, q.value);
-      h5::set_attr(f, "/units", q.name, q.unit);
-    }
-    std::string warnings;  // one text, "" when there are none (an empty string array is awkward in HDF5)
-    for (const std::string& w : r.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
-    h5::set_attr(f, "/", "warnings", warnings);
-    write_curve(f, "/probe/cycle", r.cycle.curve);
-    if (r.check_cycle.amplitude > 0) write_curve(f, "/probe/check_cycle", r.check_cycle.curve);
-    write_curve(f, "/probe/control", r.control);
-    const hsize_t n = r.relax_time.size();
-    h5::write(f, "/probe/relaxation/time", r.relax_time, {{n}});
-    h5::set_attr(f, "/probe/relaxation/time", "unit", std::string(units::kTimeName));
-    h5::write(f, "/probe/relaxation/mean_fn", r.relax_fn, {{n}});
-    h5::set_attr(f, "/probe/relaxation/mean_fn", "unit", std::string(units::kForceName));
-    h5::write(f, "/probe/relaxation/mean_ft", r.relax_ft, {{n}});
-    h5::set_attr(f, "/probe/relaxation/mean_ft", "unit", std::string(units::kForceName));
-    provenance.write(f);
-  });
+  write_modulus_outputs(path, "", r, s, provenance);
+}
+
+void write_modulus_outputs(const std::string& h5_path, const std::string& csv_path, const ModulusProbeResult& r,
+                           const ModulusProbeSettings& s, const Provenance& provenance) {
+  PendingOutputs out;
+  if (!csv_path.empty()) {
+    std::ostringstream text;
+    write_modulus_csv(text, r, s, provenance);
+    out.add(csv_path, text.str());
+  }
+  if (!h5_path.empty())
+    out.add(h5_path, h5_image(h5_path, [&](const h5::File& f) { write_result_file(f, r, s, provenance); }));
+  out.publish();
 }
 
 ModulusSummary read_modulus_result(const std::string& path) {

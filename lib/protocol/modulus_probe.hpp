@@ -147,5 +147,9 @@ ModulusSummary read_modulus_result(const std::string& path);
 // provenance and the units.
 void write_modulus_csv(std::ostream& out, const ModulusProbeResult& r, const ModulusProbeSettings& s,
                        const Provenance& provenance);
+// RESULT.h5 (when `h5_path` is not empty) and the CSV (when `csv_path` is not empty), published
+// together: both appear or neither.
+void write_modulus_outputs(const std::string& h5_path, const std::string& csv_path, const ModulusProbeResult& r,
+                           const ModulusProbeSettings& s, const Provenance& provenance);
 
 }  // namespace gouge

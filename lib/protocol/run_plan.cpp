@@ -87,13 +87,25 @@ void require_restarts_for_resume(bool resume, const ShearOutputSettings& out) {
                      "output.checkpoint_every writes: give output.checkpoint_every too");
 }
 
-std::int64_t steps_of(double interval, double dt) { return std::max<std::int64_t>(1, std::llround(interval / dt)); }
+std::int64_t steps_for(double run_time, double dt, const std::string& what) {
+  const double steps = run_time / dt;
+  // Step counters are 64-bit; far below that a run could never finish anyway (1e15 steps is
+  // centuries at today's speed), so anything above is a mistake, not a plan.
+  if (!std::isfinite(steps) || steps > 1e15)
+    throw UsageError(what + " of " + format_double(run_time) + " is " + format_double(steps) + " steps of dt " +
+                     format_double(dt) + ": more than the 1e15 a run may take");
+  return std::llround(steps);
+}
+
+std::int64_t steps_of(double interval, double dt, const std::string& key) {
+  return std::max<std::int64_t>(1, steps_for(interval, dt, key));
+}
 
 CheckpointSchedule::CheckpointSchedule(const ShearOutputSettings& out, double dt, double now,
                                        std::int64_t resumed_at, std::int64_t total)
     : dt_(dt),
-      restart_every_(out.checkpoint_every > 0 ? steps_of(out.checkpoint_every, dt) : 0),
-      frame_every_(out.frame_every > 0 ? steps_of(out.frame_every, dt) : 0),
+      restart_every_(out.checkpoint_every > 0 ? steps_of(out.checkpoint_every, dt, "output.checkpoint_every") : 0),
+      frame_every_(out.frame_every > 0 ? steps_of(out.frame_every, dt, "output.frame_every") : 0),
       frame_start_(out.frame_start),
       frame_end_(out.frame_end > 0 ? out.frame_end : std::numeric_limits<double>::infinity()) {
   // Scheduled checkpoints are named by the time as the user wrote it (STEM.t1.h5), and must
@@ -106,7 +118,8 @@ CheckpointSchedule::CheckpointSchedule(const ShearOutputSettings& out, double dt
     char* end = nullptr;
     const double t = std::strtod(word.c_str(), &end);
     if (*end != '\0' || !std::isfinite(t)) throw UsageError("bad time '" + word + "' in output.checkpoint_times");
-    const std::int64_t k = resumed_at + std::llround((t - now) / dt);
+    const double ahead = (t - now) / dt;  // steps from now; far outside the run it would overflow llround
+    const std::int64_t k = std::abs(ahead) <= 1e15 ? resumed_at + std::llround(ahead) : -1;
     if (k < 1 || k > total)
       throw UsageError("output.checkpoint_times: " + word + " is outside the run (t = " + format_double(run_start) +
                        " .. " + format_double(run_start + total * dt) + ")");

@@ -71,7 +71,11 @@ class CheckpointSchedule {
 // it the flag would silently do nothing, so that is a UsageError.
 void require_restarts_for_resume(bool resume, const ShearOutputSettings& out);
 
-// The whole number of steps (at least 1) nearest to `interval` at dt.
-std::int64_t steps_of(double interval, double dt);
+// The number of steps of `run_time` at dt, refused (UsageError naming `what`) when it does not
+// fit a step counter or is not finite.
+std::int64_t steps_for(double run_time, double dt, const std::string& what);
+// The whole number of steps (at least 1) nearest to the interval `key` (an option: its value
+// at dt), refused as steps_for refuses: 1e300 would otherwise overflow to "every step".
+std::int64_t steps_of(double interval, double dt, const std::string& key);
 
 }  // namespace gouge

@@ -65,6 +65,10 @@ void ShearProtocol::write_state(const std::string& path) const {
   write_checkpoint(path, sim_.snapshot(), parameters_, provenance_, parts());
 }
 
+void ShearProtocol::add_state(PendingOutputs& out, const std::string& path) const {
+  add_checkpoint(out, path, sim_.snapshot(), parameters_, provenance_, parts());
+}
+
 ShearProtocol::Snapshot ShearProtocol::take_snapshot() const {
   Snapshot s{sim_.snapshot(), {}};
   for (const auto* c : parts()) s.parts.push_back(c->clone());
@@ -194,8 +198,8 @@ ShearRunResult ShearProtocol::run(const RunPlan& plan, bool show_progress) {
   const std::int64_t first = plan.first_step;
   const std::int64_t total = plan.end_step - plan.first_step;
   const std::int64_t resumed_at = sim_.state().step - first;
-  const std::int64_t sample_every = steps_of(out_.series_every, dt);
-  const std::int64_t snapshot_every = steps_of(out_.stick_snapshot_every, dt);
+  const std::int64_t sample_every = steps_of(out_.series_every, dt, "output.series_every");
+  const std::int64_t snapshot_every = steps_of(out_.stick_snapshot_every, dt, "output.stick_snapshot_every");
   const CheckpointSchedule schedule(out_, dt, sim_.state().time, resumed_at, total);
   install_stop_handlers();
   Progress progress(show_progress, first, first + total);

@@ -55,6 +55,8 @@ class ShearProtocol {
   ShearRunResult run(const RunPlan& plan, bool show_progress);
   const TimeSeries& series() const { return series_; }
   void write_state(const std::string& path) const;
+  // The end state added to a set of outputs published together (with the series).
+  void add_state(PendingOutputs& out, const std::string& path) const;
 
   // Before run(): takes the series and stick bookkeeping from the restart file the simulation
   // was loaded from, and replays the series through the slip detector to restore its state.

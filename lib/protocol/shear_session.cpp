@@ -2,13 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <limits>
 
 #include "analysis/layer_observables.hpp"
 #include "core/error.hpp"
 #include "cli/file_guard.hpp"
-#include "io/xdmf.hpp"
 
 namespace gouge {
 
@@ -35,7 +33,7 @@ std::vector<DerivedOutput> shear_outputs_of(const std::string& out, const ShearO
 }
 
 void register_shear_files(ConfigSchema& s, ShearFiles& files, const ShearOutputSettings& output) {
-  s.add_input("in", &files.in, "input checkpoint (HDF5)");
+  s.add_input("in", &files.in, "input checkpoint (HDF5)", xdmf_sidecar_of);
   s.add_output("out", &files.out, "end state (HDF5); written only on success",
                [&output](const std::string& p) { return shear_outputs_of(p, output); });
   s.add_output("series", &files.series, "time series (HDF5, H5MD observables)");
@@ -56,16 +54,6 @@ Simulation simulation_of(State state, const SimConfig& config, const std::string
   } catch (const Error& e) {
     throw Error(origin + ": " + e.what());  // the scene in the file is at fault: name it
   }
-}
-
-std::int64_t steps_for(double run_time, double dt, const std::string& what) {
-  const double steps = run_time / dt;
-  // Step counters are 64-bit; far below that a run could never finish anyway (1e15 steps is
-  // centuries at today's speed), so anything above is a mistake, not a plan.
-  if (!std::isfinite(steps) || steps > 1e15)
-    throw UsageError(what + " of " + format_double(run_time) + " is " + format_double(steps) + " steps of dt " +
-                     format_double(dt) + ": more than the 1e15 a run may take");
-  return std::llround(steps);
 }
 
 RunStart start_run(State state, const SimConfig& config, const std::string& in, const std::string& out,
@@ -137,20 +125,17 @@ ShearRunResult ShearSession::run(bool show_progress) {
 
 void ShearSession::write_outputs(const ShearRunResult& result,
                                  const std::function<void(const h5::File&)>& series_extra) {
-  protocol_->write_state(files_.out);
-  if (files_.series.empty()) return;
-  try {
-    protocol_->series().write(files_.series, provenance_, [&](const h5::File& f) {
+  // All outputs of a command appear together or not at all: each is written under a
+  // temporary name, and only when every one is complete are they renamed into place (a
+  // failure leaves the files of an earlier run as they were).
+  PendingOutputs out;
+  protocol_->add_state(out, files_.out);
+  if (!files_.series.empty())
+    protocol_->series().add_to(out, files_.series, provenance_, [&](const h5::File& f) {
       write_slip_events(f, result.events);
       if (series_extra) series_extra(f);
     });
-  } catch (...) {
-    // All outputs of a command appear together or not at all.
-    std::error_code ignored;
-    std::filesystem::remove(files_.out, ignored);
-    std::filesystem::remove(xdmf_path_for(files_.out), ignored);
-    throw;
-  }
+  out.publish();
 }
 
 void ShearSession::print_report(const ShearRunResult& result, double seconds) const {

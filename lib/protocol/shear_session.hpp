@@ -46,9 +46,6 @@ LoadedCheckpoint load_configured(Invocation& inv, const std::string& path);
 // A Simulation of a loaded state under `config`; a scene the engine refuses names the file.
 Simulation simulation_of(State state, const SimConfig& config, const std::string& origin);
 
-// The number of steps of `run_time` at dt, refused when it does not fit (or is not finite).
-std::int64_t steps_for(double run_time, double dt, const std::string& what);
-
 // Where a run of `run_time` (or of `steps` when positive) from the input `in` starts: its
 // simulation and plan, or, with `resume` and a rolling restart of OUT written for this very
 // plan, the restart's state and stored plan. `what` names the run length in errors.

@@ -46,7 +46,7 @@ stress: all
 all: deps $(BINS)
 
 help:
-	@echo "make            build bin/ (installs missing Debian packages when run as root)"
+	@echo "make            build bin/ (pack, shear, perturb, probe-modulus, analyze-contacts, clock-advance, inspect; installs missing Debian packages when run as root)"
 	@echo "make test       build and run the test suite (SAN=address,undefined for sanitizers)"
 	@echo "make demo       shear the prepared quick scene for DEMO_TIME (13) t0 and plot mu(t) to runs/demo/mu.png"
 	@echo "make prepare    regenerate data/prepared/ from pack (compact, run-in, steady shear)"
@@ -58,15 +58,18 @@ help:
 	@echo "make figS-vibration  one event vibrated along X, Y, Z and for 0.05, 0.1, 0.2 t0"
 	@echo "make figS-directions  X, Y and Z vibration for each event of fig3a (1000 Hz, 0.1 t0)"
 	@echo "make figS-stick-fraction  event2 vibrated from 0.8 and 0.9 of its stick phase"
+	@echo "make prepare-paper  the same from the paper preset (8,590 spheres) into runs/paper/ (about 47 min on one core)"
 	@echo "make prepare-events  stick-phase checkpoints of the prepared state: data/prepared/events (LAUNCH='srun -n1 -c1' for Slurm)"
 	@echo "make bench      throughput vs LAMMPS and LIGGGHTS (installs them), 1 and 2 threads"
-	@echo "make check-paraview / check-mdanalysis  open a tiny state and its force network in ParaView (headless) / MDAnalysis; not in make test (installs paraview)"
+	@echo "make check-paraview  open a tiny state and its force network in ParaView (headless); not in make test (installs paraview)"
+	@echo "make check-mdanalysis  open the same state with MDAnalysis' own H5MD reader (installs python3-mdanalysis)"
 	@echo "make bench-accuracy  run time against error for dt = 1/5..1/80 of the critical step (and neighbour skins); runs/accuracy/, docs/accuracy.md"
 	@echo "make bench-regularity  stick-slip regularity of the quick preset under parameter and scene variants (~1.5 h); runs/regularity/, docs/calibration.md"
 	@echo "make check-slurm  reduced fig3a on a private one-node Slurm cluster (srun) and without it; tables must match; not in make test (installs slurm-wlm, munge)"
 	@echo "make stress     stability stress test (dt, stiffness, overlaps, shock, tiny radii); table as in docs/stability.md"
 	@echo "make fuzz       libFuzzer runs of the checkpoint reader and the config parser, FUZZ_TIME (60) s each (clang, build-fuzz/)"
 	@echo "make clean      remove build products"
+	@echo "make help       this list"
 
 # Objects depend on the compiler flags too: mixing Eigen code built for different vector
 # widths breaks alignment assumptions.

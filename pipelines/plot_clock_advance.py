@@ -120,6 +120,8 @@ def main():
     csv_path = stem + "-points.csv"
     with open(csv_path + ".part", "w") as f:
         f.write("\n".join(header) + "\n" + f"# figure: {figure} from {table}\n")
+        f.write("# units: curve [label]; strain [1]; clock_advance [1 (of the recurrence interval T_rec)]; "
+                "delay_at_least [1 (of T_rec)]; significant [flag]; threshold_strain [1]\n")
         f.write("curve,strain,clock_advance,delay_at_least,significant,threshold_strain\n")
         for p in points:
             f.write(",".join(str(v) for v in p) + "\n")

@@ -78,8 +78,9 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     dur = next(iter(runs.values()))["duration"]
 
-    def panel(letter, ylabel, curves, xlim=None, title=""):
-        """curves: name -> (xs, ys). One PNG, PDF and CSV per panel."""
+    def panel(letter, ylabel, unit, curves, xlim=None, title=""):
+        """curves: name -> (xs, ys); unit: of the values (model units, "1" for a number). One PNG,
+        PDF and CSV per panel."""
         fig, ax = plt.subplots(figsize=(6, 3.6))
         for name, (xs, ys) in curves.items():
             style = dict(color="k", linewidth=1.6) if name == "reference" else dict(linewidth=1.0)
@@ -98,6 +99,8 @@ def main():
         plt.close(fig)
         with open(stem + ".csv.part", "w") as out:
             out.write(header + f"# fig2{letter}: {ylabel} against t - t_v (t0); vibration 0..{dur} t0\n")
+            out.write(f"# units: curve [label]; t_minus_tv_t0 [t0]; value [{unit}]; model units L0 = 150e-6 m, "
+                      "t0 = 1 s, M0 = 1 kg\n")
             out.write("curve,t_minus_tv_t0,value\n")
             for name, (xs, ys) in curves.items():
                 for x, y in zip(xs, ys):
@@ -105,15 +108,15 @@ def main():
         os.replace(stem + ".csv.part", stem + ".csv")
 
     span = max(r["t"][-1] for r in runs.values())
-    panel("a", "friction coefficient μ", {n: (r["t"], r["mu"]) for n, r in runs.items()}, (-0.02, min(span, 0.6)))
-    panel("b", "shear modulus G (model units; ×6667 Pa)",
+    panel("a", "friction coefficient μ", "1", {n: (r["t"], r["mu"]) for n, r in runs.items()}, (-0.02, min(span, 0.6)))
+    panel("b", "shear modulus G (model units; ×6667 Pa)", "M0/(L0 t0^2)",
           {n: ([x for x, _ in r["G"]], [y for _, y in r["G"]]) for n, r in runs.items()})
-    panel("c", "coordination number of the gouge", {n: (r["t"], r["cn"]) for n, r in runs.items()},
+    panel("c", "coordination number of the gouge", "1", {n: (r["t"], r["cn"]) for n, r in runs.items()},
           (-0.02, min(span, 0.6)))
     inside = lambda r: [f for f in r["frames"] if -1e-9 <= f["t"] <= dur + 1e-9]  # noqa: E731
     for letter, key, label in (("d", "total", "contacts"), ("e", "weak", "weak contacts (fn < <fn>)"),
                                ("f", "strong", "strong contacts (fn ≥ <fn>)")):
-        panel(letter, label, {n: ([f["t"] for f in inside(r)], [f[key] for f in inside(r)]) for n, r in runs.items()},
+        panel(letter, label, "1", {n: ([f["t"] for f in inside(r)], [f[key] for f in inside(r)]) for n, r in runs.items()},
               (-0.005, dur + 0.005), "during the vibration")
 
 

@@ -33,11 +33,20 @@ def provenance_header(path, f, figure):
     return "\n".join(lines) + "\n"
 
 
-def write_csv(path, header, columns, rows):
-    """Written to a temporary name and renamed, so a failed run leaves no half-written table."""
+def unit_of(dataset):
+    """The dataset's unit attribute as the tools write it (dimensionless ones carry none: "1")."""
+    unit = dataset.attrs.get("unit", "1")
+    return unit.decode() if isinstance(unit, bytes) else str(unit)
+
+
+def write_csv(path, header, columns, units, rows):
+    """Written to a temporary name and renamed, so a failed run leaves no half-written table.
+    A '# units:' line names the unit of every column."""
     part = f"{path}.part-{os.getpid()}"
     with open(part, "w") as out:
         out.write(header)
+        out.write("# units: " + "; ".join(f"{c} [{u}]" for c, u in zip(columns, units))
+                  + "; model units L0 = 150e-6 m, t0 = 1 s, M0 = 1 kg\n")
         out.write(",".join(columns) + "\n")
         for row in rows:
             out.write(",".join(f"{v:.10g}" for v in row) + "\n")
@@ -55,6 +64,8 @@ def main():
         t = f["observables/mu/time"][...]
         mu = f["observables/mu/value"][...]
         ke = f["observables/gouge_kinetic_energy/value"][...]
+        units = [unit_of(f["observables/mu/time"]), unit_of(f["observables/mu/value"]),
+                 unit_of(f["observables/gouge_kinetic_energy/value"])]
         events = f["gouge/slip_events"] if "gouge/slip_events" in f else None
     except (OSError, KeyError) as err:
         sys.exit(f"plot_friction.py: {args.series}: {err}")
@@ -84,11 +95,12 @@ def main():
 
     stem = args.out[:-4] if args.out.endswith(".png") else args.out
     header = provenance_header(args.series, f, args.out)
-    write_csv(stem + ".csv", header, ["time", "mu", "gouge_kinetic_energy"], zip(t, mu, ke))
+    write_csv(stem + ".csv", header, ["time", "mu", "gouge_kinetic_energy"], units, zip(t, mu, ke))
     if events is not None:
         names = ["t_start", "t_end", "mu_start", "mu_end", "drop", "ke_peak", "recurrence", "large"]
         cols = [events[n][...] for n in names]
-        write_csv(stem + "-events.csv", header, names, zip(*cols))
+        event_units = ["flag (1 large slip, 0 microslip)" if n == "large" else unit_of(events[n]) for n in names]
+        write_csv(stem + "-events.csv", header, names, event_units, zip(*cols))
     print(f"wrote {args.out} ({len(t)} samples, {n_large} large slips)")
 
 

@@ -52,7 +52,9 @@ def main():
     table = os.path.join(a.out, "events.csv")
     with open(table + ".part", "w") as out:
         out.write(f"# chosen from {a.series}: qualifying microslip margin >= {a.margin} at release {a.release}, "
-                  f"longest recurrence first; times in t0\n")
+                  f"longest recurrence first\n")
+        out.write("# units: name [label]; source [file]; checkpoint_time [t0]; slip_onset [t0]; recurrence [t0]; "
+                  "drop [1]; match_level [1]; microslips [1]; worst_margin [1]; qualifies [flag]\n")
         out.write("name,source,checkpoint_time,slip_onset,recurrence,drop,match_level,microslips,worst_margin,qualifies\n")
         for r in rows:
             out.write(f"{r.get('name', '')},{r['path']},{r['time']:.6g},{r['onset']:.6g},{r['recurrence']:.6g},"

@@ -75,7 +75,7 @@ std::string csv_text(const std::vector<Frame>& frames, const ContactStatisticsSe
   out << "# weak: fn < mean fn, strong: fn >= mean fn; p_a_b: probability density of fn / mean fn in [a, b);\n";
   out << "# tail_rate: beta of P(f) ~ exp(-beta f) for f = fn / mean fn >= " << cs.tail_from
       << " (maximum likelihood, 0 with fewer than 10 contacts there)\n";
-  out << "# units:";
+  out << "# units: file [path];";
   for (const Column& c : columns()) out << " " << c.name << " [" << c.unit << "];";
   out << " p_* [1]; " << units::kSystemName << "\n";
   std::istringstream text(prov.text());

@@ -14,10 +14,11 @@ using namespace gouge;
 int main(int argc, char** argv) {
   Frontend fe("inspect",
               "Prints what a file written by the tools holds (--in FILE): its kind (checkpoint,\n"
-              "restart checkpoint, series, contact network), step and time, particles per group,\n"
-              "box, contacts and bonds, the stored parameters that differ from the built-in\n"
-              "defaults, the series columns with their units and ranges, the slip events and the\n"
-              "provenance chain. --json prints the same as JSON. Writes nothing.\n"
+              "restart checkpoint, series, contact network, contact statistics, clock-advance table,\n"
+              "modulus probe), step and time, particles per group, box, contacts and bonds, the stored\n"
+              "parameters that differ from the built-in defaults, the series and table columns with\n"
+              "their units and ranges, the slip events, the probe's quantities and the provenance\n"
+              "chain. --json prints the same as JSON. Writes nothing.\n"
               "Usage: inspect FILE [--json]");
   // Every persistent key a checkpoint can hold, at its built-in default.
   SimConfig config;

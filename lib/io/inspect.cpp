@@ -30,6 +30,26 @@ std::vector<Column> read_table(const h5::File& f, const std::string& group) {
   return out;
 }
 
+// The numeric columns of a table group: every 1-D dataset with a unit attribute (text columns,
+// file names say, carry none) of the first one's length.
+std::vector<Column> read_numeric_columns(const h5::File& f, const std::string& group) {
+  std::vector<Column> out;
+  for (const auto& name : h5::member_names(f, group)) {
+    const std::string path = group + "/" + name;
+    if (!h5::has_attr(f, path, "unit") || h5::shape_of(f, path).dims.size() != 1) continue;
+    Column c{name, unit_attr(f, path), h5::read_doubles(f, path, {0})};
+    if (!out.empty() && c.values.size() != out.front().values.size()) continue;  // (bin edges)
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+void read_probe_result(const h5::File& f, FileReport& r) {
+  for (const auto& name : h5::attr_names(f, "/units"))
+    r.quantities.push_back({name, h5::attr_text(f, "/units", name), h5::attr_double(f, "/", name)});
+  if (h5::has_attr(f, "/", "warnings")) r.warnings = h5::attr_text(f, "/", "warnings");
+}
+
 void read_series(const h5::File& f, FileReport& r) {
   const auto names = h5::member_names(f, "/observables");
   if (names.empty()) throw Error(f.path() + ": /observables is empty");
@@ -133,9 +153,16 @@ FileReport inspect_file(const std::string& path, const std::map<std::string, std
       if (h5::has_attr(f, "/gouge/state", "dt")) r.dt = h5::attr_double(f, "/gouge/state", "dt");
     } else if (h5::exists(f, "/observables")) {
       r.kind = "series";
+    } else if (h5::exists(f, "/contact_statistics") || h5::exists(f, "/clock_advance")) {
+      r.table_group = h5::exists(f, "/contact_statistics") ? "/contact_statistics" : "/clock_advance";
+      r.kind = r.table_group == "/contact_statistics" ? "contact statistics" : "clock-advance table";
+      r.table = read_numeric_columns(f, r.table_group);
+    } else if (h5::exists(f, "/units") && h5::has_attr(f, "/", "bulk_modulus")) {
+      r.kind = "modulus probe";
+      read_probe_result(f, r);
     } else {
-      throw Error(path + ": neither a checkpoint, a series nor a contact network (no /particles, /observables or "
-                         "/contact_network)");
+      throw Error(path + ": not a file the tools write (no /particles, /observables, /contact_network, "
+                         "/contact_statistics, /clock_advance or modulus probe result)");
     }
     if (h5::exists(f, "/observables")) read_series(f, r);
     if (h5::exists(f, "/gouge/slip_events")) r.events = read_table(f, "/gouge/slip_events");
@@ -175,6 +202,19 @@ std::string report_text(const FileReport& r) {
       out << "  " << c.name << (c.unit.empty() ? "" : " [" + c.unit + "]") << ": " << format_double(range.first)
           << " .. " << format_double(range.second) << "\n";
     }
+  }
+  if (!r.table_group.empty()) {
+    out << "table: " << r.table_group << ", " << (r.table.empty() ? 0 : r.table.front().values.size()) << " rows\n";
+    for (const auto& c : r.table) {
+      const auto range = range_of(c.values);
+      out << "  " << c.name << " [" << c.unit << "]: " << format_double(range.first) << " .. "
+          << format_double(range.second) << "\n";
+    }
+  }
+  if (!r.quantities.empty()) {
+    out << "quantities:\n";
+    for (const auto& q : r.quantities) out << "  " << q.name << " = " << format_double(q.value) << " " << q.unit << "\n";
+    out << "warnings: " << (r.warnings.empty() ? "none" : r.warnings) << "\n";
   }
   if (!r.events.empty()) {
     const std::size_t rows = r.events.front().values.size();
@@ -230,6 +270,23 @@ std::string report_json(const FileReport& r) {
         << ", \"min\": " << json_number(range.first) << ", \"max\": " << json_number(range.second) << "}";
     }
     o << "}}";
+  }
+  if (!r.table_group.empty()) {
+    o << ",\n  \"table\": {\"group\": " << json_string(r.table_group)
+      << ", \"rows\": " << (r.table.empty() ? 0 : r.table.front().values.size()) << ", \"columns\": {";
+    for (std::size_t k = 0; k < r.table.size(); ++k) {
+      const auto range = range_of(r.table[k].values);
+      o << (k ? ", " : "") << "\n    " << json_string(r.table[k].name) << ": {\"unit\": " << json_string(r.table[k].unit)
+        << ", \"min\": " << json_number(range.first) << ", \"max\": " << json_number(range.second) << "}";
+    }
+    o << "}}";
+  }
+  if (!r.quantities.empty()) {
+    o << ",\n  \"quantities\": {";
+    for (std::size_t k = 0; k < r.quantities.size(); ++k)
+      o << (k ? ", " : "") << "\n    " << json_string(r.quantities[k].name) << ": {\"value\": "
+        << json_number(r.quantities[k].value) << ", \"unit\": " << json_string(r.quantities[k].unit) << "}";
+    o << "},\n  \"warnings\": " << json_string(r.warnings);
   }
   if (!r.events.empty()) {
     o << ",\n  \"slip_events\": {";

@@ -1,8 +1,9 @@
 // What a file the tools wrote holds, for bin/inspect: its kind (checkpoint, series, contact
-// network), clock, particles and groups, box, the parameters that differ from the defaults,
-// the provenance chain, the series columns with their ranges and the slip-event table; as
-// text for people or as JSON for scripts. Reading checks the file as every tool does (a
-// damaged file is an Error naming it).
+// network, contact-statistics or clock-advance table, modulus probe result), clock, particles
+// and groups, box, the parameters that differ from the defaults, the provenance chain, the
+// series and table columns with their units and ranges, the slip-event table and the probe's
+// quantities; as text for people or as JSON for scripts. Reading checks the file as every
+// tool does (a damaged file is an Error naming it).
 #pragma once
 #include <map>
 #include <string>
@@ -18,7 +19,9 @@ struct Column {
 };
 
 struct FileReport {
-  std::string path, kind;  // kind: "checkpoint", "restart checkpoint", "series", "network"
+  // kind: "checkpoint", "restart checkpoint", "series", "network", "contact statistics",
+  // "clock-advance table", "modulus probe"
+  std::string path, kind;
   bool has_clock = false;
   std::int64_t step = 0;
   double time = 0.0;
@@ -37,6 +40,17 @@ struct FileReport {
   std::size_t network_contacts = 0;
   std::string network_groups;
   double mean_fn = 0.0, strong_fraction = 0.0;
+  // tables (analyze-contacts --out, clock-advance --out as .h5): the numeric columns under
+  // table_group, each with its unit
+  std::string table_group;
+  std::vector<Column> table;
+  // modulus probe result: every quantity with its unit; the warnings it was written with
+  struct Quantity {
+    std::string name, unit;
+    double value;
+  };
+  std::vector<Quantity> quantities;
+  std::string warnings;
   bool has_provenance = false;
   Provenance provenance;
 };

@@ -55,8 +55,7 @@ std::string Table::csv(const Provenance& provenance) const {
   std::ostringstream out;
   for (const auto& n : notes_) out << "# " << n << "\n";
   out << "# units:";
-  for (const Column& c : columns_)
-    if (!c.text) out << " " << c.name << " [" << c.unit << "];";
+  for (const Column& c : columns_) out << " " << c.name << " [" << (c.text ? "text" : c.unit) << "];";
   out << "\n";
   std::istringstream prov(provenance.text());
   for (std::string line; std::getline(prov, line);) out << "# " << line << "\n";

@@ -37,6 +37,25 @@ full_case() {
 full_case checkpoint full/out.h5 "$BIN/shear" -q --in sheared.h5 --out full/out.h5 --duration 0.002
 full_case series full/series.h5 "$BIN/shear" -q --in sheared.h5 --out out.h5 --series full/series.h5 --duration 0.002
 full_case network full/net.h5 "$BIN/analyze-contacts" -q --in sheared.h5 --network full/net.h5
+# Text outputs go the same way (they used to say "cannot write (No space left on device)").
+full_case table-csv full/table.csv "$BIN/analyze-contacts" -q --in sheared.h5 --out full/table.csv
+full_case table-h5 full/table.h5 "$BIN/analyze-contacts" -q --in sheared.h5 --out full/table.h5
+
+# All outputs of a command appear together or not at all, and a failure leaves the files of an
+# earlier run as they were: the network (with room) is not published when the table (on the
+# full disk) fails, and an existing --out survives a failed --series.
+fill
+printf 'earlier\n' >earlier.h5
+status=0
+"$BIN/analyze-contacts" -q --in sheared.h5 --network net.h5 --out full/table.csv 2>together.stderr || status=$?
+[ "$status" = 1 ] && [ ! -e net.h5 ] && [ ! -e net.xdmf ] ||
+  fail "a failed table left the network: status $status, $(ls net.* 2>/dev/null) $(cat together.stderr)"
+status=0
+"$BIN/shear" -q --in sheared.h5 --out earlier.h5 --series full/s.h5 --duration 0.002 2>together.stderr || status=$?
+[ "$status" = 1 ] && [ "$(cat earlier.h5)" = earlier ] && [ ! -e earlier.xdmf ] ||
+  fail "a failed --series replaced or removed the earlier --out: status $status, $(head -c 20 earlier.h5) $(cat together.stderr)"
+[ "$(ls -A full)" = filler ] || fail "files left on the full disk: $(ls -A full)"
+ls | grep -q 'part-' && fail "temporary files left: $(ls | grep part-)"
 
 # With room to spare the same commands succeed (the failures above are the disk's).
 rm -f full/filler

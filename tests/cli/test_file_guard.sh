@@ -5,8 +5,8 @@
 # name the same file, an existing output that is not a regular file (device, directory, fifo)
 # is refused, and every output's directory must exist. Each refusal: exit 2, one line on
 # stderr naming the file, nothing written, the inputs untouched.
-# Issue 11, defects 2-7 and 16. pack is wired; the cases of shear and analyze-contacts run
-# once their --help declares the files ("[input file]"), and are reported as pending before.
+# Issue 11, defects 2-7 and 16, in every tool that writes (pack, shear, perturb, probe-modulus,
+# analyze-contacts, clock-advance), an input's XDMF sidecar included.
 set -uo pipefail
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
@@ -59,36 +59,55 @@ status=0
   fail "a good command was not let through: status $status, $(cat ../pass.stderr)"
 cd ..
 
-# --- shear and analyze-contacts (defects 2, 3, 5, 6, 7, 16), once they declare their files.
-declares() { "$BIN/$1" --help | tr -s ' \n' ' ' | grep -Eq -- "--$2 arg [^[]*\[$3 file\]"; }
-pending=0
+# --- shear, perturb, probe-modulus and analyze-contacts (defects 2, 3, 5, 6, 7, 16).
 mkdir shear && cd shear || exit 1
 cp "$data/prepared/quick-sheared.h5" sheared.h5
-if declares shear in input && declares shear out output; then
-  refuse shear-out-dot-slash '\./sheared\.h5.*--in' "$BIN/shear" --in sheared.h5 --out ./sheared.h5 --duration 0.002 -q
-  refuse shear-out-absolute 'sheared\.h5.*--in' "$BIN/shear" --in sheared.h5 --out "$PWD/sheared.h5" --duration 0.002 -q
-  refuse shear-out-device '/dev/null.*device' "$BIN/shear" --in sheared.h5 --out /dev/null --duration 0.002 -q
-  cp sheared.h5 out.restart.h5
-  refuse shear-restart-is-in 'out\.restart\.h5.*--in' "$BIN/shear" --in out.restart.h5 --out out.h5 \
-    --output.checkpoint_every 0.002 --duration 0.002 -q
-  rm out.restart.h5
-  refuse shear-series-is-out 'out\.h5.*--series|out\.h5.*--out' "$BIN/shear" --in sheared.h5 --out out.h5 \
-    --series out.h5 --duration 0.002 -q
-  refuse shear-series-is-restart 'out\.restart\.h5' "$BIN/shear" --in sheared.h5 --out out.h5 \
-    --series out.restart.h5 --output.checkpoint_every 0.002 --duration 0.002 -q
-  refuse shear-series-no-dir 'nodir/s\.h5.*does not exist' "$BIN/shear" --in sheared.h5 --out out.h5 \
-    --series nodir/s.h5 --duration 0.002 -q
-else
-  echo "PENDING: shear does not declare --in/--out to the file check yet (defects 2, 5, 6, 7, 16)"
-  pending=$((pending + 1))
-fi
-if declares analyze-contacts in input && declares analyze-contacts network output; then
-  refuse network-is-in '\./sheared\.h5.*--in' "$BIN/analyze-contacts" --in sheared.h5 --network ./sheared.h5 -q
-else
-  echo "PENDING: analyze-contacts does not declare --in/--network to the file check yet (defect 3)"
-  pending=$((pending + 1))
-fi
+printf '<Xdmf/>\n' >sheared.xdmf  # the input's sidecar, as shear and pack write one
+ln sheared.h5 hard.h5 && ln -s sheared.h5 soft.h5
+refuse shear-out-dot-slash '\./sheared\.h5.*--in' "$BIN/shear" --in sheared.h5 --out ./sheared.h5 --duration 0.002 -q
+refuse shear-out-absolute 'sheared\.h5.*--in' "$BIN/shear" --in sheared.h5 --out "$PWD/sheared.h5" --duration 0.002 -q
+refuse shear-out-hard-link 'hard\.h5.*--in' "$BIN/shear" --in sheared.h5 --out hard.h5 --duration 0.002 -q
+refuse shear-in-symlink 'sheared\.h5.*--in soft\.h5' "$BIN/shear" --in soft.h5 --out sheared.h5 --duration 0.002 -q
+refuse shear-series-hard-link 'hard\.h5.*--series' "$BIN/shear" --in sheared.h5 --out out.h5 --series hard.h5 \
+  --duration 0.002 -q
+refuse shear-out-device '/dev/null.*device' "$BIN/shear" --in sheared.h5 --out /dev/null --duration 0.002 -q
+refuse shear-series-device '/dev/null.*--series.*device' "$BIN/shear" --in sheared.h5 --out out.h5 --series /dev/null \
+  --duration 0.002 -q
+cp sheared.h5 out.restart.h5
+refuse shear-restart-is-in 'out\.restart\.h5.*--in' "$BIN/shear" --in out.restart.h5 --out out.h5 \
+  --output.checkpoint_every 0.002 --duration 0.002 -q
+rm out.restart.h5
+# A numbered family (stick checkpoints) is checked against the input too, naming the member.
+cp sheared.h5 out.stick01.h5
+refuse shear-stick-family-is-in '^shear: error: out\.stick01\.h5: .*--out.*--in out\.stick01\.h5' "$BIN/shear" \
+  --in out.stick01.h5 --out out.h5 --output.stick_fraction 0.7 --duration 0.002 -q
+rm out.stick01.h5
+refuse shear-series-is-out 'out\.h5.*--series|out\.h5.*--out' "$BIN/shear" --in sheared.h5 --out out.h5 \
+  --series out.h5 --duration 0.002 -q
+refuse shear-series-is-restart 'out\.restart\.h5' "$BIN/shear" --in sheared.h5 --out out.h5 \
+  --series out.restart.h5 --output.checkpoint_every 0.002 --duration 0.002 -q
+refuse shear-series-is-sidecar 'out\.xdmf' "$BIN/shear" --in sheared.h5 --out out.h5 --series out.xdmf --duration 0.002 -q
+refuse shear-series-no-dir 'nodir/s\.h5.*does not exist' "$BIN/shear" --in sheared.h5 --out out.h5 \
+  --series nodir/s.h5 --duration 0.002 -q
+# The input's XDMF sidecar belongs to it: no output of any tool replaces it.
+refuse shear-out-is-in-sidecar 'sheared\.xdmf.*--out.*--in \(its sidecar\)' "$BIN/shear" --in sheared.h5 \
+  --out sheared.xdmf --duration 0.002 -q
+refuse shear-series-is-in-sidecar 'sheared\.xdmf.*--series.*--in \(its sidecar\)' "$BIN/shear" --in sheared.h5 \
+  --out out.h5 --series ./sheared.xdmf --duration 0.002 -q
+refuse perturb-series-is-in-sidecar 'sheared\.xdmf.*--series.*--in \(its sidecar\)' "$BIN/perturb" --in sheared.h5 \
+  --out out.h5 --series sheared.xdmf -q
+refuse perturb-out-is-modulus 'out\.h5.*--modulus' "$BIN/perturb" --in sheared.h5 --out out.h5 --series s.h5 \
+  --modulus out.h5 -q
+refuse probe-out-is-in-sidecar 'sheared\.xdmf.*--out.*--in \(its sidecar\)' "$BIN/probe-modulus" --in sheared.h5 \
+  --out sheared.xdmf -q
+refuse probe-csv-is-in 'hard\.h5.*--csv.*--in' "$BIN/probe-modulus" --in sheared.h5 --csv hard.h5 -q
+refuse network-is-in '\./sheared\.h5.*--in' "$BIN/analyze-contacts" --in sheared.h5 --network ./sheared.h5 -q
+refuse network-is-in-sidecar 'sheared\.xdmf.*--network.*--in \(its sidecar\)' "$BIN/analyze-contacts" \
+  --in sheared.h5 --network sheared.xdmf -q
+refuse table-is-network-sidecar 'net\.xdmf' "$BIN/analyze-contacts" --in sheared.h5 --network net.h5 --out net.xdmf -q
+refuse clock-advance-out-device '/dev/null.*device' "$BIN/clock-advance" --reference sheared.h5 --perturbed sheared.h5 \
+  --out /dev/null -q
 cd ..
 
-echo "file-guard checks: $failures failed, $pending tools pending"
+echo "file-guard checks: $failures failed"
 [ "$failures" = 0 ]

@@ -53,6 +53,27 @@ rm long_value.ini
 expect huge-kn 2 'contact\.kn.*1e300|1e300.*contact\.kn' "${shear[@]}" --contact.kn 1e300
 expect tiny-dt-fraction 2 'time\.dt_fraction' "${shear[@]}" --time.dt_fraction 1e-300
 
+# Intervals and run lengths whose step count does not fit a step counter (1e300 used to
+# overflow llround to "every step": a frame, a sample or a restart at each step; or to no step
+# at all: pack "did not come to rest" at once).
+expect frame-every-huge 2 'output\.frame_every of 1e\+300 is .* steps' "${shear[@]}" --output.frame_every 1e300
+expect series-every-huge 2 'output\.series_every of 1e\+300' "${shear[@]}" --output.series_every 1e300 --series s.h5
+expect checkpoint-every-huge 2 'output\.checkpoint_every of 1e\+300' "${shear[@]}" --output.checkpoint_every 1e300
+expect snapshot-every-huge 2 'output\.stick_snapshot_every of 1e\+300' "$BIN/shear" -q --in sheared.h5 --out out.h5 \
+  --duration 0.002 --output.stick_snapshot_every 1e300
+expect duration-huge 2 'duration of 1e\+19 is .* steps' "$BIN/shear" -q --in good.h5 --out out.h5 --duration 1e19
+expect dt-tiny 2 'of 0\.01 is .* steps of dt 1e-300' "${shear[@]}" --time.dt 1e-300
+cp "$data/scenes/tiny.ini" tiny.ini
+expect pack-max-duration-huge 2 'pack\.max_duration of 1e\+300' "$BIN/pack" -q --config tiny.ini --out out.h5 \
+  --pack.max_duration 1e300
+expect pack-check-every-huge 2 'pack\.check_every of 1e\+300' "$BIN/pack" -q --config tiny.ini --out out.h5 \
+  --pack.check_every 1e300
+rm tiny.ini
+# Checkpoint times outside the run used to be dropped without a word.
+expect checkpoint-time-outside 2 'output\.checkpoint_times: 5 is outside the run' "${shear[@]}" --output.checkpoint_times 5
+expect checkpoint-time-far-outside 2 'output\.checkpoint_times: 1e300 is outside the run' "${shear[@]}" \
+  --output.checkpoint_times 1e300
+
 # --- Bad checkpoints: exit 1, naming the file.
 edit good.h5 kinematic5.h5 "f['particles/all/kinematic'] = np.array([5, 0], dtype=np.int8)"
 expect flag-kinematic-5 1 'kinematic5\.h5.*kinematic.*5' "$BIN/shear" -q --in kinematic5.h5 --out out.h5 --duration 0.01
@@ -70,6 +91,25 @@ expect stored-mu-pair 1 'mu_pair\.h5.*mu_dynamic' "$BIN/shear" -q --in mu_pair.h
 expect given-mu-pair 2 'mu_dynamic' "${shear[@]}" --contact.mu_dynamic 0.9 --contact.mu_static 0.5
 # Defect 11: a drive group named on the command line that the scene lacks is an error, not free mode.
 expect bogus-drive-group 1 "sheared.h5: no group 'bogus' to drive" "$BIN/shear" -q --in sheared.h5 --out out.h5 --series s.h5 --duration 0.01 --drive.group bogus
+
+# Defect 15: a series clock-advance reads is refused where mu's own clock is damaged (it used
+# to be read with another observable's time), its time does not increase, or the kinetic
+# energy the slip detector reads is not finite.
+"$BIN/shear" -q --in sheared.h5 --out series-end.h5 --series series.h5 --duration 0.02 --output.series_every 0.002 >/dev/null 2>&1 ||
+  fail "cannot make a series"
+rm -f series-end.h5 series-end.xdmf
+edit series.h5 mu_time_swapped.h5 "t = f['observables/mu/time']; v = t[()]; v[[3, 4]] = v[[4, 3]]; t[...] = v"
+expect series-mu-own-time 1 'mu_time_swapped\.h5: observable mu has another time' "$BIN/clock-advance" --reference mu_time_swapped.h5
+edit series.h5 time_backwards.h5 "
+for name in f['observables']:
+    t = f['observables/' + name + '/time']; v = t[()]; v[[3, 4]] = v[[4, 3]]; t[...] = v"
+expect series-time-backwards 1 'time_backwards\.h5: time does not increase at sample 4' "$BIN/clock-advance" \
+  --reference time_backwards.h5
+edit series.h5 ke_nan.h5 "f['observables/gouge_kinetic_energy/value'][2] = np.nan"
+expect series-ke-nan 1 'ke_nan\.h5: gouge_kinetic_energy is not finite' "$BIN/clock-advance" --reference ke_nan.h5
+edit series.h5 mu_nan.h5 "f['observables/mu/value'][2] = np.nan"
+expect series-mu-nan 1 'mu_nan\.h5: mu or time is not finite' "$BIN/clock-advance" --reference mu_nan.h5
+rm series.h5 mu_time_swapped.h5 time_backwards.h5 ke_nan.h5 mu_nan.h5
 
 # --resume true without the rolling restart it continues was a silent no-op.
 expect resume-without-restarts 2 'resume true.*output\.checkpoint_every' "$BIN/shear" -q --in sheared.h5 --out out.h5 --duration 0.01 --resume true

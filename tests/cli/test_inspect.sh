@@ -8,6 +8,7 @@ data="$EXAMPLES/../data"
 cp "$data/prepared/quick-sheared.h5" sheared.h5
 "$BIN/shear" -q --in sheared.h5 --out end.h5 --duration 0.01 --series series.h5 >/dev/null
 "$BIN/analyze-contacts" -q --in end.h5 --network net.h5 >/dev/null
+"$BIN/analyze-contacts" -q --in sheared.h5 end.h5 --out stats.h5 >/dev/null
 
 "$BIN/inspect" end.h5 >end.txt
 "$BIN/inspect" --in end.h5 >end2.txt
@@ -18,7 +19,10 @@ grep -q '^kind: checkpoint$' end.txt || { echo "end.h5 is not reported as a chec
 grep -Eq '^  contact\.kn = 6e\+?0?7 \(default 3e\+?0?7\)$' end.txt || { echo "contact.kn is not listed as changed"; exit 1; }
 grep -q '^provenance:' end.txt && grep -q 'tool: shear' end.txt || { echo "no provenance chain"; exit 1; }
 
-for f in end.h5 series.h5 net.h5; do "$BIN/inspect" "$f" --json >"$f.json"; done
+for f in end.h5 series.h5 net.h5 stats.h5; do "$BIN/inspect" "$f" --json >"$f.json"; done
+"$BIN/inspect" stats.h5 >stats.txt
+grep -q '^kind: contact statistics$' stats.txt && grep -q '^  coordination \[1\]: ' stats.txt ||
+  { echo "the contact-statistics table is not described"; cat stats.txt; exit 1; }
 "$BIN/inspect" series.h5 >series.txt
 grep -q '^kind: series$' series.txt && grep -q '^  mu: ' series.txt || { echo "series not described"; cat series.txt; exit 1; }
 grep -q '^  normal_stress \[M0/(L0 t0^2)\]: ' series.txt || { echo "series units missing"; cat series.txt; exit 1; }
@@ -65,6 +69,16 @@ w = json.load(open("net.h5.json"))
 with h5py.File("net.h5") as f:
     nc = len(f["contact_network/fn"])
 if w["kind"] != "network" or w["network"]["contacts"] != nc: fail("network contacts")
+t = json.load(open("stats.h5.json"))
+with h5py.File("stats.h5") as f:
+    cn = f["contact_statistics/coordination"][()]
+    unit = f["contact_statistics/mean_fn"].attrs["unit"]
+    unit = unit.decode() if isinstance(unit, bytes) else unit
+cols = t["table"]["columns"]
+if t["kind"] != "contact statistics" or t["table"]["rows"] != 2: fail(f"stats kind/rows {t['kind']} {t['table']['rows']}")
+if cols["coordination"]["min"] != float(cn.min()) or cols["coordination"]["max"] != float(cn.max()): fail("coordination range")
+if cols["mean_fn"]["unit"] != unit: fail("mean_fn unit")
+if len(t["provenance"]["parents"]) != 2: fail("stats provenance names both frames")
 print("inspect JSON agrees with h5py")
 PY
 

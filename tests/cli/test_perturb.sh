@@ -123,9 +123,13 @@ with_slip("shaken-series.h5", "pert-slip.h5", t0 + 0.02)
 PY
 "$BIN/clock-advance" -q --reference ref-slip.h5 --perturbed pert-slip.h5 --out table.csv > ca.log
 "$BIN/clock-advance" -q --reference ref-slip.h5 --perturbed pert-slip.h5 --out table.h5 > ca.log
+"$BIN/inspect" table.h5 --json > table.json
 "$PYTHON" - <<'PY'
-import csv, h5py
+import csv, h5py, re
 rows = list(csv.DictReader(l for l in open("table.csv") if not l.startswith("#")))
+units_line = next(l for l in open("table.csv") if l.startswith("# units:"))
+named = set(re.findall(r"(\w+) \[[^\]]+\]", units_line))
+assert set(rows[0]) <= named, ("columns without a unit in table.csv", set(rows[0]) - named)
 assert len(rows) == 1, rows
 with h5py.File("table.h5", "r") as f:
     T = f["clock_advance/recurrence_t0"][0]
@@ -136,6 +140,10 @@ with h5py.File("table.h5", "r") as f:
 assert abs(float(rows[0]["clock_advance"]) - adv) <= 1e-15 * abs(adv), (rows[0]["clock_advance"], adv)
 assert abs((t_ref - t_pert) - 0.01) < 2e-3, (t_ref, t_pert)  # the slips were written 0.01 apart
 assert abs(adv - (t_ref - t_pert) / T) < 1e-12
+import json
+r = json.load(open("table.json"))
+assert r["kind"] == "clock-advance table" and r["table"]["rows"] == 1, r
+assert r["table"]["columns"]["clock_advance"]["min"] == adv and r["table"]["columns"]["clock_advance"]["unit"] == "1", r
 print(f"clock-advance: advance {adv:.5f} = ({t_ref:.4f} - {t_pert:.4f}) / {T:.3f} in CSV and HDF5")
 PY
 status=0; "$BIN/clock-advance" --reference ref-slip.h5 --perturbed pert-slip.h5 zero-series.h5 --out ./zero-series.h5 \

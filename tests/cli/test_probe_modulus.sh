@@ -47,6 +47,24 @@ expect_refusal 2 'directory' "--out in a missing directory" "${short[@]}" --out 
 grep -q 'warning: tiny.h5: G at amplitude' warn.txt || { echo "no linearity warning: $(cat warn.txt)"; exit 1; }
 grep -q '^# warning: G at amplitude' warned.csv || { echo "the CSV does not carry the warning"; exit 1; }
 
+# bin/inspect describes the result file: its kind and every quantity with its unit.
+"$BIN/inspect" result.h5 --json >result.json
+"$BIN/inspect" result.h5 >result.txt
+grep -q '^kind: modulus probe$' result.txt && grep -q '^  bulk_modulus = ' result.txt ||
+  { echo "inspect does not describe the probe result"; cat result.txt; exit 1; }
+
+# Defect 9: SIGINT ends the probe with 130 and no outputs (it used to be ignored, exit 0).
+"$BIN/probe-modulus" -q --in tiny.h5 --probe.relax_steps 5000000 --out late.h5 --csv late.csv >/dev/null 2>int.txt &
+pid=$!
+sleep 1
+kill -INT $pid || { echo "the probe ended before SIGINT"; exit 1; }
+status=0; wait $pid || status=$?
+[ "$status" = 130 ] && grep -q 'stopped by signal 2; outputs not written' int.txt ||
+  { echo "interrupted probe: status $status, $(cat int.txt)"; exit 1; }
+[ ! -e late.h5 ] && [ ! -e late.csv ] || { echo "an interrupted probe left its outputs"; exit 1; }
+# The input's sidecar (tiny.xdmf, written by pack) is protected as the input is.
+expect_refusal 2 'tiny\.xdmf.*its sidecar' "--out naming the input's sidecar" "${short[@]}" --out tiny.xdmf
+
 "$PYTHON" - <<'PYEOF'
 import hashlib
 import sys
@@ -62,9 +80,15 @@ def check(ok, what):
 def text(v):
     return v.decode() if isinstance(v, bytes) else str(v)
 
+import json
+report = json.load(open("result.json"))
 with h5py.File("result.h5", "r") as f:
     a = dict(f.attrs)
     units = {k: text(v) for k, v in f["units"].attrs.items()}
+    check(report["kind"] == "modulus probe", f"inspect kind {report['kind']}")
+    q = report.get("quantities", {})
+    check(set(q) == set(units), "inspect lists every quantity of /units")
+    check(all(q[k]["value"] == float(a[k]) and q[k]["unit"] == units[k] for k in q), "inspect values and units")
     for name in ["bulk_modulus", "shear_modulus", "density", "sound_speed"]:
         check(name in a, f"root attribute {name} missing")
         check(np.isfinite(a[name]) and a[name] > 0, f"{name} = {a.get(name)} should be positive")

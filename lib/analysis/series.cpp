@@ -88,7 +88,9 @@ void TimeSeries::write_observables(const h5::File& f) const {
     h5::write(f, g + "/time", time, {{n}});
     h5::write(f, g + "/value", columns[c], {{n}});
     h5::set_unit(f, g + "/time", units::symbol::kTime);  // H5MD unit attributes
-    if (c < units.size() && !units[c].empty()) h5::set_unit(f, g + "/value", units[c]);
+    // A dimensionless quantity (mu, a fraction, a count) carries the H5MD unit "1" (a numeric
+    // factor is a valid H5MD unit string), so that every value says what it is.
+    h5::set_unit(f, g + "/value", c < units.size() && !units[c].empty() ? units[c] : std::string("1"));
   }
 }
 

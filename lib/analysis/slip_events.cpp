@@ -176,13 +176,14 @@ void write_slip_events(const h5::File& f, const std::vector<SlipEvent>& events) 
   }
   using namespace units::symbol;
   static const char* names[7] = {"t_start", "t_end", "mu_start", "mu_end", "drop", "ke_peak", "recurrence"};
-  static const char* unit[7] = {kTime, kTime, "", "", "", kEnergy, kTime};
+  static const char* unit[7] = {kTime, kTime, "1", "1", "1", kEnergy, kTime};
   for (int c = 0; c < 7; ++c) {
     const std::string path = std::string("/gouge/slip_events/") + names[c];
     h5::write(f, path, cols[c], {{n}});
-    if (*unit[c]) h5::set_unit(f, path, unit[c]);
+    h5::set_unit(f, path, unit[c]);
   }
   h5::write(f, "/gouge/slip_events/large", large, {{n}});
+  h5::set_unit(f, "/gouge/slip_events/large", "1");  // a flag: 1 large slip, 0 microslip
 }
 
 std::vector<SlipEvent> read_slip_events(const h5::File& f) {

@@ -47,6 +47,16 @@ std::string unit_of_key(const std::string& key) {
       {"output.stick_snapshot_every", kTime},
       {"duration", kTime},
       {"probe.ramp_time", kTime},
+      {"probe.cycle_time", kTime},
+      {"output.frame_every", kTime},
+      {"output.frame_start", kTime},
+      {"output.frame_end", kTime},
+      {"amplitude", kLength},
+      {"frequency", std::string(kRate) + " (Hz)"},
+      {"vibration.duration", kTime},
+      {"vibration.start", kTime},
+      {"max-duration", kTime},
+      {"null.jitter", kLength},
   };
   return lookup(table, key);
 }

@@ -32,14 +32,14 @@ void write_frame_clock(const h5::File& f, const std::string& g, const State& s) 
   h5::set_unit(f, g + "/time", units::symbol::kTime);
 }
 
-// An H5MD time-dependent element holding one frame; `unit` (H5MD's attribute on the value
-// dataset) is left out for dimensionless data.
+// An H5MD time-dependent element holding one frame; `unit` is H5MD's attribute on the value
+// dataset ("1" for dimensionless data such as the orientation).
 void write_element(const h5::File& f, const std::string& name, const std::vector<double>& value,
                    hsize_t width, const State& s, const char* unit) {
   const std::string g = kParticles + "/" + name;
   const hsize_t n = s.particles.size();
   h5::write(f, g + "/value", value, {{1, n, width}});
-  if (unit) h5::set_unit(f, g + "/value", unit);
+  h5::set_unit(f, g + "/value", unit);
   write_frame_clock(f, g, s);
 }
 
@@ -98,8 +98,9 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
     q[4 * k + 3] = p.orientation[k].z();
     for (int a = 0; a < 3; ++a) image[3 * k + a] = p.image[k][a];
   }
-  write_element(f, "orientation", q, 4, s, nullptr);
+  write_element(f, "orientation", q, 4, s, "1");
   h5::write(f, kParticles + "/image/value", std::vector<std::int64_t>(image.begin(), image.end()), {{1, n, 3}});
+  h5::set_unit(f, kParticles + "/image/value", "1");  // periodic images: box lengths crossed
   write_frame_clock(f, kParticles + "/image", s);
   h5::write(f, kParticles + "/id", std::vector<std::int64_t>(p.id.begin(), p.id.end()), {{n}});
   h5::write(f, kParticles + "/mass", p.mass, {{n}});

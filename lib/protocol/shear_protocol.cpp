@@ -17,8 +17,10 @@ void ShearOutputSettings::register_keys(ConfigSchema& s) {
   s.add("output.series_every", &series_every, "time-series sampling interval", Range::positive(), false);
   s.add("output.checkpoint_every", &checkpoint_every, "interval of the rolling restart file STEM.restart.h5 (0 = off)",
         Range::non_negative(), false);
-  s.add("output.checkpoint_times", &checkpoint_times, "comma-separated times for checkpoints STEM.t<TIME>.h5", {},
-        false);
+  s.add("output.checkpoint_times", &checkpoint_times,
+        "comma-separated absolute times (the checkpoint's clock, not the time since --in) for checkpoints "
+        "STEM.t<TIME>.h5, named by the time as written",
+        {}, false);
   s.add("output.stick_fraction", &stick_fraction,
         "write STEM.stickNN.h5 at this fraction of every stick phase (0 = off)", Range::unit(), false);
   s.add("output.stick_snapshot_every", &stick_snapshot_every, "time resolution of stick-phase checkpoints",

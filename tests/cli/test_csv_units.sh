@@ -31,3 +31,20 @@ if failures:
     sys.exit(1)
 print("every column of", ", ".join(sys.argv[1:]), "has its unit")
 PY
+
+# --help gives the unit of every key that has one, in the bracket with the default
+# ("[0.1 t0]"); these dimensional keys used to show a bare number.
+missing=()
+check_help_unit() {  # TOOL KEY UNIT
+  "$BIN/$1" --help | tr -s ' \n' ' ' | grep -Eq -- "--$2 arg [^[]*\[[^] ]+ $3[] ]" || missing+=("$1 --$2 ($3)")
+}
+for k in amplitude null.jitter; do check_help_unit perturb "$k" L0; done
+for k in vibration.duration vibration.start max-duration; do check_help_unit perturb "$k" t0; done
+check_help_unit perturb frequency '1/t0'
+for k in output.frame_every output.frame_start output.frame_end output.series_every duration; do
+  check_help_unit shear "$k" t0
+done
+check_help_unit shear drive.velocity 'L0/t0'
+check_help_unit probe-modulus probe.cycle_time t0
+[ ${#missing[@]} = 0 ] || { echo "--help without the unit: ${missing[*]}"; exit 1; }
+echo "--help gives the units"

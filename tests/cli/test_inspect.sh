@@ -24,7 +24,7 @@ for f in end.h5 series.h5 net.h5 stats.h5; do "$BIN/inspect" "$f" --json >"$f.js
 grep -q '^kind: contact statistics$' stats.txt && grep -q '^  coordination \[1\]: ' stats.txt ||
   { echo "the contact-statistics table is not described"; cat stats.txt; exit 1; }
 "$BIN/inspect" series.h5 >series.txt
-grep -q '^kind: series$' series.txt && grep -q '^  mu: ' series.txt || { echo "series not described"; cat series.txt; exit 1; }
+grep -q '^kind: series$' series.txt && grep -q '^  mu \[1\]: ' series.txt || { echo "series not described"; cat series.txt; exit 1; }
 grep -q '^  normal_stress \[M0/(L0 t0^2)\]: ' series.txt || { echo "series units missing"; cat series.txt; exit 1; }
 
 "$PYTHON" - <<'PY'

@@ -131,6 +131,28 @@ std::pair<double, double> range_of(const std::vector<double>& v) {
   return {lo, hi};
 }
 
+// Columns (of a series or a table) with their units and ranges: one line each as text, or a
+// JSON object keyed by name.
+void columns_text(std::ostringstream& out, const std::vector<Column>& columns) {
+  for (const auto& c : columns) {
+    const auto range = range_of(c.values);
+    out << "  " << c.name << (c.unit.empty() ? "" : " [" + c.unit + "]") << ": " << format_double(range.first)
+        << " .. " << format_double(range.second) << "\n";
+  }
+}
+
+std::string columns_json(const std::vector<Column>& columns) {
+  std::ostringstream o;
+  o << "{";
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const auto range = range_of(columns[k].values);
+    o << (k ? ", " : "") << "\n    " << json_string(columns[k].name) << ": {\"unit\": " << json_string(columns[k].unit)
+      << ", \"min\": " << json_number(range.first) << ", \"max\": " << json_number(range.second) << "}";
+  }
+  o << "}";
+  return o.str();
+}
+
 }  // namespace
 
 FileReport inspect_file(const std::string& path, const std::map<std::string, std::string>& defaults) {
@@ -197,19 +219,11 @@ std::string report_text(const FileReport& r) {
     const auto t = range_of(r.series_time);
     out << "series: " << r.series_time.size() << " rows, t = " << format_double(t.first) << " .. "
         << format_double(t.second) << " t0\n";
-    for (const auto& c : r.series) {
-      const auto range = range_of(c.values);
-      out << "  " << c.name << (c.unit.empty() ? "" : " [" + c.unit + "]") << ": " << format_double(range.first)
-          << " .. " << format_double(range.second) << "\n";
-    }
+    columns_text(out, r.series);
   }
   if (!r.table_group.empty()) {
     out << "table: " << r.table_group << ", " << (r.table.empty() ? 0 : r.table.front().values.size()) << " rows\n";
-    for (const auto& c : r.table) {
-      const auto range = range_of(c.values);
-      out << "  " << c.name << " [" << c.unit << "]: " << format_double(range.first) << " .. "
-          << format_double(range.second) << "\n";
-    }
+    columns_text(out, r.table);
   }
   if (!r.quantities.empty()) {
     out << "quantities:\n";
@@ -263,23 +277,12 @@ std::string report_json(const FileReport& r) {
   if (!r.series.empty()) {
     const auto t = range_of(r.series_time);
     o << ",\n  \"series\": {\"rows\": " << r.series_time.size() << ", \"time\": [" << json_number(t.first) << ", "
-      << json_number(t.second) << "], \"columns\": {";
-    for (std::size_t k = 0; k < r.series.size(); ++k) {
-      const auto range = range_of(r.series[k].values);
-      o << (k ? ", " : "") << "\n    " << json_string(r.series[k].name) << ": {\"unit\": " << json_string(r.series[k].unit)
-        << ", \"min\": " << json_number(range.first) << ", \"max\": " << json_number(range.second) << "}";
-    }
-    o << "}}";
+      << json_number(t.second) << "], \"columns\": " << columns_json(r.series) << "}";
   }
   if (!r.table_group.empty()) {
     o << ",\n  \"table\": {\"group\": " << json_string(r.table_group)
-      << ", \"rows\": " << (r.table.empty() ? 0 : r.table.front().values.size()) << ", \"columns\": {";
-    for (std::size_t k = 0; k < r.table.size(); ++k) {
-      const auto range = range_of(r.table[k].values);
-      o << (k ? ", " : "") << "\n    " << json_string(r.table[k].name) << ": {\"unit\": " << json_string(r.table[k].unit)
-        << ", \"min\": " << json_number(range.first) << ", \"max\": " << json_number(range.second) << "}";
-    }
-    o << "}}";
+      << ", \"rows\": " << (r.table.empty() ? 0 : r.table.front().values.size())
+      << ", \"columns\": " << columns_json(r.table) << "}";
   }
   if (!r.quantities.empty()) {
     o << ",\n  \"quantities\": {";

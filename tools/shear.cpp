@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
       const auto start = std::chrono::steady_clock::now();
       const FreeRunResult result = run.run(!inv.quiet());
       const double seconds = seconds_since(start);
-      run.write_outputs();
+      run.write_outputs(result);
       run.print_report(result, seconds);
       return;
     }

@@ -115,6 +115,7 @@ void FreeRun::write_restart() const {
 
 FreeRunResult FreeRun::run(bool show_progress) {
   FreeRunResult result;
+  const RemoveIfFailed cleanup(result.written);
   Simulation& sim = *sim_;
   const double dt = sim.dt();
   // k counts steps from the start of the run (not of this process), as in a shearing run.
@@ -153,7 +154,8 @@ FreeRunResult FreeRun::run(bool show_progress) {
   return result;
 }
 
-void FreeRun::write_outputs() const {
+void FreeRun::write_outputs(const FreeRunResult& result) const {
+  const RemoveIfFailed cleanup(result.written);  // the run's checkpoints go with the end state
   // All outputs of a command appear together or not at all (as ShearSession::write_outputs).
   PendingOutputs out;
   add_checkpoint(out, files_.out, sim_->snapshot(), parameters_, provenance_, parts());

@@ -46,8 +46,8 @@ class FreeRun {
 
   FreeRunResult run(bool show_progress);
   // Writes the end state and (with --series) the series together: if one cannot be written,
-  // neither is left behind.
-  void write_outputs() const;
+  // neither is left behind, nor the checkpoints the run wrote (result.written).
+  void write_outputs(const FreeRunResult& result) const;
   void print_report(const FreeRunResult& result, double seconds) const;
   const TimeSeries& series() const { return series_; }
 

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <sstream>
 
+#include "cli/signals.hpp"
 #include "core/error.hpp"
+#include "io/xdmf.hpp"
 #include "protocol/shear_protocol.hpp"
 
 namespace gouge {
@@ -85,6 +88,14 @@ void require_restarts_for_resume(bool resume, const ShearOutputSettings& out) {
   if (resume && !(out.checkpoint_every > 0))
     throw UsageError("--resume true continues the rolling restart OUT.restart.h5, which only "
                      "output.checkpoint_every writes: give output.checkpoint_every too");
+}
+
+RemoveIfFailed::~RemoveIfFailed() {
+  if (std::uncaught_exceptions() == 0 || stop_requested()) return;
+  for (const auto& path : written_) {
+    std::remove(path.c_str());
+    std::remove(xdmf_path_for(path).c_str());
+  }
 }
 
 std::int64_t steps_for(double run_time, double dt, const std::string& what) {

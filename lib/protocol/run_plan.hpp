@@ -71,6 +71,22 @@ class CheckpointSchedule {
 // it the flag would silently do nothing, so that is a UsageError.
 void require_restarts_for_resume(bool resume, const ShearOutputSettings& out);
 
+// Removes the checkpoints a run wrote while it ran (`written`: scheduled times, frames,
+// stick-phase checkpoints, with their sidecars) when the scope is left by an error: a failed
+// run leaves none of its outputs. A run stopped by a signal keeps them, with its rolling
+// restart, since --resume continues from there and does not write them again; the rolling
+// restart is kept either way (the run's recovery state, as after a kill).
+class RemoveIfFailed {
+ public:
+  explicit RemoveIfFailed(const std::vector<std::string>& written) : written_(written) {}
+  RemoveIfFailed(const RemoveIfFailed&) = delete;
+  RemoveIfFailed& operator=(const RemoveIfFailed&) = delete;
+  ~RemoveIfFailed();
+
+ private:
+  const std::vector<std::string>& written_;
+};
+
 // The number of steps of `run_time` at dt, refused (UsageError naming `what`) when it does not
 // fit a step counter or is not finite.
 std::int64_t steps_for(double run_time, double dt, const std::string& what);

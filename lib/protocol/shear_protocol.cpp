@@ -193,6 +193,7 @@ void ShearProtocol::keep_snapshot() {
 
 ShearRunResult ShearProtocol::run(const RunPlan& plan, bool show_progress) {
   ShearRunResult result;
+  const RemoveIfFailed cleanup(result.written);
   result.stop_reason = "duration";
   const double dt = sim_.dt();
   // k counts steps from the start of the run (not of this process), so that sampling and

@@ -125,6 +125,7 @@ ShearRunResult ShearSession::run(bool show_progress) {
 
 void ShearSession::write_outputs(const ShearRunResult& result,
                                  const std::function<void(const h5::File&)>& series_extra) {
+  const RemoveIfFailed cleanup(result.written);  // the run's checkpoints go with the end state
   // All outputs of a command appear together or not at all: each is written under a
   // temporary name, and only when every one is complete are they renamed into place (a
   // failure leaves the files of an earlier run as they were).

@@ -110,6 +110,9 @@ run_case wrong-shape 1 wrong_shape.h5 'velocity.*shape'
 # nothing either.
 edit good.h5 escaping.h5 "f['particles/all/velocity'][1] = [1000.0, 0.0, 0.0]"
 NAMES_INPUT=no DURATION=0.1 run_case run-time-failure 1 escaping.h5 'left the box|outside'
+# Nor the checkpoints written on the way (frames, scheduled times): they used to stay behind.
+NAMES_INPUT=no DURATION=0.1 run_case run-time-failure-frames 1 escaping.h5 'left the box|outside' \
+  --output.frame_every 0.001 --output.checkpoint_times 0.002
 
 # --- Usage errors: exit status 2.
 # More hostile files: values, types, shapes and cross references.

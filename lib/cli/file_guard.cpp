@@ -87,11 +87,21 @@ void check_writable_place(const Identity& out) {
     throw UsageError(p + ": " + out.use->option + ": the directory " + out.dir + " is not writable");
 }
 
+// An input that exists must be a regular file: reading a fifo blocks until someone writes to
+// it, and a device or a directory is never a file the tools wrote. A missing input is left to
+// its reader, which names it as missing.
+void check_readable_kind(const Identity& in) {
+  if (in.exists && !in.use->companion && !S_ISREG(in.info.st_mode))
+    throw UsageError(in.use->path + ": " + in.use->option + " is " + kind_of(in.info.st_mode) +
+                     ", not a regular file");
+}
+
 }  // namespace
 
 void check_file_uses(const std::vector<FileUse>& inputs, const std::vector<FileUse>& outputs) {
   std::vector<Identity> in, out;
   for (const auto& u : inputs) in.push_back(identify(u));
+  for (const auto& i : in) check_readable_kind(i);
   for (const auto& u : outputs) out.push_back(identify(u));
   for (const auto& o : out) {
     check_writable_place(o);
@@ -124,7 +134,7 @@ void declared_file_uses(const ConfigSchema& schema, std::vector<FileUse>& inputs
       if (e.role == FileRole::input) {
         inputs.push_back({option, path});
         for (const auto& derive : e.derived)
-          for (const auto& d : derive(path)) inputs.push_back({option + " (its sidecar)", d.path, d.pattern});
+          for (const auto& d : derive(path)) inputs.push_back({option + " (its sidecar)", d.path, d.pattern, true});
         continue;
       }
       outputs.push_back({option, path});

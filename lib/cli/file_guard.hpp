@@ -1,7 +1,8 @@
 // The check every tool makes before it starts work: no output is an input (however the path
 // is spelled: ./x.h5, $PWD/x.h5, a/../x.h5, a hard or symbolic link), no two outputs of one
 // command are the same file (derived names such as OUT.xdmf and OUT.restart.h5 included), an
-// output that exists is a regular file, and every output's directory exists and is writable.
+// output that exists is a regular file, and every output's directory exists and is writable;
+// an input that exists is a regular file too (a fifo would block the reader).
 // Frontend::main runs it on the files the schema declares (ConfigSchema::add_input,
 // add_output) before the tool's body; a tool can run it again on names it learns later.
 //
@@ -27,7 +28,8 @@ namespace gouge {
 struct FileUse {
   std::string option;
   std::string path;
-  bool pattern = false;  // path's file name is an fnmatch(3) pattern (a numbered family)
+  bool pattern = false;    // path's file name is an fnmatch(3) pattern (a numbered family)
+  bool companion = false;  // an input's sidecar: protected like it, but not read
 };
 
 // Throws UsageError (exit status 2) with one line naming the file and the problem.

@@ -7,7 +7,13 @@ namespace gouge {
 namespace {
 // A signal handler can only communicate through a flag of this type.
 volatile std::sig_atomic_t stop_flag = 0;
-extern "C" void on_stop_signal(int sig) { stop_flag = sig; }
+// The first signal asks for a clean stop; a second one of either kind ends the process at
+// once (the default action), so that a tool blocked in a system call can still be stopped.
+extern "C" void on_stop_signal(int sig) {
+  stop_flag = sig;
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
 }  // namespace
 
 void install_stop_handlers() {

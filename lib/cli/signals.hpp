@@ -1,4 +1,5 @@
-// SIGINT and SIGTERM ask a long run to stop at the next step, write its state and exit.
+// SIGINT and SIGTERM ask a long run to stop at the next step, write its state and exit; a
+// second one ends the process at once.
 #pragma once
 
 namespace gouge {

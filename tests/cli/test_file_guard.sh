@@ -107,6 +107,15 @@ refuse network-is-in-sidecar 'sheared\.xdmf.*--network.*--in \(its sidecar\)' "$
 refuse table-is-network-sidecar 'net\.xdmf' "$BIN/analyze-contacts" --in sheared.h5 --network net.h5 --out net.xdmf -q
 refuse clock-advance-out-device '/dev/null.*device' "$BIN/clock-advance" --reference sheared.h5 --perturbed sheared.h5 \
   --out /dev/null -q
+# An input that is not a regular file: a fifo used to block the reader for ever (and the first
+# SIGTERM only set the stop flag), a device or a directory is never a file the tools wrote.
+mkfifo fifo.h5
+refuse shear-in-fifo 'fifo\.h5: --in is a fifo' timeout -k 2 10 "$BIN/shear" --in fifo.h5 --out out.h5 --duration 0.002 -q
+refuse inspect-fifo 'fifo\.h5: --in is a fifo' timeout -k 2 10 "$BIN/inspect" fifo.h5
+refuse clock-advance-fifo 'fifo\.h5: --reference is a fifo' timeout -k 2 10 "$BIN/clock-advance" --reference fifo.h5
+refuse analyze-device '/dev/zero: --in is a device' timeout -k 2 10 "$BIN/analyze-contacts" --in sheared.h5 /dev/zero -q
+refuse probe-directory '\.: --in is a directory' timeout -k 2 10 "$BIN/probe-modulus" --in . -q
+rm fifo.h5
 cd ..
 
 echo "file-guard checks: $failures failed"

@@ -29,8 +29,9 @@ full_case() {
   "$@" >"$name.stdout" 2>"$name.stderr" || status=$?
   [ "$status" = 1 ] || fail "$name: exit status $status, expected 1: $(head -c 300 "$name.stderr")"
   [ "$(awk 'END { print NR }' "$name.stderr")" = 1 ] || fail "$name: stderr is not one line: $(head -c 600 "$name.stderr")"
-  grep -Fq "no space left on $PWD/full while writing $file" "$name.stderr" ||
-    fail "$name: stderr does not say the disk is full: $(cat "$name.stderr")"
+  # The disk is named, not the input (analyze-contacts used to put "sheared.h5: " in front).
+  grep -q "^[a-z-]*: error: no space left on $PWD/full while writing $file\$" "$name.stderr" ||
+    fail "$name: stderr does not say (only) that the disk is full: $(cat "$name.stderr")"
   [ "$(ls -A full)" = filler ] || fail "$name: files left on the full disk: $(ls -A full)"
 }
 

@@ -87,18 +87,32 @@ void check_writable_place(const Identity& out) {
     throw UsageError(p + ": " + out.use->option + ": the directory " + out.dir + " is not writable");
 }
 
+// An input that exists must be a regular file: reading a fifo blocks until someone writes to
+// it, and a device or a directory is never a file the tools wrote. A missing input is left to
+// its reader, which names it as missing.
+void check_readable_kind(const Identity& in) {
+  if (in.exists && !in.use->companion && !S_ISREG(in.info.st_mode))
+    throw UsageError(in.use->path + ": " + in.use->option + " is " + kind_of(in.info.st_mode) +
+                     ", not a regular file");
+}
+
 }  // namespace
 
 void check_file_uses(const std::vector<FileUse>& inputs, const std::vector<FileUse>& outputs) {
   std::vector<Identity> in, out;
   for (const auto& u : inputs) in.push_back(identify(u));
+  for (const auto& i : in) check_readable_kind(i);
   for (const auto& u : outputs) out.push_back(identify(u));
   for (const auto& o : out) {
     check_writable_place(o);
     for (const auto& i : in)
-      if (same_file(o, i))
-        throw UsageError(o.use->path + ": " + o.use->option + " would write over the input " + i.use->option + " " +
-                         i.use->path + " (inputs are never overwritten)");
+      if (same_file(o, i)) {
+        // A numbered family is named by the member that is the input, not by its pattern.
+        const std::string& named = o.use->pattern ? i.use->path : o.use->path;
+        const std::string family = o.use->pattern ? " (" + o.use->path + ")" : "";
+        throw UsageError(named + ": " + o.use->option + family + " would write over the input " + i.use->option +
+                         " " + i.use->path + " (inputs are never overwritten)");
+      }
   }
   for (std::size_t a = 0; a < out.size(); ++a)
     for (std::size_t b = a + 1; b < out.size(); ++b)
@@ -119,6 +133,8 @@ void declared_file_uses(const ConfigSchema& schema, std::vector<FileUse>& inputs
     for (const std::string& path : e.paths()) {
       if (e.role == FileRole::input) {
         inputs.push_back({option, path});
+        for (const auto& derive : e.derived)
+          for (const auto& d : derive(path)) inputs.push_back({option + " (its sidecar)", d.path, d.pattern, true});
         continue;
       }
       outputs.push_back({option, path});

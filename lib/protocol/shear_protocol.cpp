@@ -17,8 +17,10 @@ void ShearOutputSettings::register_keys(ConfigSchema& s) {
   s.add("output.series_every", &series_every, "time-series sampling interval", Range::positive(), false);
   s.add("output.checkpoint_every", &checkpoint_every, "interval of the rolling restart file STEM.restart.h5 (0 = off)",
         Range::non_negative(), false);
-  s.add("output.checkpoint_times", &checkpoint_times, "comma-separated times for checkpoints STEM.t<TIME>.h5", {},
-        false);
+  s.add("output.checkpoint_times", &checkpoint_times,
+        "comma-separated absolute times (the checkpoint's clock, not the time since --in) for checkpoints "
+        "STEM.t<TIME>.h5, named by the time as written",
+        {}, false);
   s.add("output.stick_fraction", &stick_fraction,
         "write STEM.stickNN.h5 at this fraction of every stick phase (0 = off)", Range::unit(), false);
   s.add("output.stick_snapshot_every", &stick_snapshot_every, "time resolution of stick-phase checkpoints",
@@ -63,6 +65,10 @@ std::vector<const CheckpointPart*> ShearProtocol::parts() const {
 
 void ShearProtocol::write_state(const std::string& path) const {
   write_checkpoint(path, sim_.snapshot(), parameters_, provenance_, parts());
+}
+
+void ShearProtocol::add_state(PendingOutputs& out, const std::string& path) const {
+  add_checkpoint(out, path, sim_.snapshot(), parameters_, provenance_, parts());
 }
 
 ShearProtocol::Snapshot ShearProtocol::take_snapshot() const {
@@ -187,6 +193,7 @@ void ShearProtocol::keep_snapshot() {
 
 ShearRunResult ShearProtocol::run(const RunPlan& plan, bool show_progress) {
   ShearRunResult result;
+  const RemoveIfFailed cleanup(result.written);
   result.stop_reason = "duration";
   const double dt = sim_.dt();
   // k counts steps from the start of the run (not of this process), so that sampling and
@@ -194,8 +201,8 @@ ShearRunResult ShearProtocol::run(const RunPlan& plan, bool show_progress) {
   const std::int64_t first = plan.first_step;
   const std::int64_t total = plan.end_step - plan.first_step;
   const std::int64_t resumed_at = sim_.state().step - first;
-  const std::int64_t sample_every = steps_of(out_.series_every, dt);
-  const std::int64_t snapshot_every = steps_of(out_.stick_snapshot_every, dt);
+  const std::int64_t sample_every = steps_of(out_.series_every, dt, "output.series_every");
+  const std::int64_t snapshot_every = steps_of(out_.stick_snapshot_every, dt, "output.stick_snapshot_every");
   const CheckpointSchedule schedule(out_, dt, sim_.state().time, resumed_at, total);
   install_stop_handlers();
   Progress progress(show_progress, first, first + total);

@@ -234,11 +234,11 @@ def main():
         cells += [f"{fmt(at[('linear_overlap', e)]['e_err_mean'])} / {fmt(at[('linear_overlap', e)]['e_err_max'])}"
                   for e in (0.3, 0.5, 0.7, 0.9) if ("linear_overlap", e) in at]
         cells += [f"{fmt(at[('linear', e)]['e_err_mean'])} / {fmt(at[('linear', e)]['e_err_max'])}"
-                  for e in (0.3, 0.7) if ("linear", e) in at]
+                  for e in (0.3, 0.5, 0.7, 0.9) if ("linear", e) in at]
         rows.append(cells)
     table("damped restitution, relative error mean / max over the touch phases",
           ["dt", "overlap e=0.3", "overlap e=0.5", "overlap e=0.7", "overlap e=0.9", "velocity e=0.3",
-           "velocity e=0.7"], rows)
+           "velocity e=0.5", "velocity e=0.7", "velocity e=0.9"], rows)
 
     table("undamped jammed packing, 256 spheres (drift = fitted slope x run time)",
           ["dt", "packing", "steps", "drift / E", "drift / mean KE", "differs from finest (twin: from its partner) / KE",
@@ -263,8 +263,10 @@ def main():
         family = [partner] + qt
         cells = []
         for key, digits in (("s1_t", 4), ("s1_drop", 3), ("s2_t", 4), ("s2_drop", 3), ("mean_mu", 4)):
-            vals = [r[key] for r in family]
-            cells.append(f"{statistics.mean(vals):.{digits}f} +- {statistics.stdev(vals):.2g}")
+            # A run without that slip has NaN there; the scatter is over the runs that have it.
+            vals = [r[key] for r in family if math.isfinite(r[key])]
+            cells.append(f"{statistics.mean(vals):.{digits}f} +- {statistics.stdev(vals):.2g} ({len(vals)} runs)"
+                         if len(vals) >= 2 else "-")
         table(f"the preset dt and its {len(qt)} twins: mean +- standard deviation (the chaotic scatter of one run)",
               ["slip 1 onset", "drop 1", "slip 2 onset", "drop 2", "mean mu"], [cells])
 

@@ -149,3 +149,20 @@ TEST(NeighborList, CellIndexClampsUnrepresentableCoordinates) {
   EXPECT_EQ(cell_index(std::nan(""), 5), 0);
   EXPECT_EQ(cell_index(std::numeric_limits<double>::infinity(), 5), 4);
 }
+
+// The rows of the list are found on several threads and joined in row order: the same list,
+// exclusions included, for any thread count (more threads than rows too).
+TEST(NeighborList, ThreadedBuildGivesTheSameList) {
+  const State s = jammed_packing(600, 0.1, 3);
+  const auto excluded = [](Index i, Index j) { return (i + j) % 7 == 0; };
+  PairList one;
+  one.build(s.particles, s.box, 0.1, excluded, 1);
+  ASSERT_GT(one.pair_count(), 1000u) << "the packing must have many candidate pairs";
+  for (int threads : {2, 3, 1000}) {
+    PairList many;
+    many.build(s.particles, s.box, 0.1, excluded, threads);
+    EXPECT_EQ(many.start, one.start) << threads << " threads";
+    EXPECT_EQ(many.partner, one.partner) << threads << " threads";
+    EXPECT_EQ(many.reverse_pair, one.reverse_pair) << threads << " threads";
+  }
+}

@@ -132,32 +132,30 @@ void BondTable::accumulate_lanes(Particles& p, const Box& box) const {
   for (; first < n; ++first) add_load(p, active_[first], load(active_[first], p, box));
 }
 
-void BondTable::accumulate(Particles& p, const Box& box, int threads, SimdPath path) const {
-  const bool parallel = threads > 1;
-  // Serially each bond adds into its two particles; in parallel the bonds fill buffers that
-  // each particle then sums over its bonds in the same (ascending) order: identical results.
-  if (!parallel) {
+void BondTable::accumulate(Particles& p, const Box& box, SimdPath path) const {
 #ifdef __AVX512F__
-    if (path == SimdPath::avx512) return accumulate_lanes<lanes::Avx512>(p, box);
+  if (path == SimdPath::avx512) return accumulate_lanes<lanes::Avx512>(p, box);
 #endif
 #ifdef __AVX2__
-    if (path == SimdPath::avx2) return accumulate_lanes<lanes::Avx2>(p, box);
+  if (path == SimdPath::avx2) return accumulate_lanes<lanes::Avx2>(p, box);
 #endif
-    for (const std::uint32_t k : active_) add_load(p, k, load(k, p, box));
-    return;
-  }
   (void)path;
+  for (const std::uint32_t k : active_) add_load(p, k, load(k, p, box));
+}
+
+void BondTable::compute_loads(const Particles& p, const Box& box, int member, int team) const {
   const std::size_t n = active_.size();
-  const Index np = static_cast<Index>(particle_bond_start_.size()) - 1;
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::size_t n_k = 0; n_k < n; ++n_k) {
+  const std::size_t begin = n * member / team, end = n * (member + 1) / team;
+  for (std::size_t n_k = begin; n_k < end; ++n_k) {
     const Load l = load(active_[n_k], p, box);
     force_buffer_[n_k] = l.force_on_a;
     torque_buffer_[2 * n_k] = l.torque_on_a;
     torque_buffer_[2 * n_k + 1] = l.torque_on_b;
   }
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (Index x = 0; x < np; ++x) {
+}
+
+void BondTable::add_loads(Particles& p, Index a, Index b) const {
+  for (Index x = a; x < b; ++x) {
     for (Index r = particle_bond_start_[x]; r < particle_bond_start_[x + 1]; ++r) {
       const std::uint32_t n_k = particle_bonds_[r];
       if (i[active_[n_k]] == x) {

@@ -27,9 +27,13 @@ struct BondTable {
   // so a rigidly rotating pair stores no energy; forces and torques derive from one energy,
   // conserving energy and angular momentum (details in bonds.cpp).
   // select_active must have been called for the current particle order.
-  // threads > 1 runs it on that many threads (a local count); one thread may run it in SIMD
-  // lanes (path). Identical results either way.
-  void accumulate(Particles& p, const Box& box, int threads, SimdPath path = SimdPath::scalar) const;
+  // On one thread; in SIMD lanes if path says so (the same bits).
+  void accumulate(Particles& p, const Box& box, SimdPath path = SimdPath::scalar) const;
+  // The same on a team: each member computes its share of the bonds' loads into buffers
+  // (compute_loads), and after a barrier the rows' owners add them (add_loads, rows [a, b)),
+  // each particle over its bonds in ascending order, the order of accumulate's additions.
+  void compute_loads(const Particles& p, const Box& box, int member, int team) const;
+  void add_loads(Particles& p, Index a, Index b) const;
   // The same energy without touching forces (all bonds, for diagnostics).
   double energy(const Particles& p, const Box& box) const;
 

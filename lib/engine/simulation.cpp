@@ -1,6 +1,7 @@
 #include "engine/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -49,8 +50,7 @@ void rotate_orientation(Quat& q, const Vec3& w, double dt) {
 // rotate_orientation()'s bits (tests/test_contact_kernel.cpp compares them). The tail that
 // does not fill a group goes through rotate_orientation() itself.
 template <class L>
-void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows, std::size_t count, double dt,
-                         int threads) {
+void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows, std::size_t count, double dt) {
   using R = typename L::Real;
   constexpr int W = L::width;
   static_assert(sizeof(Quat) == 4 * sizeof(double), "the lanes gather Quat arrays as doubles");
@@ -92,12 +92,7 @@ void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows,
       if (m >> l & 1u)
         for (int c = 0; c < 4; ++c) q[4 * ids[l] + c] = out[c][l];
   };
-  if (threads > 1) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::size_t g = 0; g < groups; ++g) turn(g);
-  } else {
-    for (std::size_t g = 0; g < groups; ++g) turn(g);
-  }
+  for (std::size_t g = 0; g < groups; ++g) turn(g);
   for (std::size_t r = groups * W; r < count; ++r) rotate_orientation(orientation[rows[r]], spin[rows[r]], dt);
 }
 
@@ -140,6 +135,7 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
 #ifdef _OPENMP
   threads_ = static_cast<int>(s_.config.threads);
 #endif
+  team_ = TeamChooser(threads_);
   kernel_ = choose_simd_path(s_.config.kernel);
   validate_scene();
   Particles& p = s_.particles;
@@ -319,7 +315,7 @@ void Simulation::build_neighbors() {
   const Particles& p = s_.particles;
   pairs_.build(p, s_.box, s_.config.neighbor.skin, [&](Index i, Index j) {
     return (p.is_kinematic(i) && p.is_kinematic(j)) || s_.bonds.bonded(i, j);
-  });
+  }, team_.size());
   wall_contacts_.build(s_.walls, p, s_.config.neighbor.skin);
   wall_point_at_build_.clear();
   for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);
@@ -435,26 +431,13 @@ template <class Law>
 // The blocks are dealt round-robin over the team that actually started, which may be smaller
 // than threads_ (OMP_THREAD_LIMIT, an enclosing parallel region): the block split, and with it
 // the result, depends only on threads_, never on how many threads the runtime granted.
-template <class Law>
-void Simulation::pair_pass(const Law& law, double spring_dt) {
+template <class Law, class BlockDone>
+void Simulation::pair_pass(const Law& law, double spring_dt, int member, int team, LargestOverlap& largest,
+                           const BlockDone& block_done) {
   Particles& p = s_.particles;
   const int blocks = static_cast<int>(row_block_.size()) - 1;
-  double best = 0.0;
-  Index best_pair = -1;
-  const auto pass = [&] {
-#ifdef _OPENMP
-    const int member = omp_get_thread_num(), team = omp_get_num_threads();
-#else
-    const int member = 0, team = 1;
-#endif
-    double local_best = 0.0;
-    Index local_pair = -1;
-    const auto track = [&](const PairContribution& c, Index k) {
-      if (c.overlap_fraction > local_best || (c.overlap_fraction == local_best && k < local_pair)) {
-        local_best = c.overlap_fraction;
-        local_pair = k;
-      }
-    };
+  {
+    const auto track = [&](const PairContribution& c, Index k) { largest.offer(c.overlap_fraction, k); };
     PairContribution c;
     const bool alone = blocks == 1;  // one block: no pair has its partner in a later block
     for (int blk = member; blk < blocks && !alone; blk += team) {
@@ -510,15 +493,9 @@ void Simulation::pair_pass(const Law& law, double spring_dt) {
           track(c, k);
         }
       }
+      block_done(a, b);
     }
-#pragma omp critical
-    if (local_best > best || (local_best == best && local_pair >= 0 && (best_pair < 0 || local_pair < best_pair))) {
-      best = local_best;
-      best_pair = local_pair;
-    }
-  };
-  run_team(threads_, pass);
-  note_largest_overlap(best, best_pair);
+  }
 }
 
 void Simulation::note_largest_overlap(double fraction, Index pair) {
@@ -537,8 +514,9 @@ void Simulation::note_largest_overlap(double fraction, Index pair) {
 // through the lanes at once, and its results are added in the chunk's order, which is the
 // walk order. Every particle therefore receives the same additions in the same order as in
 // pair_pass(), and the law gives the same bits in a lane as in the scalar code.
-template <class L>
-void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt) {
+template <class L, class BlockDone>
+void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int member, int team,
+                                 LargestOverlap& largest, const BlockDone& block_done) {
   constexpr int W = L::width;
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "the lanes gather Vec3 arrays as doubles");
   Particles& p = s_.particles;
@@ -546,22 +524,8 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt) {
                         reinterpret_cast<const double*>(p.angular_velocity.data()), p.radius.data(),
                         inv_mass_.data(), reinterpret_cast<const double*>(pairs_.history.data())};
   const int blocks = static_cast<int>(row_block_.size()) - 1;
-  double best = 0.0;
-  Index best_pair = -1;
-  const auto pass = [&] {
-#ifdef _OPENMP
-    const int member = omp_get_thread_num(), team = omp_get_num_threads();
-#else
-    const int member = 0, team = 1;
-#endif
-    double local_best = 0.0;
-    Index local_pair = -1;
-    const auto track = [&](double fraction, Index k) {
-      if (fraction > local_best || (fraction == local_best && k < local_pair)) {
-        local_best = fraction;
-        local_pair = k;
-      }
-    };
+  {
+    const auto track = [&](double fraction, Index k) { largest.offer(fraction, k); };
     // Local copies: the pass's stores (bytes among them) could otherwise alias them.
     const Box box = s_.box;
     const Vec3* x = p.position.data();
@@ -677,29 +641,24 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt) {
         }
       }
       run_chunk(add_results);
+      block_done(a, b);
     }
-#pragma omp critical
-    if (local_best > best || (local_best == best && local_pair >= 0 && (best_pair < 0 || local_pair < best_pair))) {
-      best = local_best;
-      best_pair = local_pair;
-    }
-  };
-  run_team(threads_, pass);
-  note_largest_overlap(best, best_pair);
+  }
 }
 
 template <class Law>
-void Simulation::wall_pass(const Law& law, double spring_dt) {
+void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest) {
   Particles& p = s_.particles;
-  for (auto& w : s_.walls) w.force = Vec3::Zero();
   for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
-    PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
     const Index i = wall_contacts_.particle[k];
+    if (i < a || i >= b) continue;
+    const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
     const double ri = p.radius[i];
     const double gap = (p.position[i] - w.point).dot(w.normal);
     if (gap >= ri) {
       wall_contacts_.history[k] = TangentialHistory{};
       wall_contacts_.normal_force[k] = 0.0;
+      wall_contacts_.force_on_particle[k] = Vec3::Zero();
       wall_contacts_.touching[k] = 0;
       continue;
     }
@@ -719,33 +678,75 @@ void Simulation::wall_pass(const Law& law, double spring_dt) {
     const ContactForce cf = law.evaluate(g, wall_contacts_.history[k]);
     p.force[i] += cf.force_on_i;
     p.torque[i] += arm * g.normal.cross(cf.tangential_force);
-    w.force -= cf.force_on_i;
+    wall_contacts_.force_on_particle[k] = cf.force_on_i;
     wall_contacts_.normal_force[k] = cf.normal_force;
-    const double frac = g.overlap / ri;
-    if (frac > max_overlap_) {
-      max_overlap_ = frac;
-      overlap_i_ = i;
-      overlap_j_ = -1;
-    }
+    largest.offer(g.overlap / ri, static_cast<Index>(k));
   }
 }
 
-void Simulation::compute_forces(double spring_dt) {
+// One parallel region for every force: the members first compute their share of the bond
+// loads and the cross-block pairs, meet at the pair pass's barrier, then each finishes its own
+// blocks one at a time: own pairs, wall contacts, bond loads, finish(). Every particle's force
+// is complete when its block is done (its contributions from earlier blocks came through the
+// buffers before the barrier), so finish() needs no second barrier. The additions into each
+// particle are those of a serial pass in the same order (pairs, walls, bonds), so the result
+// does not depend on the team.
+template <class Finish>
+void Simulation::compute_forces(double spring_dt, const Finish& finish) {
+  Particles& p = s_.particles;
+  // With one block the bonds add straight into the particles (lanes); with more, through the
+  // buffers of BondTable::compute_loads, whatever the team.
+  const bool buffered_bonds = threads_ > 1;
+  LargestOverlap pair_overlap, wall_overlap;
   std::visit(
       [&](const auto& law) {
         LaneLaw lane_form;
         const bool use_lanes = kernel_ != SimdPath::scalar && lane_law(law, lane_form);
+        const auto pass = [&] {
+#ifdef _OPENMP
+          const int member = omp_get_thread_num(), team = omp_get_num_threads();
+#else
+          const int member = 0, team = 1;
+#endif
+          LargestOverlap pairs_seen, walls_seen;
+          if (buffered_bonds) s_.bonds.compute_loads(p, s_.box, member, team);
+          const auto block_done = [&](Index a, Index b) {
+            wall_block(law, spring_dt, a, b, walls_seen);
+            if (buffered_bonds)
+              s_.bonds.add_loads(p, a, b);
+            else
+              s_.bonds.accumulate(p, s_.box, kernel_);
+            finish(a, b);
+          };
 #ifdef __AVX512F__
-        if (use_lanes && kernel_ == SimdPath::avx512) pair_pass_lanes<lanes::Avx512>(lane_form, spring_dt);
+          if (use_lanes && kernel_ == SimdPath::avx512)
+            pair_pass_lanes<lanes::Avx512>(lane_form, spring_dt, member, team, pairs_seen, block_done);
 #endif
 #ifdef __AVX2__
-        if (use_lanes && kernel_ == SimdPath::avx2) pair_pass_lanes<lanes::Avx2>(lane_form, spring_dt);
+          if (use_lanes && kernel_ == SimdPath::avx2)
+            pair_pass_lanes<lanes::Avx2>(lane_form, spring_dt, member, team, pairs_seen, block_done);
 #endif
-        if (!use_lanes) pair_pass(law, spring_dt);
-        wall_pass(law, spring_dt);
+          if (!use_lanes) pair_pass(law, spring_dt, member, team, pairs_seen, block_done);
+#pragma omp critical
+          {
+            pair_overlap.merge(pairs_seen);
+            wall_overlap.merge(walls_seen);
+          }
+        };
+        run_team(team_.size(), pass);
       },
       law_);
-  s_.bonds.accumulate(s_.particles, s_.box, threads_, kernel_);
+  // The walls' totals in contact order, as a serial pass adds them.
+  for (auto& w : s_.walls) w.force = Vec3::Zero();
+  for (std::size_t k = 0; k < wall_contacts_.size(); ++k)
+    if (wall_contacts_.touching[k]) s_.walls[wall_contacts_.wall[k]].force -= wall_contacts_.force_on_particle[k];
+  note_largest_overlap(pair_overlap.fraction, pair_overlap.at);
+  // A wall contact counts only where it exceeds every pair (the serial pass ran walls second).
+  if (wall_overlap.at >= 0 && wall_overlap.fraction > max_overlap_) {
+    max_overlap_ = wall_overlap.fraction;
+    overlap_i_ = wall_contacts_.particle[wall_overlap.at];
+    overlap_j_ = -1;
+  }
 }
 
 inline void Simulation::add_body_forces(Index i, bool gravity) {
@@ -760,10 +761,12 @@ inline void Simulation::add_body_forces(Index i, bool gravity) {
 }
 
 void Simulation::refresh_forces() {
-  compute_forces(0.0);
   const bool gravity = s_.config.gravity.squaredNorm() > 0.0;
-  if (gravity || s_.config.damping.viscous > 0.0)
-    for (Index i = 0; i < static_cast<Index>(s_.particles.size()); ++i) add_body_forces(i, gravity);
+  const bool body_forces = gravity || s_.config.damping.viscous > 0.0;
+  compute_forces(0.0, [&](Index a, Index b) {
+    if (body_forces)
+      for (Index i = a; i < b; ++i) add_body_forces(i, gravity);
+  });
   check_overlap();
 }
 
@@ -800,45 +803,64 @@ void Simulation::check_overlap() const {
                         format_double(s_.config.guard.max_overlap));
 }
 
-void Simulation::step() {
+void Simulation::drift_blocks(int member, int team, Index& escaped, double& moved2) {
   Particles& p = s_.particles;
-  const Index n = static_cast<Index>(p.size());
   const double dt = dt_;
   const bool lane_rotations = kernel_ != SimdPath::scalar;
-  Index escaped = -1;
-  double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const std::vector<Vec3>& reference = pairs_.reference_positions();
   const bool have_reference = reference.size() == p.size();
-  // Inlined into both loops (a call per particle would pass escaped and moved2 through memory).
-  const auto advance = [&](Index i, Index& escaped, double& moved2) __attribute__((always_inline)) {
-    if (!p.is_kinematic(i)) {
-      p.velocity[i] += velocity_kick_[i] * p.force[i];
-      if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
+  const int blocks = static_cast<int>(row_block_.size()) - 1;
+  for (int blk = member; blk < blocks; blk += team) {
+    const Index a = row_block_[blk], b = row_block_[blk + 1];
+    for (Index i = a; i < b; ++i) {
+      if (!p.is_kinematic(i)) {
+        p.velocity[i] += velocity_kick_[i] * p.force[i];
+        if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
+      }
+      p.position[i] += dt * p.velocity[i];
+      if (!lane_rotations && advance_orientation_[i]) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
+      s_.box.wrap(p.position[i], p.image[i]);
+      if (!s_.box.contains(p.position[i])) escaped = std::max(escaped, i);
+      if (have_reference) moved2 = std::max(moved2, s_.box.min_image(p.position[i] - reference[i]).squaredNorm());
     }
-    p.position[i] += dt * p.velocity[i];
-    if (!lane_rotations && advance_orientation_[i]) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
-    s_.box.wrap(p.position[i], p.image[i]);
-    if (!s_.box.contains(p.position[i])) escaped = std::max(escaped, i);
-    if (have_reference) moved2 = std::max(moved2, s_.box.min_image(p.position[i] - reference[i]).squaredNorm());
-  };
-  if (threads_ > 1) {
-#pragma omp parallel for schedule(static) reduction(max : escaped, moved2) num_threads(threads_)
-    for (Index i = 0; i < n; ++i) advance(i, escaped, moved2);
-  } else {
-    for (Index i = 0; i < n; ++i) advance(i, escaped, moved2);
-  }
-  // Each orientation depends only on its own sphere's new spin, so the lanes may turn them
-  // after the loop.
+    // Each orientation depends only on its own sphere's new spin, so the lanes may turn them
+    // after the loop, in groups of the block's rows (every lane gives the scalar bits).
+    const Index* rows = orientation_rows_.data();
+    const std::size_t first = std::lower_bound(rows, rows + orientation_rows_.size(), a) - rows;
+    const std::size_t end = std::lower_bound(rows, rows + orientation_rows_.size(), b) - rows;
 #ifdef __AVX512F__
-  if (kernel_ == SimdPath::avx512)
-    rotate_orientations<lanes::Avx512>(p.orientation.data(), p.angular_velocity.data(), orientation_rows_.data(),
-                                       orientation_rows_.size(), dt, threads_);
+    if (kernel_ == SimdPath::avx512)
+      rotate_orientations<lanes::Avx512>(p.orientation.data(), p.angular_velocity.data(), rows + first, end - first, dt);
 #endif
 #ifdef __AVX2__
-  if (kernel_ == SimdPath::avx2)
-    rotate_orientations<lanes::Avx2>(p.orientation.data(), p.angular_velocity.data(), orientation_rows_.data(),
-                                     orientation_rows_.size(), dt, threads_);
+    if (kernel_ == SimdPath::avx2)
+      rotate_orientations<lanes::Avx2>(p.orientation.data(), p.angular_velocity.data(), rows + first, end - first, dt);
 #endif
+  }
+}
+
+void Simulation::step() {
+  const auto started = std::chrono::steady_clock::now();
+  Particles& p = s_.particles;
+  const double dt = dt_;
+  Index escaped = -1;
+  double moved2 = 0.0;  // largest squared displacement since the last neighbour build
+  const bool have_reference = pairs_.reference_positions().size() == p.size();
+  run_team(team_.size(), [&] {
+#ifdef _OPENMP
+    const int member = omp_get_thread_num(), team = omp_get_num_threads();
+#else
+    const int member = 0, team = 1;
+#endif
+    Index my_escaped = -1;
+    double my_moved2 = 0.0;
+    drift_blocks(member, team, my_escaped, my_moved2);
+#pragma omp critical
+    {
+      escaped = std::max(escaped, my_escaped);
+      moved2 = std::max(moved2, my_moved2);
+    }
+  });
   ++s_.step;
   s_.time += dt;
   if (escaped >= 0) {
@@ -850,26 +872,24 @@ void Simulation::step() {
 
   // Rebuild only when some particle may have closed the skin unseen (DESIGN: half the skin).
   if (!have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin) build_neighbors();
-  compute_forces(dt);
-  check_overlap();
 
   // Body forces join the contact and bond forces here, in the loop of the second kick (the
   // same additions in the same order as a separate pass, one walk over the particles less).
+  // The kick runs as soon as a block's forces are in, before the overlap guard can throw: a
+  // state whose step threw is not to be written out.
   const bool gravity = s_.config.gravity.squaredNorm() > 0.0;
   const bool body_forces = gravity || s_.config.damping.viscous > 0.0;
-  const auto kick = [&](Index i) __attribute__((always_inline)) {
-    if (p.is_kinematic(i)) return;
-    if (body_forces) add_body_forces(i, gravity);
-    p.velocity[i] += velocity_kick_[i] * p.force[i];
-    if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
-  };
-  if (threads_ > 1) {
-#pragma omp parallel for schedule(static) num_threads(threads_)
-    for (Index i = 0; i < n; ++i) kick(i);
-  } else {
-    for (Index i = 0; i < n; ++i) kick(i);
-  }
+  compute_forces(dt, [&](Index a, Index b) {
+    for (Index i = a; i < b; ++i) {
+      if (p.is_kinematic(i)) continue;
+      if (body_forces) add_body_forces(i, gravity);
+      p.velocity[i] += velocity_kick_[i] * p.force[i];
+      if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
+    }
+  });
+  check_overlap();
   diag_.max_overlap_fraction = max_overlap_;
+  team_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
 }
 
 void Simulation::run(std::int64_t steps) {

@@ -9,6 +9,7 @@
 #include "contact/contact_law.hpp"
 #include "core/lanes.hpp"
 #include "engine/state.hpp"
+#include "engine/team_chooser.hpp"
 #include "neighbor/pair_list.hpp"
 #include "walls/walls.hpp"
 
@@ -100,8 +101,14 @@ class Simulation {
   void build_neighbors();
   void restore_history();
   void prepare_kicks();
-  // Contact, wall and bond forces; body forces (gravity, background damping) come after them.
-  void compute_forces(double spring_dt);
+  // Contact, wall and bond forces in one team pass over the row blocks; then finish(a, b) on
+  // each block's rows [a, b), once all of their forces are in (the second kick in step(), body
+  // forces in refresh_forces()).
+  template <class Finish>
+  void compute_forces(double spring_dt, const Finish& finish);
+  // The first half of a step on the rows of the blocks this team member runs: kick, drift,
+  // wrap and orientations. Returns the largest escaped row (or -1) and squared displacement.
+  void drift_blocks(int member, int team, Index& escaped, double& moved2);
   void add_body_forces(Index i, bool gravity);
   struct PairContribution {
     Vec3 force_on_i, torque_on_i, torque_on_j;
@@ -119,12 +126,33 @@ class Simulation {
   }
   template <class Law>
   bool evaluate_pair(const Law& law, const RowParticle& row, Index k, double spring_dt, PairContribution& out);
-  template <class Law> void pair_pass(const Law& law, double spring_dt);
+  // The largest overlap fraction seen and where (a pair, or a wall contact); ties go to the
+  // smaller index, as in a serial walk that keeps the first maximum.
+  struct LargestOverlap {
+    double fraction = 0.0;
+    Index at = -1;
+    void offer(double f, Index k) {
+      if (f > fraction || (f == fraction && k < at)) fraction = f, at = k;
+    }
+    void merge(const LargestOverlap& o) {
+      if (o.fraction > fraction || (o.fraction == fraction && o.at >= 0 && (at < 0 || o.at < at))) *this = o;
+    }
+  };
+  // The pair pass of one team member (called inside the team's parallel region): the
+  // cross-block pairs of its blocks, a barrier, then per block its own pairs and block_done(a, b).
+  template <class Law, class BlockDone>
+  void pair_pass(const Law& law, double spring_dt, int member, int team, LargestOverlap& largest,
+                 const BlockDone& block_done);
   // The pair pass of pair_pass() through the lanes (same walk, same order of additions).
-  template <class Lanes> void pair_pass_lanes(const LaneLaw& lane_form, double spring_dt);
+  template <class Lanes, class BlockDone>
+  void pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int member, int team, LargestOverlap& largest,
+                       const BlockDone& block_done);
   // Records the largest overlap fraction of a pair pass and the pair that has it.
   void note_largest_overlap(double fraction, Index pair);
-  template <class Law> void wall_pass(const Law& law, double spring_dt);
+  // The wall contacts of the spheres in rows [a, b), in contact order: forces into the
+  // spheres, each contact's force on its sphere kept for the walls' sums.
+  template <class Law>
+  void wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest);
   // Splits the rows into threads_ contiguous blocks of about equal pair count.
   void balance_row_blocks();
   void check_overlap() const;
@@ -146,7 +174,8 @@ class Simulation {
   // Which code evaluates the pair law and the bonds: the scalar reference (the law itself, one
   // pair at a time) or lanes (engine/contact_kernel.hpp); all give the same bits.
   SimdPath kernel_ = SimdPath::scalar;
-  int threads_ = 1;
+  int threads_ = 1;  // run.threads: the number of row blocks, and the largest team
+  TeamChooser team_;  // how many threads run the next step (the result is the same for any)
   double dt_ = 0.0, critical_dt_ = 0.0;
   double max_overlap_ = 0.0;
   Index overlap_i_ = -1, overlap_j_ = -1;

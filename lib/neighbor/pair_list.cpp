@@ -1,10 +1,11 @@
 #include "neighbor/pair_list.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace gouge {
 
-void PairList::build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded) {
+void PairList::build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads) {
   const Index n = static_cast<Index>(p.size());
   std::vector<Index> members;
   members.reserve(n);
@@ -16,28 +17,53 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   }
   grid_.bin(box, p.position, members, 2.0 * rmax + skin);
 
+  // The rows are independent: each member of the team lists the partners of a contiguous
+  // share of the rows, and the shares are joined in row order, so the list is the same for
+  // any team.
   std::vector<Index> new_start(n + 1, 0), new_partner;
-  new_partner.reserve(8 * members.size());
-  std::vector<Index> row;
-  Index member_k = 0;
-  for (Index i = 0; i < n; ++i) {
-    new_start[i] = static_cast<Index>(new_partner.size());
-    if (member_k >= static_cast<Index>(members.size()) || members[member_k] != i) continue;
-    ++member_k;
-    row.clear();
-    const Vec3& xi = p.position[i];
-    const double ri = p.radius[i];
-    grid_.for_each_near(grid_.cell_of(xi), [&](Index j) {
-      if (j <= i) return;
-      const double cut = ri + p.radius[j] + skin;
-      if (box.min_image(p.position[j] - xi).squaredNorm() >= cut * cut) return;
-      if (excluded && excluded(i, j)) return;
-      row.push_back(j);
-    });
-    std::sort(row.begin(), row.end());
-    new_partner.insert(new_partner.end(), row.begin(), row.end());
+  const int team = std::max(1, threads);
+  std::vector<std::vector<Index>> share(team);
+  const auto list_rows = [&](int member) {
+    std::vector<Index>& out = share[member];
+    out.clear();
+    out.reserve(8 * members.size() / team);
+    std::vector<Index> row;
+    const Index a = static_cast<Index>(static_cast<std::int64_t>(n) * member / team);
+    const Index b = static_cast<Index>(static_cast<std::int64_t>(n) * (member + 1) / team);
+    Index member_k = static_cast<Index>(std::lower_bound(members.begin(), members.end(), a) - members.begin());
+    for (Index i = a; i < b; ++i) {
+      new_start[i + 1] = static_cast<Index>(out.size());  // end of row i within the share, for now
+      if (member_k >= static_cast<Index>(members.size()) || members[member_k] != i) continue;
+      ++member_k;
+      row.clear();
+      const Vec3& xi = p.position[i];
+      const double ri = p.radius[i];
+      grid_.for_each_near(grid_.cell_of(xi), [&](Index j) {
+        if (j <= i) return;
+        const double cut = ri + p.radius[j] + skin;
+        if (box.min_image(p.position[j] - xi).squaredNorm() >= cut * cut) return;
+        if (excluded && excluded(i, j)) return;
+        row.push_back(j);
+      });
+      std::sort(row.begin(), row.end());
+      out.insert(out.end(), row.begin(), row.end());
+      new_start[i + 1] = static_cast<Index>(out.size());
+    }
+  };
+  if (team > 1) {
+#pragma omp parallel for schedule(static, 1) num_threads(team)
+    for (int member = 0; member < team; ++member) list_rows(member);
+  } else {
+    list_rows(0);
   }
-  new_start[n] = static_cast<Index>(new_partner.size());
+  // Row ends within each share become offsets into the joined list.
+  for (int member = 0, offset = 0; member < team; ++member) {
+    const Index a = static_cast<Index>(static_cast<std::int64_t>(n) * member / team);
+    const Index b = static_cast<Index>(static_cast<std::int64_t>(n) * (member + 1) / team);
+    for (Index i = a; i < b; ++i) new_start[i + 1] += offset;
+    offset += static_cast<Index>(share[member].size());
+    new_partner.insert(new_partner.end(), share[member].begin(), share[member].end());
+  }
 
   // Carry the history of pairs present in both lists (rows are sorted: merge per row).
   // The touching flag travels with it: a carried contact that separates must still be reset.

@@ -13,10 +13,12 @@ namespace gouge {
 
 class PairList {
  public:
-  // Pairs whose surfaces are closer than skin enter the list, except excluded ones.
+  // Pairs whose surfaces are closer than skin enter the list, except excluded ones. The rows
+  // are listed on `threads` threads (excluded() is then called from all of them); the list is
+  // the same for any count.
   using ExcludeFn = std::function<bool(Index, Index)>;
 
-  void build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded);
+  void build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads = 1);
 
   // Positions at the last build: the caller rebuilds when the largest displacement since
   // (plus wall travel) exceeds half the skin, the only way a pair can come into contact unseen.

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "analysis/gouge_contacts.hpp"
 #include "cli/progress.hpp"
 #include "cli/signals.hpp"
 #include "config/units.hpp"
@@ -27,8 +26,8 @@ SystemSample SystemSample::of(const Simulation& sim) {
     out.momentum += linear;
     out.angular_momentum += unwrapped.cross(linear) + p.inertia[i] * p.angular_velocity[i];
   }
-  const std::vector<std::uint8_t> everyone(p.size(), 1);
-  out.contacts = static_cast<double>(gouge_contacts(sim, everyone, ContactDetail::topology).size());
+  // Counted on the walk itself: a list of samples only to take its length cost 5 % of a dense run.
+  sim.for_each_touching([&](const ContactView&) { out.contacts += 1; });
   sim.for_each_wall_touching([&](const WallContactView&) { out.wall_contacts += 1; });
   return out;
 }

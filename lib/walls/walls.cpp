@@ -24,6 +24,7 @@ void WallContacts::build(const std::vector<PlaneWall>& walls, const Particles& p
     }
   }
   normal_force.assign(size(), 0.0);
+  force_on_particle.assign(size(), Vec3::Zero());
   touching.assign(size(), 0);
 }
 

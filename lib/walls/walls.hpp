@@ -23,6 +23,9 @@ struct WallContacts {
   std::vector<Index> particle;
   std::vector<TangentialHistory> history;
   std::vector<double> normal_force;
+  // The last force pass's force on the sphere (zero when apart): the walls' totals are summed
+  // from it in contact order, whichever thread evaluated the contact.
+  std::vector<Vec3> force_on_particle;
   std::vector<std::uint8_t> touching;
 
   std::size_t size() const { return wall.size(); }

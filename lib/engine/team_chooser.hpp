@@ -1,0 +1,76 @@
+// How many of a simulation's threads run its steps: all of them, unless the machine's load
+// makes the team slower than one thread. A team meets several times per step; when the cores
+// are shared with other jobs, a member that the scheduler has taken off its core keeps the
+// others waiting for a time slice (milliseconds, where a step takes one), and 2 threads ran up
+// to 10x slower than 1. The row blocks stay fixed by run.threads and any team runs all of
+// them (Simulation's pair pass), so the choice changes the speed only, never a bit of the result.
+#pragma once
+#include <algorithm>
+#include <limits>
+
+namespace gouge {
+
+class TeamChooser {
+ public:
+  explicit TeamChooser(int threads = 1) : threads_(threads) {}
+
+  // The team for the next step.
+  int size() const { return phase_ == Phase::probe_one ? 1 : phase_ == Phase::probe_full ? threads_ : chosen_; }
+
+  // The wall time of the step just run on size() threads. Steps are timed in windows: one on
+  // the full team, cut short as soon as it has taken longer than the last single-thread
+  // window (it has lost, and under load each of its steps can cost ten), then one on a single
+  // thread, then the faster of the two for hold_ windows. The hold doubles (up to kMaxHold)
+  // while the same team keeps winning, so a quiet machine loses little to the probes, and a
+  // change of load is seen within a few thousand steps. The first window is the full team's,
+  // so a short run (a test) runs on all its threads.
+  void record(double seconds) {
+    if (threads_ <= 1) return;
+    window_seconds_ += seconds;
+    ++window_steps_;
+    const bool full_lost = phase_ == Phase::probe_full && window_seconds_ > one_mean_ * kWindow;
+    if (window_steps_ < kWindow && !full_lost) return;
+    const double mean = window_seconds_ / window_steps_;
+    window_seconds_ = 0.0;
+    window_steps_ = 0;
+    switch (phase_) {
+      case Phase::probe_full:
+        if (full_lost) {
+          hold(1);
+        } else {
+          full_mean_ = mean;
+          phase_ = Phase::probe_one;
+        }
+        break;
+      case Phase::probe_one:
+        one_mean_ = mean;
+        hold(mean < full_mean_ ? 1 : threads_);
+        break;
+      case Phase::hold:
+        if (--held_ == 0) phase_ = Phase::probe_full;
+        break;
+    }
+  }
+
+ private:
+  enum class Phase { probe_full, probe_one, hold };
+  void hold(int winner) {
+    hold_ = winner == chosen_ ? std::min(2 * hold_, kMaxHold) : kMinHold;
+    chosen_ = winner;
+    held_ = hold_;
+    phase_ = Phase::hold;
+  }
+  static constexpr int kWindow = 64;    // steps per measurement
+  static constexpr int kMinHold = 8;    // windows on the winner after a change
+  static constexpr int kMaxHold = 128;  // ... and at most, after repeated wins
+  int threads_;
+  int chosen_ = threads_;
+  Phase phase_ = Phase::probe_full;
+  int window_steps_ = 0;
+  double window_seconds_ = 0.0;
+  double full_mean_ = 0.0;  // mean step time of the last full-team window
+  double one_mean_ = std::numeric_limits<double>::infinity();  // ... and single-thread window
+  int hold_ = kMinHold, held_ = 0;
+};
+
+}  // namespace gouge

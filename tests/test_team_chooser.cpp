@@ -1,0 +1,60 @@
+// The team chooser (engine/team_chooser.hpp) on made-up step times: on a quiet machine the
+// full team runs nearly every step; when the load makes the team slower than one thread,
+// nearly every step runs on one, and the full team's probes are cut short.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "engine/team_chooser.hpp"
+
+using namespace gouge;
+
+namespace {
+
+// Runs `steps` steps whose time is team_time (full team) or one_time (one thread); returns the
+// fraction of steps that ran on the full team and the total time.
+std::pair<double, double> run(int steps, double team_time, double one_time) {
+  TeamChooser chooser(2);
+  int on_team = 0;
+  double total = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    const int team = chooser.size();
+    EXPECT_TRUE(team == 1 || team == 2);
+    on_team += team == 2;
+    const double t = team == 2 ? team_time : one_time;
+    total += t;
+    chooser.record(t);
+  }
+  return {static_cast<double>(on_team) / steps, total};
+}
+
+}  // namespace
+
+TEST(TeamChooser, OneThreadNeverChooses) {
+  TeamChooser chooser(1);
+  for (int k = 0; k < 1000; ++k) {
+    EXPECT_EQ(chooser.size(), 1);
+    chooser.record(1.0);
+  }
+}
+
+TEST(TeamChooser, ShortRunsUseTheWholeTeam) {
+  EXPECT_EQ(run(64, 1.0, 0.1).first, 1.0) << "the first window is the full team's (tests rely on it)";
+}
+
+TEST(TeamChooser, QuietMachineRunsTheTeam) {
+  const auto [share, total] = run(200000, 0.55, 1.0);
+  std::cout << "[team] quiet: " << share << " of the steps on 2 threads, " << total / (200000 * 0.55)
+            << "x the all-team time\n";
+  EXPECT_GT(share, 0.98);
+  EXPECT_LT(total, 1.02 * 200000 * 0.55);
+}
+
+TEST(TeamChooser, LoadedMachineFallsBackToOneThread) {
+  // Under load a team step took 10x a single-thread one (docs/performance.md).
+  const auto [share, total] = run(200000, 10.0, 1.0);
+  std::cout << "[team] loaded: " << share << " of the steps on 2 threads, " << total / 200000.0
+            << "x the one-thread time\n";
+  EXPECT_LT(share, 0.01);
+  EXPECT_LT(total, 1.15 * 200000);
+}

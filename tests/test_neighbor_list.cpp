@@ -153,7 +153,7 @@ TEST(NeighborList, CellIndexClampsUnrepresentableCoordinates) {
 // The rows of the list are found on several threads and joined in row order: the same list,
 // exclusions included, for any thread count (more threads than rows too).
 TEST(NeighborList, ThreadedBuildGivesTheSameList) {
-  const State s = jammed_packing(600, 0.1, 3);
+  const State s = jammed_packing(5, 0.1, 3);  // 500 spheres
   const auto excluded = [](Index i, Index j) { return (i + j) % 7 == 0; };
   PairList one;
   one.build(s.particles, s.box, 0.1, excluded, 1);

@@ -90,9 +90,11 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   touching.swap(new_touching);
 
   const std::size_t m = partner.size();
-  force_on_i.assign(m, Vec3::Zero());
-  torque_on_i.assign(m, Vec3::Zero());
-  torque_on_j.assign(m, Vec3::Zero());
+  // No need to clear them: a pass reads a pair's buffer only if it touches, and then the same
+  // pass wrote it (clearing 72 bytes per pair was 1.5 % of a dense run, all of it serial).
+  force_on_i.resize(m);
+  torque_on_i.resize(m);
+  torque_on_j.resize(m);
 
   reverse_start.assign(n + 1, 0);
   for (Index j : partner) ++reverse_start[j + 1];

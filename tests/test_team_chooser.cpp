@@ -39,7 +39,7 @@ TEST(TeamChooser, OneThreadNeverChooses) {
 }
 
 TEST(TeamChooser, ShortRunsUseTheWholeTeam) {
-  EXPECT_EQ(run(64, 1.0, 0.1).first, 1.0) << "the first window is the full team's (tests rely on it)";
+  EXPECT_EQ(run(16, 1.0, 0.1).first, 1.0) << "the first window is the full team's (tests rely on it)";
 }
 
 TEST(TeamChooser, QuietMachineRunsTheTeam) {

@@ -22,14 +22,15 @@ class TeamChooser {
   // window (it has lost, and under load each of its steps can cost ten), then one on a single
   // thread, then the faster of the two for hold_ windows. The hold doubles (up to kMaxHold)
   // while the same team keeps winning, so a quiet machine loses little to the probes, and a
-  // change of load is seen within a few thousand steps. The first window is the full team's,
-  // so a short run (a test) runs on all its threads.
+  // change of load is seen within a few thousand steps. The first two windows are short
+  // (kFirstWindow), so that a short run on a loaded machine does not pay a long team window;
+  // the first is the full team's, so a run of a few steps (a test) runs on all its threads.
   void record(double seconds) {
     if (threads_ <= 1) return;
     window_seconds_ += seconds;
     ++window_steps_;
-    const bool full_lost = phase_ == Phase::probe_full && window_seconds_ > one_mean_ * kWindow;
-    if (window_steps_ < kWindow && !full_lost) return;
+    const bool full_lost = phase_ == Phase::probe_full && window_seconds_ > one_mean_ * window_;
+    if (window_steps_ < window_ && !full_lost) return;
     const double mean = window_seconds_ / window_steps_;
     window_seconds_ = 0.0;
     window_steps_ = 0;
@@ -55,17 +56,20 @@ class TeamChooser {
  private:
   enum class Phase { probe_full, probe_one, hold };
   void hold(int winner) {
+    window_ = kWindow;
     hold_ = winner == chosen_ ? std::min(2 * hold_, kMaxHold) : kMinHold;
     chosen_ = winner;
     held_ = hold_;
     phase_ = Phase::hold;
   }
-  static constexpr int kWindow = 64;    // steps per measurement
-  static constexpr int kMinHold = 8;    // windows on the winner after a change
-  static constexpr int kMaxHold = 128;  // ... and at most, after repeated wins
+  static constexpr int kWindow = 64;      // steps per measurement
+  static constexpr int kFirstWindow = 16;  // ... in the first two
+  static constexpr int kMinHold = 8;       // windows on the winner after a change
+  static constexpr int kMaxHold = 128;     // ... and at most, after repeated wins
   int threads_;
   int chosen_ = threads_;
   Phase phase_ = Phase::probe_full;
+  int window_ = kFirstWindow;
   int window_steps_ = 0;
   double window_seconds_ = 0.0;
   double full_mean_ = 0.0;  // mean step time of the last full-team window

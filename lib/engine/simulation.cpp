@@ -21,16 +21,22 @@ namespace {
 
 std::string id_text(const Particles& p, Index i) { return "particle id " + std::to_string(p.id[i]); }
 
-// Runs pass() on a team of `threads` (each member calls it once), or directly on one thread:
-// a parallel region costs a trip through the OpenMP runtime even when it runs one thread.
+// Runs pass(member, team) on a team of up to `threads` (each member calls it once), or
+// directly on one thread: a parallel region costs a trip through the OpenMP runtime even when
+// it runs one thread. The pass must take its member number and team size from here, not from
+// the runtime, and meet at a barrier only if team > 1: called directly inside someone else's
+// parallel region, the runtime would report (and an orphaned barrier would wait for) that team.
 template <class Pass>
 void run_team(int threads, const Pass& pass) {
+#ifdef _OPENMP
   if (threads > 1) {
 #pragma omp parallel num_threads(threads)
-    pass();
-  } else {
-    pass();
+    pass(omp_get_thread_num(), omp_get_num_threads());
+    return;
   }
+#endif
+  (void)threads;
+  pass(0, 1);
 }
 
 // Rotates q by the spin w over dt: q <- exp(w dt / 2) q (w in the lab frame).
@@ -454,7 +460,9 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
         }
       }
     }
+    if (team > 1) {
 #pragma omp barrier
+    }
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
       const Index first_own_pair = pairs_.first(a);
@@ -651,7 +659,9 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
       for (Index i = a; i < b; ++i) offer_row(i, later_blocks(i, b), pairs_.last(i), buffer_results);
       run_rest(buffer_results);
     }
+    if (team > 1) {
 #pragma omp barrier
+    }
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
       const Index first_own_pair = pairs_.first(a);
@@ -737,12 +747,7 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
       [&](const auto& law) {
         LaneLaw lane_form;
         const bool use_lanes = kernel_ != SimdPath::scalar && lane_law(law, lane_form);
-        const auto pass = [&] {
-#ifdef _OPENMP
-          const int member = omp_get_thread_num(), team = omp_get_num_threads();
-#else
-          const int member = 0, team = 1;
-#endif
+        const auto pass = [&](int member, int team) {
           LargestOverlap pairs_seen, walls_seen;
           if (buffered_bonds) s_.bonds.compute_loads(p, s_.box, member, team);
           const auto block_done = [&](Index a, Index b) {
@@ -881,12 +886,7 @@ void Simulation::step() {
   Index escaped = -1;
   double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const bool have_reference = pairs_.reference_positions().size() == p.size();
-  run_team(team_.size(), [&] {
-#ifdef _OPENMP
-    const int member = omp_get_thread_num(), team = omp_get_num_threads();
-#else
-    const int member = 0, team = 1;
-#endif
+  run_team(team_.size(), [&](int member, int team) {
     Index my_escaped = -1;
     double my_moved2 = 0.0;
     drift_blocks(member, team, my_escaped, my_moved2);

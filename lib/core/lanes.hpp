@@ -49,21 +49,6 @@ struct Avx2 {
   static Real select(Mask m, Real a, Real b) { return {_mm256_blendv_pd(b.v, a.v, m.m)}; }
   static bool any(Mask m) { return _mm256_movemask_pd(m.m) != 0; }
   static unsigned bits(Mask m) { return static_cast<unsigned>(_mm256_movemask_pd(m.m)); }
-  // The lanes whose bit is set, in lane order, to out[0..popcount); out must have room for W.
-  static void compress(double* out, unsigned lanes, Real a) {
-    alignas(32) double t[width];
-    store(t, a);
-    for (int l = 0, c = 0; l < width; ++l) {
-      out[c] = t[l];
-      c += lanes >> l & 1u;
-    }
-  }
-  static void compress(std::int32_t* out, unsigned lanes, const std::int32_t* in) {
-    for (int l = 0, c = 0; l < width; ++l) {
-      out[c] = in[l];
-      c += lanes >> l & 1u;
-    }
-  }
 };
 inline Avx2::Real operator+(Avx2::Real a, Avx2::Real b) { return {_mm256_add_pd(a.v, b.v)}; }
 inline Avx2::Real operator-(Avx2::Real a, Avx2::Real b) { return {_mm256_sub_pd(a.v, b.v)}; }
@@ -102,23 +87,6 @@ struct Avx512 {
   static Real select(Mask m, Real a, Real b) { return {_mm512_mask_blend_pd(m, b.v, a.v)}; }
   static bool any(Mask m) { return m != 0; }
   static unsigned bits(Mask m) { return m; }
-  // The lanes whose bit is set, in lane order, to out[0..popcount); out must have room for W.
-  // Compressed in a register and stored whole: the compress with a memory operand is slow on
-  // some cores (microcoded on AMD Zen 4).
-  static void compress(double* out, unsigned lanes, Real a) {
-    _mm512_storeu_pd(out, _mm512_maskz_compress_pd(static_cast<__mmask8>(lanes), a.v));
-  }
-  static void compress(std::int32_t* out, unsigned lanes, const std::int32_t* in) {
-#ifdef __AVX512VL__
-    const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), _mm256_maskz_compress_epi32(static_cast<__mmask8>(lanes), v));
-#else
-    for (int l = 0, c = 0; l < width; ++l) {
-      out[c] = in[l];
-      c += lanes >> l & 1u;
-    }
-#endif
-  }
 };
 inline Avx512::Real operator+(Avx512::Real a, Avx512::Real b) { return {_mm512_add_pd(a.v, b.v)}; }
 inline Avx512::Real operator-(Avx512::Real a, Avx512::Real b) { return {_mm512_sub_pd(a.v, b.v)}; }

@@ -17,23 +17,12 @@ namespace gouge {
 // branch vector and its squared length (the lanes gather the springs by pair). A slot marked `buffered`
 // is a pair already evaluated in the pass's cross-block phase: its lanes are computed and
 // dropped, and the scatter adds the buffered result in its place in the walk order.
-// The filter appends up to W pairs at a time to a chunk holding fewer than W, hence room for 2 W.
 template <int W>
 struct ContactChunk {
-  alignas(64) std::int32_t i[2 * W], j[2 * W], pair[2 * W];
-  alignas(64) double dx[2 * W], dy[2 * W], dz[2 * W], dist2[2 * W];
-  std::uint8_t buffered[2 * W];
+  alignas(64) std::int32_t i[W], j[W], pair[W];
+  alignas(64) double dx[W], dy[W], dz[W], dist2[W];
+  std::uint8_t buffered[W];
   int count = 0;
-
-  // After the lanes ran over the first W slots: the rest move to the front.
-  void drop_front() {
-    for (int c = W; c < count; ++c) {
-      const int to = c - W;
-      i[to] = i[c], j[to] = j[c], pair[to] = pair[c], buffered[to] = buffered[c];
-      dx[to] = dx[c], dy[to] = dy[c], dz[to] = dz[c], dist2[to] = dist2[c];
-    }
-    count -= W;
-  }
 
   // Fills the slots from count on with copies of the last pair, so that every lane gathers
   // from valid rows; their results are never used.

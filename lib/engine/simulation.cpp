@@ -516,10 +516,11 @@ void Simulation::note_largest_overlap(double fraction, Index pair) {
   }
 }
 
-// pair_pass() with the law in lanes: the filter walks the candidates in pair_pass's order, W
-// of a row at a time in lanes, and appends the touching pairs to a chunk (compressed, no
-// branch on touching); a full chunk of W goes through the lanes at once, and its results are
-// added in the chunk's order, which is the walk order. Every particle therefore receives the same additions in the same order as in
+// pair_pass() with the law in lanes: the filter walks the candidates exactly as pair_pass does
+// and collects the touching pairs (no branch on touching: each candidate is written to the
+// next free slot, which advances only if it touches) into a chunk of W; a full chunk goes
+// through the lanes at once, and its results are added in the chunk's order, which is the
+// walk order. Every particle therefore receives the same additions in the same order as in
 // pair_pass(), and the law gives the same bits in a lane as in the scalar code.
 template <class L, class BlockDone>
 void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int member, int team,
@@ -542,45 +543,19 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
     TangentialHistory* history = pairs_.history.data();
     ContactChunk<W> chunk;
     LaneResults<W> r;
-    using R = typename L::Real;
-    const double* xd = reinterpret_cast<const double*>(x);
-    // Candidates k0 .. k0 + n - 1 (n <= W, consecutive pairs of row i) at once: the partners'
-    // positions gathered, the minimum image (Box::min_image) and the touch test of the scalar
-    // filter done lane by lane in its operations, and the touching pairs appended to the chunk
-    // in walk order. A pair that has just separated forgets its spring (as in evaluate_pair).
-    const auto offer = [&](Index i, const R (&xi)[3], R ri, Index k0, int n) {
-      alignas(64) std::int32_t js[W], ks[W];
-      for (int l = 0; l < W; ++l) {
-        const int at = l < n ? l : 0;  // lanes past n repeat the first candidate, and are dropped
-        js[l] = partner[k0 + at];
-        ks[l] = k0 + at;
-      }
-      R d[3];
-      for (int a = 0; a < 3; ++a) {
-        d[a] = L::gather(xd, js, 3, a) - xi[a];
-        if (box.periodic[a]) {
-          const R half = L::broadcast(0.5 * box.edges[a]), edge = L::broadcast(box.edges[a]);
-          d[a] = L::select(d[a] > half, d[a] - edge,
-                           L::select(d[a] < L::broadcast(-(0.5 * box.edges[a])), d[a] + edge, d[a]));
-        }
-      }
-      const R rs = ri + L::gather(radius, js, 1, 0);
-      const R dist2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
-      const unsigned touch = L::bits(dist2 < rs * rs) & ((1u << n) - 1u);
-      for (int l = 0; l < n; ++l) {
-        const std::uint8_t t = touch >> l & 1u;
-        if (touching[k0 + l] > t) history[k0 + l] = TangentialHistory{};
-        touching[k0 + l] = t;
-      }
+    // Pair k = (i, j) into the next free slot, kept only if the spheres touch; a pair that has
+    // just separated forgets its spring (as in evaluate_pair).
+    const auto offer = [&](Index i, const Vec3& xi, double ri, Index k, Index j) {
+      const Vec3 d = box.min_image(x[j] - xi);
+      const double rs = ri + radius[j];
+      const double dist2 = d.squaredNorm();
+      const std::uint8_t touch = dist2 < rs * rs;
+      if (touching[k] > touch) history[k] = TangentialHistory{};
+      touching[k] = touch;
       const int c = chunk.count;
-      for (int l = 0; l < W; ++l) chunk.i[c + l] = i, chunk.buffered[c + l] = 0;
-      L::compress(chunk.j + c, touch, js);
-      L::compress(chunk.pair + c, touch, ks);
-      L::compress(chunk.dx + c, touch, d[0]);
-      L::compress(chunk.dy + c, touch, d[1]);
-      L::compress(chunk.dz + c, touch, d[2]);
-      L::compress(chunk.dist2 + c, touch, dist2);
-      chunk.count = c + __builtin_popcount(touch);
+      chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 0;
+      chunk.dx[c] = d[0], chunk.dy[c] = d[1], chunk.dz[c] = d[2], chunk.dist2[c] = dist2;
+      chunk.count = c + touch;
     };
     // A pair evaluated in the cross-block phase, kept (if it touches) for its place in the walk.
     const auto offer_buffered = [&](Index i, Index k, Index j) {
@@ -593,9 +568,9 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
       history[k].spring = Vec3(r.sx[c], r.sy[c], r.sz[c]);
       history[k].sliding = r.sliding[c] != 0.0;
     };
-    // Cross-block pairs: results of the first n slots into the pair buffers.
-    const auto buffer_results = [&](int n) {
-      for (int c = 0; c < n; ++c) {
+    // Cross-block pairs: results into the pair buffers.
+    const auto buffer_results = [&] {
+      for (int c = 0; c < chunk.count; ++c) {
         const Index k = chunk.pair[c];
         pairs_.force_on_i[k] = Vec3(r.fx[c], r.fy[c], r.fz[c]);
         pairs_.torque_on_i[k] = Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
@@ -605,8 +580,8 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
       }
     };
     // A block's own pairs: results straight into both particles, buffered ones into i.
-    const auto add_results = [&](int n) {
-      for (int c = 0; c < n; ++c) {
+    const auto add_results = [&] {
+      for (int c = 0; c < chunk.count; ++c) {
         const Index k = chunk.pair[c], i = chunk.i[c];
         if (chunk.buffered[c]) {
           p.force[i] += pairs_.force_on_i[k];
@@ -623,41 +598,27 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
         track(r.overlap_fraction[c], k);
       }
     };
-    // A full chunk through the lanes; what the last offer added beyond W waits for the next.
-    const auto run_full = [&](const auto& use_results) {
-      if (chunk.count < W) return;
-      contact_lanes<L>(lane_form, chunk, src, spring_dt, r);
-      use_results(W);
-      chunk.drop_front();
-    };
-    // The rest at the end of a block.
-    const auto run_rest = [&](const auto& use_results) {
+    const auto run_chunk = [&](const auto& use_results) {
       if (chunk.count == 0) return;
       chunk.pad();
       contact_lanes<L>(lane_form, chunk, src, spring_dt, r);
-      use_results(chunk.count);
+      use_results();
       chunk.count = 0;
-    };
-    // Candidates [k0, k1) of row i through the lane filter, W at a time.
-    const auto offer_row = [&](Index i, Index k0, Index k1, const auto& use_results) {
-      if (k0 == k1) return;
-      const R xi[3] = {L::broadcast(x[i][0]), L::broadcast(x[i][1]), L::broadcast(x[i][2])};
-      const R ri = L::broadcast(radius[i]);
-      for (Index k = k0; k < k1; k += W) {
-        offer(i, xi, ri, k, std::min<Index>(W, k1 - k));
-        run_full(use_results);
-      }
-    };
-    // Partners ascend within a row: those in later blocks (j >= b) are the row's last ones.
-    const auto later_blocks = [&](Index i, Index b) {
-      return static_cast<Index>(std::lower_bound(partner + pairs_.first(i), partner + pairs_.last(i), b) - partner);
     };
 
     const bool alone = blocks == 1;  // one block: no pair has its partner in a later block
     for (int blk = member; blk < blocks && !alone; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
-      for (Index i = a; i < b; ++i) offer_row(i, later_blocks(i, b), pairs_.last(i), buffer_results);
-      run_rest(buffer_results);
+      for (Index i = a; i < b; ++i) {
+        const Vec3 xi = x[i];
+        const double ri = radius[i];
+        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+          if (partner[k] < b) continue;
+          offer(i, xi, ri, k, partner[k]);
+          if (chunk.count == W) run_chunk(buffer_results);
+        }
+      }
+      run_chunk(buffer_results);
     }
     if (team > 1) {
 #pragma omp barrier
@@ -678,14 +639,18 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
         p.torque[i] = tq;
       }
       for (Index i = a; i < b; ++i) {
-        const Index split = alone ? pairs_.last(i) : later_blocks(i, b);
-        offer_row(i, pairs_.first(i), split, add_results);
-        for (Index k = split; k < pairs_.last(i); ++k) {
-          offer_buffered(i, k, partner[k]);
-          run_full(add_results);
+        const Vec3 xi = x[i];
+        const double ri = radius[i];
+        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+          const Index j = partner[k];
+          if (j >= b)
+            offer_buffered(i, k, j);
+          else
+            offer(i, xi, ri, k, j);
+          if (chunk.count == W) run_chunk(add_results);
         }
       }
-      run_rest(add_results);
+      run_chunk(add_results);
       block_done(a, b);
     }
   }

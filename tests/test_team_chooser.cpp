@@ -11,9 +11,11 @@ using namespace gouge;
 
 namespace {
 
-// Runs `steps` steps whose time is team_time (full team) or one_time (one thread); returns the
-// fraction of steps that ran on the full team and the total time.
-std::pair<double, double> run(int steps, double team_time, double one_time) {
+// Runs `steps` steps whose time is team_time (full team; from step load_from on, loaded_time)
+// or one_time (one thread); returns the fraction of steps that ran on the full team and the
+// total time.
+std::pair<double, double> run(int steps, double team_time, double one_time, int load_from = -1,
+                              double loaded_time = 0.0) {
   TeamChooser chooser(2);
   int on_team = 0;
   double total = 0.0;
@@ -21,7 +23,7 @@ std::pair<double, double> run(int steps, double team_time, double one_time) {
     const int team = chooser.size();
     EXPECT_TRUE(team == 1 || team == 2);
     on_team += team == 2;
-    const double t = team == 2 ? team_time : one_time;
+    const double t = team == 1 ? one_time : load_from >= 0 && k >= load_from ? loaded_time : team_time;
     total += t;
     chooser.record(t);
   }
@@ -57,4 +59,12 @@ TEST(TeamChooser, LoadedMachineFallsBackToOneThread) {
             << "x the one-thread time\n";
   EXPECT_LT(share, 0.01);
   EXPECT_LT(total, 1.15 * 200000);
+}
+
+TEST(TeamChooser, LoadArrivingDuringALongHoldEndsIt) {
+  // Quiet for 50,000 steps (the hold on the team has grown to its longest), then loaded.
+  const auto [share, total] = run(100000, 0.55, 1.0, 50000, 10.0);
+  const double best = 50000 * 0.55 + 50000 * 1.0;
+  std::cout << "[team] load arriving: " << total / best << "x the best time\n";
+  EXPECT_LT(total, 1.1 * best);
 }

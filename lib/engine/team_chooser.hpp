@@ -18,25 +18,25 @@ class TeamChooser {
   int size() const { return phase_ == Phase::probe_one ? 1 : phase_ == Phase::probe_full ? threads_ : chosen_; }
 
   // The wall time of the step just run on size() threads. Steps are timed in windows: one on
-  // the full team, cut short as soon as it has taken longer than the last single-thread
-  // window (it has lost, and under load each of its steps can cost ten), then one on a single
-  // thread, then the faster of the two for hold_ windows. The hold doubles (up to kMaxHold)
-  // while the same team keeps winning, so a quiet machine loses little to the probes, and a
-  // change of load is seen within a few thousand steps. The first two windows are short
-  // (kFirstWindow), so that a short run on a loaded machine does not pay a long team window;
-  // the first is the full team's, so a run of a few steps (a test) runs on all its threads.
+  // the full team, then one on a single thread, then the faster of the two for hold_ windows.
+  // A window on the full team (probe or hold) ends as soon as it has taken longer than the
+  // last single-thread window would have (the team has lost: under load each of its steps can
+  // cost ten), and one thread takes over. The hold doubles (up to kMaxHold) while the same team
+  // keeps winning, so a quiet machine loses little to the probes. The first two windows are
+  // short (kFirstWindow), so that a short run on a loaded machine does not pay a long team
+  // window; the first is the full team's, so a run of a few steps (a test) runs on all threads.
   void record(double seconds) {
     if (threads_ <= 1) return;
     window_seconds_ += seconds;
     ++window_steps_;
-    const bool full_lost = phase_ == Phase::probe_full && window_seconds_ > one_mean_ * window_;
-    if (window_steps_ < window_ && !full_lost) return;
+    const bool team_lost = size() == threads_ && window_seconds_ > one_mean_ * window_;
+    if (window_steps_ < window_ && !team_lost) return;
     const double mean = window_seconds_ / window_steps_;
     window_seconds_ = 0.0;
     window_steps_ = 0;
     switch (phase_) {
       case Phase::probe_full:
-        if (full_lost) {
+        if (team_lost) {
           hold(1);
         } else {
           full_mean_ = mean;
@@ -48,7 +48,10 @@ class TeamChooser {
         hold(mean < full_mean_ ? 1 : threads_);
         break;
       case Phase::hold:
-        if (--held_ == 0) phase_ = Phase::probe_full;
+        if (team_lost)
+          hold(1);
+        else if (--held_ == 0)
+          phase_ = Phase::probe_full;
         break;
     }
   }

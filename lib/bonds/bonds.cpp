@@ -71,10 +71,11 @@ inline void BondTable::add_load(Particles& p, std::size_t k, const Load& l) cons
 
 // load() for W bonds at a time, spelled out operation by operation in the scalar code's order
 // (no FMA), for bonds whose spheres both have the identity orientation (ref = rest); a group
-// with a turned sphere goes through load(). The loads are added bond by bond in the serial
-// order, so the result has the scalar bits.
-template <class L>
-void BondTable::accumulate_lanes(Particles& p, const Box& box) const {
+// with a turned sphere goes through load(). Each of the active bonds [begin, end) goes to
+// use(n_k, load) in ascending order, so the result has the scalar bits.
+template <class L, class Use>
+void BondTable::loads_in_lanes(const Particles& p, const Box& box, std::size_t begin, std::size_t end,
+                               const Use& use) const {
   using R = typename L::Real;
   constexpr int W = L::width;
   static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double),
@@ -85,8 +86,8 @@ void BondTable::accumulate_lanes(Particles& p, const Box& box) const {
   const auto k = [](double v) { return L::broadcast(v); };
   alignas(64) std::int32_t ids_a[W], ids_b[W], bond[W];
   alignas(64) double f[3][W], ta[3][W], tb[3][W];
-  const std::size_t n = active_.size();
-  std::size_t first = 0;
+  const std::size_t n = end;
+  std::size_t first = begin;
   for (; first + W <= n; first += W) {
     for (int l = 0; l < W; ++l) {
       bond[l] = static_cast<std::int32_t>(active_[first + l]);
@@ -95,7 +96,7 @@ void BondTable::accumulate_lanes(Particles& p, const Box& box) const {
     }
     const R one = k(1.0);
     if (L::any(L::gather(q, ids_a, 4, 3) != one) || L::any(L::gather(q, ids_b, 4, 3) != one)) {
-      for (int l = 0; l < W; ++l) add_load(p, bond[l], load(bond[l], p, box));
+      for (int l = 0; l < W; ++l) use(first + l, load(bond[l], p, box));
       continue;
     }
     R d[3];
@@ -126,32 +127,40 @@ void BondTable::accumulate_lanes(Particles& p, const Box& box) const {
     for (int l = 0; l < W; ++l) {
       const Load one_bond{Vec3(f[0][l], f[1][l], f[2][l]), Vec3(ta[0][l], ta[1][l], ta[2][l]),
                           Vec3(tb[0][l], tb[1][l], tb[2][l])};
-      add_load(p, bond[l], one_bond);
+      use(first + l, one_bond);
     }
   }
-  for (; first < n; ++first) add_load(p, active_[first], load(active_[first], p, box));
+  for (; first < n; ++first) use(first, load(active_[first], p, box));
 }
 
 void BondTable::accumulate(Particles& p, const Box& box, SimdPath path) const {
+  const auto add = [&](std::size_t n_k, const Load& l) { add_load(p, active_[n_k], l); };
 #ifdef __AVX512F__
-  if (path == SimdPath::avx512) return accumulate_lanes<lanes::Avx512>(p, box);
+  if (path == SimdPath::avx512) return loads_in_lanes<lanes::Avx512>(p, box, 0, active_.size(), add);
 #endif
 #ifdef __AVX2__
-  if (path == SimdPath::avx2) return accumulate_lanes<lanes::Avx2>(p, box);
+  if (path == SimdPath::avx2) return loads_in_lanes<lanes::Avx2>(p, box, 0, active_.size(), add);
 #endif
   (void)path;
-  for (const std::uint32_t k : active_) add_load(p, k, load(k, p, box));
+  for (std::size_t n_k = 0; n_k < active_.size(); ++n_k) add(n_k, load(active_[n_k], p, box));
 }
 
-void BondTable::compute_loads(const Particles& p, const Box& box, int member, int team) const {
+void BondTable::compute_loads(const Particles& p, const Box& box, int member, int team, SimdPath path) const {
   const std::size_t n = active_.size();
   const std::size_t begin = n * member / team, end = n * (member + 1) / team;
-  for (std::size_t n_k = begin; n_k < end; ++n_k) {
-    const Load l = load(active_[n_k], p, box);
+  const auto keep = [&](std::size_t n_k, const Load& l) {
     force_buffer_[n_k] = l.force_on_a;
     torque_buffer_[2 * n_k] = l.torque_on_a;
     torque_buffer_[2 * n_k + 1] = l.torque_on_b;
-  }
+  };
+#ifdef __AVX512F__
+  if (path == SimdPath::avx512) return loads_in_lanes<lanes::Avx512>(p, box, begin, end, keep);
+#endif
+#ifdef __AVX2__
+  if (path == SimdPath::avx2) return loads_in_lanes<lanes::Avx2>(p, box, begin, end, keep);
+#endif
+  (void)path;
+  for (std::size_t n_k = begin; n_k < end; ++n_k) keep(n_k, load(active_[n_k], p, box));
 }
 
 void BondTable::add_loads(Particles& p, Index a, Index b) const {

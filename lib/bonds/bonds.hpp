@@ -32,7 +32,7 @@ struct BondTable {
   // The same on a team: each member computes its share of the bonds' loads into buffers
   // (compute_loads), and after a barrier the rows' owners add them (add_loads, rows [a, b)),
   // each particle over its bonds in ascending order, the order of accumulate's additions.
-  void compute_loads(const Particles& p, const Box& box, int member, int team) const;
+  void compute_loads(const Particles& p, const Box& box, int member, int team, SimdPath path = SimdPath::scalar) const;
   void add_loads(Particles& p, Index a, Index b) const;
   // The same energy without touching forces (all bonds, for diagnostics).
   double energy(const Particles& p, const Box& box) const;
@@ -51,8 +51,8 @@ struct BondTable {
   };
   Load load(std::size_t k, const Particles& p, const Box& box) const;
   void add_load(Particles& p, std::size_t k, const Load& l) const;
-  template <class Lanes>
-  void accumulate_lanes(Particles& p, const Box& box) const;
+  template <class Lanes, class Use>
+  void loads_in_lanes(const Particles& p, const Box& box, std::size_t begin, std::size_t end, const Use& use) const;
 
   std::vector<Index> partner_start_, partners_;
   std::vector<std::uint32_t> active_;

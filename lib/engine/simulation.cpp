@@ -714,7 +714,7 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
         const bool use_lanes = kernel_ != SimdPath::scalar && lane_law(law, lane_form);
         const auto pass = [&](int member, int team) {
           LargestOverlap pairs_seen, walls_seen;
-          if (buffered_bonds) s_.bonds.compute_loads(p, s_.box, member, team);
+          if (buffered_bonds) s_.bonds.compute_loads(p, s_.box, member, team, kernel_);
           const auto block_done = [&](Index a, Index b) {
             wall_block(law, spring_dt, a, b, walls_seen);
             if (buffered_bonds)

@@ -329,13 +329,16 @@ void Simulation::build_neighbors() {
   ++diag_.neighbor_builds;
 }
 
+// As many blocks as the team that runs the next step: the results do not depend on the block
+// count, and one thread on one block skips the cross-block buffers altogether.
 void Simulation::balance_row_blocks() {
   const Index n = static_cast<Index>(s_.particles.size());
   const double pairs = static_cast<double>(pairs_.pair_count());
-  row_block_.assign(threads_ + 1, n);
+  const int blocks = team_.size();
+  row_block_.assign(blocks + 1, n);
   row_block_[0] = 0;
-  for (int t = 1; t < threads_; ++t) {
-    const auto target = static_cast<Index>(pairs * t / threads_);
+  for (int t = 1; t < blocks; ++t) {
+    const auto target = static_cast<Index>(pairs * t / blocks);
     const Index row = static_cast<Index>(std::lower_bound(pairs_.start.begin(), pairs_.start.end() - 1, target) -
                                          pairs_.start.begin());
     row_block_[t] = std::max(row_block_[t - 1], std::min(row, n));
@@ -435,8 +438,9 @@ template <class Law>
 // the serial order (pairs where it is the partner by ascending row, then its own row), so the
 // result is identical bit for bit whatever the thread count.
 // The blocks are dealt round-robin over the team that actually started, which may be smaller
-// than threads_ (OMP_THREAD_LIMIT, an enclosing parallel region): the block split, and with it
-// the result, depends only on threads_, never on how many threads the runtime granted.
+// than asked for (OMP_THREAD_LIMIT, an enclosing parallel region): the block split follows the
+// team the engine asked for (balance_row_blocks), never how many threads the runtime granted,
+// and the result depends on neither.
 template <class Law, class BlockDone>
 void Simulation::pair_pass(const Law& law, double spring_dt, int member, int team, LargestOverlap& largest,
                            const BlockDone& block_done) {
@@ -706,7 +710,7 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
   Particles& p = s_.particles;
   // With one block the bonds add straight into the particles (lanes); with more, through the
   // buffers of BondTable::compute_loads, whatever the team.
-  const bool buffered_bonds = threads_ > 1;
+  const bool buffered_bonds = row_block_.size() > 2;
   LargestOverlap pair_overlap, wall_overlap;
   std::visit(
       [&](const auto& law) {
@@ -851,6 +855,7 @@ void Simulation::step() {
   Index escaped = -1;
   double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const bool have_reference = pairs_.reference_positions().size() == p.size();
+  if (static_cast<int>(row_block_.size()) - 1 != team_.size()) balance_row_blocks();
   run_team(team_.size(), [&](int member, int team) {
     Index my_escaped = -1;
     double my_moved2 = 0.0;

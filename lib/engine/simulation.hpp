@@ -153,7 +153,7 @@ class Simulation {
   // spheres, each contact's force on its sphere kept for the walls' sums.
   template <class Law>
   void wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest);
-  // Splits the rows into threads_ contiguous blocks of about equal pair count.
+  // Splits the rows into team_.size() contiguous blocks of about equal pair count.
   void balance_row_blocks();
   void check_overlap() const;
   double max_wall_travel() const;
@@ -174,7 +174,7 @@ class Simulation {
   // Which code evaluates the pair law and the bonds: the scalar reference (the law itself, one
   // pair at a time) or lanes (engine/contact_kernel.hpp); all give the same bits.
   SimdPath kernel_ = SimdPath::scalar;
-  int threads_ = 1;  // run.threads: the number of row blocks, and the largest team
+  int threads_ = 1;  // run.threads: the largest team
   TeamChooser team_;  // how many threads run the next step (the result is the same for any)
   double dt_ = 0.0, critical_dt_ = 0.0;
   double max_overlap_ = 0.0;

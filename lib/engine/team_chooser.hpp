@@ -2,8 +2,9 @@
 // makes the team slower than one thread. A team meets several times per step; when the cores
 // are shared with other jobs, a member that the scheduler has taken off its core keeps the
 // others waiting for a time slice (milliseconds, where a step takes one), and 2 threads ran up
-// to 10x slower than 1. The row blocks stay fixed by run.threads and any team runs all of
-// them (Simulation's pair pass), so the choice changes the speed only, never a bit of the result.
+// to 10x slower than 1. The results do not depend on the number of row blocks nor on the team
+// that runs them (Simulation's pair pass), so the choice changes the speed only, never a bit
+// of the result; a step on one thread also runs one block, without cross-block buffers.
 #pragma once
 #include <algorithm>
 #include <limits>

@@ -47,20 +47,18 @@ struct LaneResults {
 
 // Where the lanes gather the particles' data (the engine's own arrays, Vec3 as 3 doubles).
 struct LaneSources {
-  const double *velocity, *spin, *radius, *inverse_mass;
+  const double *velocity, *spin, *radius;
   const double* history;  // the pair list's TangentialHistory records: spring x, y, z, then the sliding byte
 };
 static_assert(sizeof(TangentialHistory) == 4 * sizeof(double), "the lanes gather histories as 4 doubles");
 
 // The parameters of the two shipped laws, flat. Hertz selects HertzNormal + MindlinShear,
-// otherwise LinearNormal + LinearShear; both with RestitutionDamping and TangentialSpring.
+// otherwise LinearNormal + LinearShear; both with TangentialSpring and no damping.
 struct LaneLaw {
   bool hertz = false;
   double kn = 0, kt = 0;  // linear
   bool scale_by_radius = false;
-  double four_thirds_e = 0, two_e = 0, eight_g = 0;  // Hertz-Mindlin, folded as the scalar code folds them
-  bool undamped = true;            // RestitutionDamping::beta == 0
-  double damping_factor_beta = 0;  // factor * beta
+  double four_thirds_e = 0, eight_g = 0;  // Hertz-Mindlin, folded as the scalar code folds them
   double mu_static = 0, mu_dynamic = 0;
 };
 // The lane form has the undamped normal spring and the plain tangential spring only: damped
@@ -79,8 +77,6 @@ inline bool lane_law(const LinearLaw& law, LaneLaw& out) {
   // One flag in the lane form: both parts must agree (make_contact_model sets both from one key).
   if (law.normal.scale_by_radius != law.tangential.stiffness.scale_by_radius) return false;
   out.scale_by_radius = law.normal.scale_by_radius;
-  out.undamped = law.damping.beta == 0.0;
-  out.damping_factor_beta = law.damping.factor * law.damping.beta;
   out.mu_static = law.tangential.mu_static;
   out.mu_dynamic = law.tangential.mu_dynamic;
   return true;
@@ -89,10 +85,7 @@ inline bool lane_law(const HertzMindlinLaw& law, LaneLaw& out) {
   if (!lane_form_covers(law)) return false;
   out.hertz = true;
   out.four_thirds_e = 4.0 / 3.0 * law.normal.effective_modulus;
-  out.two_e = 2.0 * law.normal.effective_modulus;
   out.eight_g = 8.0 * law.tangential.stiffness.effective_shear_modulus;
-  out.undamped = law.damping.beta == 0.0;
-  out.damping_factor_beta = law.damping.factor * law.damping.beta;
   out.mu_static = law.tangential.mu_static;
   out.mu_dynamic = law.tangential.mu_dynamic;
   return true;
@@ -119,7 +112,6 @@ template <class L>
   const R vj0 = gather3(src.velocity, b.j, 0), vj1 = gather3(src.velocity, b.j, 1), vj2 = gather3(src.velocity, b.j, 2);
   const R wi0 = gather3(src.spin, b.i, 0), wi1 = gather3(src.spin, b.i, 1), wi2 = gather3(src.spin, b.i, 2);
   const R wj0 = gather3(src.spin, b.j, 0), wj1 = gather3(src.spin, b.j, 1), wj2 = gather3(src.spin, b.j, 2);
-  const R inv_m = gather1(src.inverse_mass, b.i) + gather1(src.inverse_mass, b.j);
 
   // pair_contact()
   const R dist = L::sqrt(L::load(b.dist2));
@@ -136,20 +128,18 @@ template <class L>
   const R vt0 = vr0 - vn * n0, vt1 = vr1 - vn * n1, vt2 = vr2 - vn * n2;
   const R twist = k(0.5) * dot(wi0 + wj0, wi1 + wj1, wi2 + wj2, n0, n1, n2) * k(spring_dt);
 
-  // Normal part and damping (ContactLaw::evaluate)
-  R force, stiffness, kt;
+  // Normal part (ContactLaw::evaluate; lane_form_covers: no damping)
+  R force, kt;
   if (law.hertz) {
     const R root = L::sqrt(ri * rj / rs * overlap);
     force = k(law.four_thirds_e) * root * overlap;
-    stiffness = k(law.two_e) * root;
     kt = k(law.eight_g) * root;
   } else {
-    stiffness = law.scale_by_radius ? k(law.kn) * rs * k(0.25) : k(law.kn);
+    const R stiffness = law.scale_by_radius ? k(law.kn) * rs * k(0.25) : k(law.kn);
     force = stiffness * overlap;
     kt = law.scale_by_radius ? k(law.kt) * rs * k(0.25) : k(law.kt);
   }
-  const R damping = law.undamped ? k(0.0) : k(law.damping_factor_beta) * L::sqrt(stiffness / inv_m);
-  const R fn = force - damping * vn;
+  const R fn = force;
   const R fn_cap = L::select(fn < k(0.0), k(0.0), fn);  // std::max(fn, 0.0)
 
   // TangentialSpring::evaluate: keep the spring in the tangent plane, restore its length, turn it.

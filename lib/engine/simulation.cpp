@@ -462,7 +462,6 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
                            const BlockDone& block_done) {
   Particles& p = s_.particles;
   const int blocks = static_cast<int>(row_block_.size()) - 1;
-  const auto was_released = [&](Index k) { return !released_.empty() && released_[k]; };
   {
     const auto track = [&](const PairContribution& c, Index k) { largest.offer(c.overlap_fraction, k); };
     PairContribution c;
@@ -486,30 +485,13 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
     }
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
-      const Index first_own_pair = pairs_.first(a);
-      for (Index i = a; i < b; ++i) {
-        Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-        if (alone) {
-          p.force[i] = f;
-          p.torque[i] = tq;
-          continue;
-        }
-        for (Index r = pairs_.reverse_start[i]; r < pairs_.reverse_start[i + 1]; ++r) {
-          const Index k = pairs_.reverse_pair[r];
-          if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
-          if (!pairs_.touching[k] && !was_released(k)) continue;
-          f -= pairs_.force_on_i[k];
-          tq += pairs_.torque_on_j[k];
-        }
-        p.force[i] = f;
-        p.torque[i] = tq;
-      }
+      start_from_earlier_blocks(a, b, alone);
       for (Index i = a; i < b; ++i) {
         const RowParticle row = row_particle(i);
         for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
           const Index j = pairs_.partner[k];
           if (j >= b) {  // evaluated above
-            if (!pairs_.touching[k] && !was_released(k)) continue;
+            if (!buffered(k)) continue;
             p.force[i] += pairs_.force_on_i[k];
             p.torque[i] += pairs_.torque_on_i[k];
             continue;
@@ -524,6 +506,26 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
       }
       block_done(a, b);
     }
+  }
+}
+
+// The first additions of a block's rows [a, b): the pairs of earlier blocks where they are the
+// partner, by ascending pair, from the buffers written before the barrier (alone: one block,
+// there are none).
+void Simulation::start_from_earlier_blocks(Index a, Index b, bool alone) {
+  Particles& p = s_.particles;
+  const Index first_own_pair = pairs_.first(a);
+  for (Index i = a; i < b; ++i) {
+    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+    for (Index q = pairs_.reverse_start[i]; q < pairs_.reverse_start[i + 1] && !alone; ++q) {
+      const Index k = pairs_.reverse_pair[q];
+      if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
+      if (!buffered(k)) continue;
+      f -= pairs_.force_on_i[k];
+      tq += pairs_.torque_on_j[k];
+    }
+    p.force[i] = f;
+    p.torque[i] = tq;
   }
 }
 
@@ -646,19 +648,7 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
     }
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
-      const Index first_own_pair = pairs_.first(a);
-      for (Index i = a; i < b; ++i) {
-        Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-        for (Index q = pairs_.reverse_start[i]; q < pairs_.reverse_start[i + 1] && !alone; ++q) {
-          const Index k = pairs_.reverse_pair[q];
-          if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
-          if (!touching[k]) continue;
-          f -= pairs_.force_on_i[k];
-          tq += pairs_.torque_on_j[k];
-        }
-        p.force[i] = f;
-        p.torque[i] = tq;
-      }
+      start_from_earlier_blocks(a, b, alone);
       for (Index i = a; i < b; ++i) {
         const Vec3 xi = x[i];
         const double ri = radius[i];
@@ -686,13 +676,14 @@ void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, 
     const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
     const double ri = p.radius[i];
     const double gap = (p.position[i] - w.point).dot(w.normal);
-    const bool was_touching = wall_contacts_.touching[k];
-    if (gap >= ri && !(was_touching && !step_velocity_.empty())) {
+    // Just separated: the step still applies the dashpot's share of it (StepDashpot).
+    const bool apart = gap >= ri, releases = apart && wall_contacts_.touching[k] && !step_velocity_.empty();
+    if (apart) {
       wall_contacts_.history[k] = TangentialHistory{};
       wall_contacts_.normal_force[k] = 0.0;
       wall_contacts_.force_on_particle[k] = Vec3::Zero();
       wall_contacts_.touching[k] = 0;
-      continue;
+      if (!releases) continue;
     }
     ContactGeometry g;
     g.normal = -w.normal;
@@ -708,10 +699,7 @@ void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, 
     g.inverse_mass_sum = inv_mass_[i];
     g.twist_angle = 0.0;  // the wall does not turn
     g.dt = spring_dt;
-    if (gap >= ri) {  // just separated: the dashpot's share of this step (StepDashpot)
-      wall_contacts_.history[k] = TangentialHistory{};
-      wall_contacts_.touching[k] = 0;
-      wall_contacts_.normal_force[k] = 0.0;
+    if (releases) {
       wall_contacts_.force_on_particle[k] = -law.release_force(g) * g.normal;
       p.force[i] += wall_contacts_.force_on_particle[k];
       continue;

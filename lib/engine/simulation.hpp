@@ -174,6 +174,9 @@ class Simulation {
   // (lib/contact/damping.hpp); kept only when the law damps contacts.
   std::vector<Vec3> step_velocity_;
   std::vector<std::uint8_t> released_;  // per candidate pair, this pass: separated, dashpot force stored
+  // Whether pair k's buffered force (a later-block partner) is to be added in this pass.
+  bool buffered(Index k) const { return pairs_.touching[k] || (!released_.empty() && released_[k]); }
+  void start_from_earlier_blocks(Index a, Index b, bool alone);
   std::vector<Vec3> wall_point_at_build_;
   std::vector<Index> row_block_;  // thread t owns rows [row_block_[t], row_block_[t+1])
   // Which code evaluates the pair law and the bonds: the scalar reference (the law itself, one

@@ -8,6 +8,7 @@
 
 #include <cstring>
 #include <iostream>
+#include <set>
 
 #include "core/error.hpp"
 #include "scene_builders.hpp"
@@ -17,7 +18,8 @@ using namespace gouge::test;
 
 namespace {
 
-// Dampings beyond the lane form's velocity dashpot (it runs the scalar law for them).
+// The normal dashpot (the lanes run the velocity scheme; the overlap scheme and the tangential
+// dashpot run the scalar law).
 struct Dampings {
   double restitution = 1.0;
   std::string scheme = "velocity";
@@ -46,14 +48,28 @@ State packing(const std::string& model, bool scaled, double spin, const Dampings
 struct Outcome {
   State end;
   std::size_t sliding = 0;
+  std::size_t ended = 0;  // contacts that ended during the run (each takes a dashpot release step)
 };
+
+std::set<std::pair<ParticleId, ParticleId>> contact_pairs(const State& s) {
+  std::set<std::pair<ParticleId, ParticleId>> out;
+  for (const auto& c : s.contacts) out.insert({c.a, c.b});
+  return out;
+}
 
 Outcome run(State s, const std::string& kernel, long threads, int steps) {
   s.config.kernel = kernel;
   s.config.threads = threads;
   Simulation sim(std::move(s));
-  sim.run(steps);
-  Outcome out{sim.snapshot()};
+  Outcome out;
+  auto before = contact_pairs(sim.snapshot());
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    const auto now = contact_pairs(sim.snapshot());
+    for (const auto& c : before) out.ended += !now.count(c);
+    before = now;
+  }
+  out.end = sim.snapshot();
   for (const auto& c : out.end.contacts) out.sliding += c.history.sliding;
   return out;
 }
@@ -94,8 +110,9 @@ void expect_all_paths_identical(const std::string& model, bool scaled, double sp
   const Outcome reference = run(packing(model, scaled, spin, d), "scalar", 1, steps);
   std::cout << "[kernel] " << model << (scaled ? " scaled" : "") << " spin " << spin << ": "
             << reference.end.contacts.size() << " contacts, " << reference.sliding << " sliding after " << steps
-            << " steps\n";
+            << " steps, " << reference.ended << " ended\n";
   EXPECT_GT(reference.sliding, 50u) << "friction must be active";
+  EXPECT_GT(reference.ended, 20u) << "contacts must end (the dashpot's release step)";
   for (const std::string kernel : {"scalar", "avx2", "avx512"}) {
     if (!available(kernel)) {
       std::cout << "[kernel] " << kernel << ": not in this build or CPU, skipped\n";
@@ -117,6 +134,12 @@ TEST(ContactKernel, HertzMindlinAllPathsBitIdentical) { expect_all_paths_identic
 // Spins fast enough that a contact turns by more than 1e-2 rad in a step: the lanes that take
 // libm's sin and cos instead of the series.
 TEST(ContactKernel, FastSpinsAllPathsBitIdentical) { expect_all_paths_identical("linear", false, 80.0); }
+// The default dashpot in the lanes, with the release step of contacts that end.
+TEST(ContactKernel, VelocityDashpotAllPathsBitIdentical) {
+  expect_all_paths_identical("linear", false, 1.0, Dampings{0.5});
+  expect_all_paths_identical("linear", true, 1.0, Dampings{0.3});
+  expect_all_paths_identical("hertz", false, 1.0, Dampings{0.7});
+}
 TEST(ContactKernel, OverlapDashpotAndTangentialDampingAllPathsBitIdentical) {
   expect_all_paths_identical("linear", false, 1.0, Dampings{0.5, "overlap", 0.3});
   expect_all_paths_identical("hertz", false, 1.0, Dampings{0.7, "velocity", 0.2});

@@ -20,6 +20,12 @@ struct ContactGeometry {
   double dt;
 };
 
+// The geometry of a sphere pair with the distances from the centres to the contact point.
+struct PairContact {
+  ContactGeometry g;
+  double arm_i, arm_j;
+};
+
 // Force on i (the force on j is its negative) and what analysis needs about the contact.
 struct ContactForce {
   Vec3 force_on_i;

@@ -56,6 +56,7 @@ inline Avx2::Real operator*(Avx2::Real a, Avx2::Real b) { return {_mm256_mul_pd(
 inline Avx2::Real operator/(Avx2::Real a, Avx2::Real b) { return {_mm256_div_pd(a.v, b.v)}; }
 inline Avx2::Mask operator<(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LT_OQ)}; }
 inline Avx2::Mask operator>(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
+inline Avx2::Mask operator>=(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)}; }
 inline Avx2::Mask operator!=(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
 #endif
 
@@ -95,6 +96,7 @@ inline Avx512::Real operator/(Avx512::Real a, Avx512::Real b) { return {_mm512_d
 // __mmask8 is an integer: && and ! on it would not work lane-wise, hence both() and negate().
 inline __mmask8 operator<(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_LT_OQ); }
 inline __mmask8 operator>(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ); }
+inline __mmask8 operator>=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_GE_OQ); }
 inline __mmask8 operator!=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ); }
 #endif
 

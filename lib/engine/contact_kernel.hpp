@@ -49,24 +49,36 @@ struct LaneResults {
 struct LaneSources {
   const double *velocity, *spin, *radius;
   const double* history;  // the pair list's TangentialHistory records: spring x, y, z, then the sliding byte
+  // Only for a damped law: the velocities at the step (StepDashpot) and 1 / m (0: kinematic).
+  const double *step_velocity = nullptr, *inverse_mass = nullptr;
 };
 static_assert(sizeof(TangentialHistory) == 4 * sizeof(double), "the lanes gather histories as 4 doubles");
 
 // The parameters of the two shipped laws, flat. Hertz selects HertzNormal + MindlinShear,
-// otherwise LinearNormal + LinearShear; both with TangentialSpring and no damping.
+// otherwise LinearNormal + LinearShear; both with TangentialSpring, and with or without the
+// normal dashpot of the default scheme (StepDashpot).
 struct LaneLaw {
   bool hertz = false;
   double kn = 0, kt = 0;  // linear
   bool scale_by_radius = false;
-  double four_thirds_e = 0, eight_g = 0;  // Hertz-Mindlin, folded as the scalar code folds them
+  double four_thirds_e = 0, eight_g = 0, two_e = 0;  // Hertz-Mindlin, folded as the scalar code folds them
   double mu_static = 0, mu_dynamic = 0;
+  // RestitutionDamping::coefficient() is factor * beta * sqrt(k m*): factor * beta here (the
+  // scalar code multiplies left to right, so the product is the same double).
+  bool damped = false;
+  double factor_beta = 0;
 };
-// The lane form has the undamped normal spring and the plain tangential spring only: damped
-// laws (either dashpot scheme, which also acts in the step after a contact ends) and the
-// tangential dashpot run the scalar law.
+// The lane form has the normal spring with the velocity dashpot (StepDashpot; its force after
+// a contact ends is the engine's, scalar) and the plain tangential spring: the overlap dashpot
+// and the tangential dashpot run the scalar law.
 template <class Law>
 bool lane_form_covers(const Law& law) {
-  return law.damping.beta == 0.0 && law.tangential.damping_ratio == 0.0;
+  return (law.damping.beta == 0.0 || !law.damping.by_overlap) && law.tangential.damping_ratio == 0.0;
+}
+template <class Law>
+void lane_damping(const Law& law, LaneLaw& out) {
+  out.damped = law.damping.beta != 0.0;
+  out.factor_beta = law.damping.factor * law.damping.beta;
 }
 // Only the shipped laws have a lane form (false: run the scalar reference for this law).
 inline bool lane_law(const LinearLaw& law, LaneLaw& out) {
@@ -79,6 +91,7 @@ inline bool lane_law(const LinearLaw& law, LaneLaw& out) {
   out.scale_by_radius = law.normal.scale_by_radius;
   out.mu_static = law.tangential.mu_static;
   out.mu_dynamic = law.tangential.mu_dynamic;
+  lane_damping(law, out);
   return true;
 }
 inline bool lane_law(const HertzMindlinLaw& law, LaneLaw& out) {
@@ -86,13 +99,40 @@ inline bool lane_law(const HertzMindlinLaw& law, LaneLaw& out) {
   out.hertz = true;
   out.four_thirds_e = 4.0 / 3.0 * law.normal.effective_modulus;
   out.eight_g = 8.0 * law.tangential.stiffness.effective_shear_modulus;
+  out.two_e = 2.0 * law.normal.effective_modulus;
   out.mu_static = law.tangential.mu_static;
   out.mu_dynamic = law.tangential.mu_dynamic;
+  lane_damping(law, out);
   return true;
 }
 template <class Law>
 bool lane_law(const Law&, LaneLaw&) {
   return false;
+}
+
+// StepDashpot::force() of RestitutionDamping for W touching pairs: the dashpot force
+// (positive: repulsive) from the centred velocity at the step, with the touch step's share.
+template <class L>
+[[gnu::always_inline]] inline typename L::Real step_dashpot(const LaneLaw& law, const ContactChunk<L::width>& b,
+                                                           const LaneSources& src, double dt, typename L::Real n0,
+                                                           typename L::Real n1, typename L::Real n2,
+                                                           typename L::Real overlap, typename L::Real vn,
+                                                           typename L::Real stiffness) {
+  using R = typename L::Real;
+  const auto k = [](double v) { return L::broadcast(v); };
+  const auto gather3 = [&](const std::int32_t* ids, int f) { return L::gather(src.step_velocity, ids, 3, f); };
+  const R inverse_mass_sum = L::gather(src.inverse_mass, b.i, 1, 0) + L::gather(src.inverse_mass, b.j, 1, 0);
+  const R c = k(law.factor_beta) * L::sqrt(stiffness / inverse_mass_sum);
+  // g.step_normal_velocity = (u_j - u_i) . n
+  const R step_vn = ((gather3(b.j, 0) - gather3(b.i, 0)) * n0 + (gather3(b.j, 1) - gather3(b.i, 1)) * n1) +
+                    (gather3(b.j, 2) - gather3(b.i, 2)) * n2;
+  if (dt == 0.0) return k(-1.0) * c * vn;  // no step: the instantaneous -c d' (RestitutionDamping::force)
+  const R before = overlap + vn * k(dt);
+  const R rise = overlap - L::select(before < k(0.0), k(0.0), before);  // d - std::max(before, 0)
+  const R v = step_vn + k(0.5 * dt) * inverse_mass_sum * stiffness * rise;
+  const R deep = k(-1.0) * c * v;  // (-c) v: negation is exact
+  const R touch = c * overlap / k(dt) - k(0.5) * c * v;
+  return L::select(before >= k(0.0), deep, touch);
 }
 
 // The law for the W pairs of chunk b.
@@ -128,18 +168,21 @@ template <class L>
   const R vt0 = vr0 - vn * n0, vt1 = vr1 - vn * n1, vt2 = vr2 - vn * n2;
   const R twist = k(0.5) * dot(wi0 + wj0, wi1 + wj1, wi2 + wj2, n0, n1, n2) * k(spring_dt);
 
-  // Normal part (ContactLaw::evaluate; lane_form_covers: no damping)
-  R force, kt;
+  // Normal part (ContactLaw::evaluate)
+  R force, kt, normal_stiffness;
   if (law.hertz) {
     const R root = L::sqrt(ri * rj / rs * overlap);
     force = k(law.four_thirds_e) * root * overlap;
     kt = k(law.eight_g) * root;
+    normal_stiffness = k(law.two_e) * root;
   } else {
     const R stiffness = law.scale_by_radius ? k(law.kn) * rs * k(0.25) : k(law.kn);
     force = stiffness * overlap;
     kt = law.scale_by_radius ? k(law.kt) * rs * k(0.25) : k(law.kt);
+    normal_stiffness = stiffness;
   }
-  const R fn = force;
+  R fn = force;
+  if (law.damped) fn = fn + step_dashpot<L>(law, b, src, spring_dt, n0, n1, n2, overlap, vn, normal_stiffness);
   const R fn_cap = L::select(fn < k(0.0), k(0.0), fn);  // std::max(fn, 0.0)
 
   // TangentialSpring::evaluate: keep the spring in the tangent plane, restore its length, turn it.

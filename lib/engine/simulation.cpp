@@ -105,10 +105,6 @@ void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows,
 // Geometry of a touching pair at centre offset d = x_j - x_i (minimum image) and distance
 // |d| = dist, shared by the force pass and for_each_touching_load() so both see the same contact.
 // arm_i, arm_j: distances from the centres to the contact point.
-struct PairContact {
-  ContactGeometry g;
-  double arm_i, arm_j;
-};
 [[gnu::always_inline]] inline PairContact pair_contact(const Vec3& d, double dist, double ri, double rj,
                                                        const Vec3& vi, const Vec3& wi, const Vec3& vj,
                                                        const Vec3& wj, double inverse_mass_sum, double spring_dt) {
@@ -407,6 +403,25 @@ void Simulation::restore_history() {
 // Evaluates candidate pair k = (i, j) at the current positions: false if the spheres do not
 // touch (a contact that just separated forgets its spring), else the force on i and the
 // torques on i and j, and the overlap as a fraction of the smaller radius.
+[[gnu::always_inline]] inline PairContact Simulation::row_contact(const RowParticle& row, Index j, const Vec3& d,
+                                                                   double dist2, double spring_dt) const {
+  const Particles& p = s_.particles;
+  PairContact c = pair_contact(d, std::sqrt(dist2), row.r, p.radius[j], row.v, row.w, p.velocity[j],
+                               p.angular_velocity[j], row.inv_m + inv_mass_[j], spring_dt);
+  if (!step_velocity_.empty()) c.g.step_normal_velocity = (step_velocity_[j] - row.u).dot(c.g.normal);
+  return c;
+}
+
+template <class Law>
+Vec3 Simulation::release_force_on_i(const Law& law, const RowParticle& row, Index j, const Vec3& d, double dist2,
+                                    double spring_dt) const {
+  const ContactGeometry g = row_contact(row, j, d, dist2, spring_dt).g;
+  return -law.release_force(g) * g.normal;
+}
+
+// Evaluates candidate pair k = (i, j) at the current positions: false if the spheres do not
+// touch (a contact that just separated forgets its spring), else the force on i and the
+// torques on i and j, and the overlap as a fraction of the smaller radius.
 template <class Law>
 [[gnu::always_inline]] inline bool Simulation::evaluate_pair(const Law& law, const RowParticle& row, Index k,
                                                               double spring_dt, PairContribution& out) {
@@ -415,26 +430,19 @@ template <class Law>
   const Vec3 d = s_.box.min_image(p.position[j] - row.x);
   const double ri = row.r, rj = p.radius[j], rs = ri + rj;
   const double dist2 = d.squaredNorm();
-  const auto geometry = [&] {
-    PairContact c = pair_contact(d, std::sqrt(dist2), ri, rj, row.v, row.w, p.velocity[j],
-                                 p.angular_velocity[j], row.inv_m + inv_mass_[j], spring_dt);
-    if (!step_velocity_.empty()) c.g.step_normal_velocity = (step_velocity_[j] - row.u).dot(c.g.normal);
-    return c;
-  };
   if (dist2 >= rs * rs) {
     if (!pairs_.touching[k]) return false;
     pairs_.touching[k] = 0;
     pairs_.history[k] = TangentialHistory{};
     if (step_velocity_.empty()) return false;
     // Just separated: the dashpot's share of this step (StepDashpot), central, no torque.
-    const ContactGeometry g = geometry().g;
-    out.force_on_i = -law.release_force(g) * g.normal;
+    out.force_on_i = release_force_on_i(law, row, j, d, dist2, spring_dt);
     out.torque_on_i = out.torque_on_j = Vec3::Zero();
     out.overlap_fraction = 0.0;
     released_[k] = 1;
     return true;
   }
-  const PairContact c = geometry();
+  const PairContact c = row_contact(row, j, d, dist2, spring_dt);
   const ContactGeometry& g = c.g;
   const double ai = c.arm_i, aj = c.arm_j;
   const ContactForce cf = law.evaluate(g, pairs_.history[k]);
@@ -545,15 +553,19 @@ void Simulation::note_largest_overlap(double fraction, Index pair) {
 // through the lanes at once, and its results are added in the chunk's order, which is the
 // walk order. Every particle therefore receives the same additions in the same order as in
 // pair_pass(), and the law gives the same bits in a lane as in the scalar code.
-template <class L, class BlockDone>
-void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int member, int team,
+template <class L, class Law, class BlockDone>
+void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, double spring_dt, int member, int team,
                                  LargestOverlap& largest, const BlockDone& block_done) {
   constexpr int W = L::width;
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "the lanes gather Vec3 arrays as doubles");
   Particles& p = s_.particles;
+  // A damped law keeps the velocities at the step (lane_form.damped implies them).
+  const bool releases = !step_velocity_.empty();
   const LaneSources src{reinterpret_cast<const double*>(p.velocity.data()),
                         reinterpret_cast<const double*>(p.angular_velocity.data()), p.radius.data(),
-                        reinterpret_cast<const double*>(pairs_.history.data())};
+                        reinterpret_cast<const double*>(pairs_.history.data()),
+                        releases ? reinterpret_cast<const double*>(step_velocity_.data()) : nullptr,
+                        inv_mass_.data()};
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   {
     const auto track = [&](double fraction, Index k) { largest.offer(fraction, k); };
@@ -566,26 +578,45 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
     TangentialHistory* history = pairs_.history.data();
     ContactChunk<W> chunk;
     LaneResults<W> r;
+    std::uint8_t* released = releases ? released_.data() : nullptr;
     // Pair k = (i, j) into the next free slot, kept only if the spheres touch; a pair that has
-    // just separated forgets its spring (as in evaluate_pair).
+    // just separated forgets its spring (as in evaluate_pair). With a dashpot such a pair
+    // still has a force this step (rare, scalar): it is put in the pair buffers and true is
+    // returned, so that the caller adds it in its place in the walk.
     const auto offer = [&](Index i, const Vec3& xi, double ri, Index k, Index j) {
       const Vec3 d = box.min_image(x[j] - xi);
       const double rs = ri + radius[j];
       const double dist2 = d.squaredNorm();
       const std::uint8_t touch = dist2 < rs * rs;
-      if (touching[k] > touch) history[k] = TangentialHistory{};
+      const bool separates = touching[k] > touch;
       touching[k] = touch;
       const int c = chunk.count;
       chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 0;
       chunk.dx[c] = d[0], chunk.dy[c] = d[1], chunk.dz[c] = d[2], chunk.dist2[c] = dist2;
       chunk.count = c + touch;
+      if (!separates) return false;
+      history[k] = TangentialHistory{};
+      if (!releases) return false;
+      pairs_.force_on_i[k] = release_force_on_i(law, row_particle(i), j, d, dist2, spring_dt);
+      pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = Vec3::Zero();
+      released[k] = 1;
+      return true;
     };
-    // A pair evaluated in the cross-block phase, kept (if it touches) for its place in the walk.
+    // A pair evaluated in the cross-block phase, kept (if it touches, or has just released)
+    // for its place in the walk.
     const auto offer_buffered = [&](Index i, Index k, Index j) {
       const int c = chunk.count;
       chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 1;
       chunk.dx[c] = 1.0, chunk.dy[c] = 0.0, chunk.dz[c] = 0.0, chunk.dist2[c] = 1.0;
-      chunk.count = c + touching[k];
+      chunk.count = c + (touching[k] | (releases && released[k]));
+    };
+    // A block's own pair that has just released: the chunk so far first, then its force
+    // (torques of zero, added as evaluate_pair's are).
+    const auto add_release = [&](Index i, Index k, Index j) {
+      p.force[i] += pairs_.force_on_i[k];
+      p.torque[i] += pairs_.torque_on_i[k];
+      p.force[j] -= pairs_.force_on_i[k];
+      p.torque[j] += pairs_.torque_on_j[k];
     };
     const auto keep_spring = [&](int c, Index k) {
       history[k].spring = Vec3(r.sx[c], r.sy[c], r.sz[c]);
@@ -637,7 +668,7 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
         const double ri = radius[i];
         for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
           if (partner[k] < b) continue;
-          offer(i, xi, ri, k, partner[k]);
+          offer(i, xi, ri, k, partner[k]);  // a release is already in the buffers
           if (chunk.count == W) run_chunk(buffer_results);
         }
       }
@@ -654,10 +685,12 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
         const double ri = radius[i];
         for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
           const Index j = partner[k];
-          if (j >= b)
+          if (j >= b) {
             offer_buffered(i, k, j);
-          else
-            offer(i, xi, ri, k, j);
+          } else if (offer(i, xi, ri, k, j)) {
+            run_chunk(add_results);
+            add_release(i, k, j);
+          }
           if (chunk.count == W) run_chunk(add_results);
         }
       }
@@ -747,11 +780,11 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
           };
 #ifdef __AVX512F__
           if (use_lanes && kernel_ == SimdPath::avx512)
-            pair_pass_lanes<lanes::Avx512>(lane_form, spring_dt, member, team, pairs_seen, block_done);
+            pair_pass_lanes<lanes::Avx512>(law, lane_form, spring_dt, member, team, pairs_seen, block_done);
 #endif
 #ifdef __AVX2__
           if (use_lanes && kernel_ == SimdPath::avx2)
-            pair_pass_lanes<lanes::Avx2>(lane_form, spring_dt, member, team, pairs_seen, block_done);
+            pair_pass_lanes<lanes::Avx2>(law, lane_form, spring_dt, member, team, pairs_seen, block_done);
 #endif
           if (!use_lanes) pair_pass(law, spring_dt, member, team, pairs_seen, block_done);
 #pragma omp critical

@@ -127,6 +127,14 @@ class Simulation {
   }
   template <class Law>
   bool evaluate_pair(const Law& law, const RowParticle& row, Index k, double spring_dt, PairContribution& out);
+  // The geometry of row's pair with j at offset d = x_j - x_i, |d|^2 = dist2, with the dashpot's
+  // velocity at the step where it is kept.
+  PairContact row_contact(const RowParticle& row, Index j, const Vec3& d, double dist2, double spring_dt) const;
+  // The force on i of a pair that has just separated: the dashpot's share of this step
+  // (StepDashpot), central, no torque.
+  template <class Law>
+  Vec3 release_force_on_i(const Law& law, const RowParticle& row, Index j, const Vec3& d, double dist2,
+                          double spring_dt) const;
   // The largest overlap fraction seen and where (a pair, or a wall contact); ties go to the
   // smaller index, as in a serial walk that keeps the first maximum.
   struct LargestOverlap {
@@ -145,8 +153,8 @@ class Simulation {
   void pair_pass(const Law& law, double spring_dt, int member, int team, LargestOverlap& largest,
                  const BlockDone& block_done);
   // The pair pass of pair_pass() through the lanes (same walk, same order of additions).
-  template <class Lanes, class BlockDone>
-  void pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int member, int team, LargestOverlap& largest,
+  template <class Lanes, class Law, class BlockDone>
+  void pair_pass_lanes(const Law& law, const LaneLaw& lane_form, double spring_dt, int member, int team, LargestOverlap& largest,
                        const BlockDone& block_done);
   // Records the largest overlap fraction of a pair pass and the pair that has it.
   void note_largest_overlap(double fraction, Index pair);

@@ -10,16 +10,20 @@ work=runs/bench && mkdir -p $work
 [ -f bench/peers/scene.csv ] || (cd bench/peers && $PY make_scene.py)
 $PY bench/csv_to_scene.py bench/peers/scene.csv bench/peers/scene.json $work/dense.h5 >/dev/null
 n=$($PY -c "import h5py;print(len(h5py.File('$work/dense.h5')['particles/all/radius']))")
-for threads in ${THREADS:-1 2}; do
-  rates=()
-  for rep in 1 2 3 4 5; do
-    # The loop's own rate (as LAMMPS' "Loop time"): no start-up or file I/O.
-    rates+=($(bin/shear --in $work/dense.h5 --out $work/dense-end.h5 --steps $STEPS --run.threads $threads -q |
-              sed -n 's/.*s: \([0-9.e+]*\) particle-steps\/s.*/\1/p'))
+# orientations=all integrates every sphere's orientation (the default); =bonded only where bonds
+# read it, which is what the peers do (LAMMPS' and LIGGGHTS' spheres carry no orientation).
+for orientations in ${ORIENTATIONS:-all bonded}; do
+  for threads in ${THREADS:-1 2}; do
+    rates=()
+    for rep in 1 2 3 4 5; do
+      # The loop's own rate (as LAMMPS' "Loop time"): no start-up or file I/O.
+      rates+=($(bin/shear --in $work/dense.h5 --out $work/dense-end.h5 --steps $STEPS --run.threads $threads \
+                  --run.orientations $orientations -q | sed -n 's/.*s: \([0-9.e+]*\) particle-steps\/s.*/\1/p'))
+    done
+    median=$(printf '%s\n' "${rates[@]}" | sort -g | sed -n 3p)
+    printf 'gouge-dem threads=%d orientations=%s particles=%d steps=%d median_particle_steps_per_s=%.4g (runs: %s)\n' \
+      "$threads" "$orientations" "$n" "$STEPS" "$median" "$(printf '%.3g ' "${rates[@]}")"
   done
-  median=$(printf '%s\n' "${rates[@]}" | sort -g | sed -n 3p)
-  printf 'gouge-dem threads=%d particles=%d steps=%d median_particle_steps_per_s=%.4g (runs: %s)\n' \
-    "$threads" "$n" "$STEPS" "$median" "$(printf '%.3g ' "${rates[@]}")"
 done
 # Peak memory of one run, per particle (includes the program's fixed ~15 MB).
 if [ -x /usr/bin/time ]; then

@@ -39,14 +39,16 @@ results=$out/results.txt
 import re, sys
 rate = {}
 for line in open(sys.argv[1]):
-    m = re.match(r"(\S+) threads=(\d).*median_particle_steps_per_s=([0-9.e+]+)", line)
+    m = re.match(r"(\S+) threads=(\d)(?: orientations=(\w+))?.*median_particle_steps_per_s=([0-9.e+]+)", line)
     if m:
-        rate[(m.group(1), int(m.group(2)))] = float(m.group(3))
+        name = m.group(1) + (f" orientations={m.group(3)}" if m.group(3) and m.group(3) != "all" else "")
+        rate[(name, int(m.group(2)))] = float(m.group(4))
 for t in (1, 2):
-    ours = rate.get(("gouge-dem", t))
-    for peer in ("lammps", "liggghts"):
-        if ours and rate.get((peer, t)):
-            print(f"ratio gouge-dem/{peer} threads={t}: {ours / rate[(peer, t)]:.2f}")
+    for ours_name in ("gouge-dem", "gouge-dem orientations=bonded"):
+        ours = rate.get((ours_name, t))
+        for peer in ("lammps", "liggghts"):
+            if ours and rate.get((peer, t)):
+                print(f"ratio {ours_name}/{peer} threads={t}: {ours / rate[(peer, t)]:.2f}")
 skip = dict(re.findall(r"quick-frictionless skip_idle_rotations=(\w+) median_particle_steps_per_s=([0-9.e+]+)",
                        open(sys.argv[1]).read()))
 if "true" in skip and "false" in skip:

@@ -34,7 +34,9 @@ FREQUENCIES  ?= 250 500 800 1000 1500 2000
 NULL_SEEDS   ?= 1 2 3 4
 # Null members that change the time step by 1e-12 instead (time.dt_fraction = 0.2 of the preset).
 NULL_DT      ?= 0.2000000000002 0.1999999999998
-PERTURB      := bin/perturb -q --resume true --output.checkpoint_every 0.25
+# The sweeps read the series and the layer's contacts, never the grains' orientations, which
+# nothing in the physics reads either: only the bonded blocks integrate theirs (same bits).
+PERTURB      := bin/perturb -q --resume true --output.checkpoint_every 0.25 --run.orientations bonded
 CLOCK        := bin/clock-advance -q
 
 # $(call run_dir,EVENT,FREQ,DIR,DUR): the folder of one sweep.

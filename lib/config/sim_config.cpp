@@ -68,6 +68,10 @@ void SimConfig::register_keys(ConfigSchema& s) {
   s.add("run.skip_idle_rotations", &skip_idle_rotations,
         "do not advance spin and orientation of spheres nothing can turn (frictionless, unbonded, not spinning)",
         false);
+  s.add("run.orientations", &orientations,
+        "whose orientation is integrated: all, or bonded (only spheres with bonds; the others keep theirs, which "
+        "nothing in the physics reads)",
+        {"all", "bonded"}, false);
 }
 
 ContactModel make_contact_model(const ContactSettings& c) {

@@ -58,6 +58,10 @@ struct SimConfig {
   // Leave spin and orientation alone where nothing can turn a sphere (same numbers, less work);
   // false integrates them everywhere, for measuring what the skip saves.
   bool skip_idle_rotations = true;
+  // Whose orientation is integrated: "all" (every sphere that turns) or "bonded" (only spheres
+  // with bonds, whose forces read it; the others keep the orientation they came with). For
+  // unbonded spheres the orientation is output only: nothing in the physics reads it.
+  std::string orientations = "all";
 
   // Registers every key ("contact.kn", ...) bound to this object's fields.
   void register_keys(ConfigSchema& schema);

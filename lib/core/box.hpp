@@ -13,14 +13,14 @@ struct Box {
 
   // Minimum-image convention on periodic axes. Valid for |d| < 1.5 L, which holds because
   // positions are wrapped every step.
+  // Written as selects, not branches: a pair across the boundary is a coin toss to the branch
+  // predictor, and this sits in the innermost loop of the force pass.
   Vec3 min_image(Vec3 d) const {
     for (int a = 0; a < 3; ++a) {
-      if (!periodic[a]) continue;
       const double half = 0.5 * edges[a];
-      if (d[a] > half)
-        d[a] -= edges[a];
-      else if (d[a] < -half)
-        d[a] += edges[a];
+      const double down = d[a] - edges[a], up = d[a] + edges[a];
+      const bool above = periodic[a] && d[a] > half, below = periodic[a] && d[a] < -half;
+      d[a] = above ? down : below ? up : d[a];
     }
     return d;
   }

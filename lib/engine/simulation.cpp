@@ -169,6 +169,7 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   prepare_kicks();
   if (std::visit([](const auto& law) { return law.damping.acts_on_release(); }, law_))
     step_velocity_.assign(n, Vec3::Zero());
+  if (kernel_ != SimdPath::scalar) position_radius_.resize(n);
   build_neighbors();
   restore_history();
   if (!s_.forces_valid) refresh_forces();
@@ -228,6 +229,7 @@ void Simulation::select_rotating() {
   const Particles& p = s_.particles;
   const ContactSettings& c = s_.config.contact;
   const bool contacts_torque = c.mu_static != 0.0 || c.mu_dynamic != 0.0 || !s_.config.skip_idle_rotations;
+  const bool all_orientations = s_.config.orientations == "all";
   const std::size_t n = p.size();
   advance_spin_.assign(n, 0);
   advance_orientation_.assign(n, 0);
@@ -236,8 +238,9 @@ void Simulation::select_rotating() {
     const bool spinning = p.angular_velocity[i].squaredNorm() > 0.0;
     advance_spin_[i] = p.rotates(k) && (contacts_torque || s_.bonds.has_bonds(k) || spinning);
     // Kinematic spheres turn with whatever spin their controller gives them.
-    advance_orientation_[i] =
-        !(p.flags[i] & kFixedOrientation) && (advance_spin_[i] || spinning || p.is_kinematic(k));
+    advance_orientation_[i] = !(p.flags[i] & kFixedOrientation) &&
+                              (advance_spin_[i] || spinning || p.is_kinematic(k)) &&
+                              (all_orientations || s_.bonds.has_bonds(k));
   }
   orientation_rows_.clear();
   for (std::size_t i = 0; i < n; ++i)
@@ -553,6 +556,9 @@ void Simulation::note_largest_overlap(double fraction, Index pair) {
 // through the lanes at once, and its results are added in the chunk's order, which is the
 // walk order. Every particle therefore receives the same additions in the same order as in
 // pair_pass(), and the law gives the same bits in a lane as in the scalar code.
+// How many rows ahead the lane pass prefetches partners (a row holds 3 to 7 candidates).
+constexpr Index kPrefetchRows = 4;
+
 template <class L, class Law, class BlockDone>
 void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, double spring_dt, int member, int team,
                                  LargestOverlap& largest, const BlockDone& block_done) {
@@ -571,8 +577,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     const auto track = [&](double fraction, Index k) { largest.offer(fraction, k); };
     // Local copies: the pass's stores (bytes among them) could otherwise alias them.
     const Box box = s_.box;
-    const Vec3* x = p.position.data();
-    const double* radius = p.radius.data();
+    const PositionRadius* xr = position_radius_.data();
     const Index* partner = pairs_.partner.data();
     std::uint8_t* touching = pairs_.touching.data();
     TangentialHistory* history = pairs_.history.data();
@@ -584,8 +589,9 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     // still has a force this step (rare, scalar): it is put in the pair buffers and true is
     // returned, so that the caller adds it in its place in the walk.
     const auto offer = [&](Index i, const Vec3& xi, double ri, Index k, Index j) {
-      const Vec3 d = box.min_image(x[j] - xi);
-      const double rs = ri + radius[j];
+      const PositionRadius& sj = xr[j];
+      const Vec3 d = box.min_image(Vec3(sj.x, sj.y, sj.z) - xi);
+      const double rs = ri + sj.r;
       const double dist2 = d.squaredNorm();
       const std::uint8_t touch = dist2 < rs * rs;
       const bool separates = touching[k] > touch;
@@ -601,6 +607,16 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = Vec3::Zero();
       released[k] = 1;
       return true;
+    };
+    // The partners' records of a row a few rows ahead: the filter's loads are indirect, which
+    // the hardware prefetcher cannot follow, and each candidate's test waits on its load.
+    const auto prefetch_partners = [&](Index row, Index end) {
+      if (row >= end) return;
+      for (Index k = pairs_.first(row); k < pairs_.last(row); ++k) {
+        __builtin_prefetch(&xr[partner[k]]);
+        __builtin_prefetch(&p.velocity[partner[k]]);
+        __builtin_prefetch(&p.angular_velocity[partner[k]]);
+      }
     };
     // A pair evaluated in the cross-block phase, kept (if it touches, or has just released)
     // for its place in the walk.
@@ -634,23 +650,33 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       }
     };
     // A block's own pairs: results straight into both particles, buffered ones into i.
+    // The row's force and torque are summed in registers while the chunk stays on one row (the
+    // same additions in the same order: no partner of a row is the row itself), which spares a
+    // store-to-load round trip per contact.
     const auto add_results = [&] {
+      Index row = chunk.i[0];
+      Vec3 force_i = p.force[row], torque_i = p.torque[row];
       for (int c = 0; c < chunk.count; ++c) {
         const Index k = chunk.pair[c], i = chunk.i[c];
+        if (i != row) {
+          p.force[row] = force_i, p.torque[row] = torque_i;
+          row = i, force_i = p.force[i], torque_i = p.torque[i];
+        }
         if (chunk.buffered[c]) {
-          p.force[i] += pairs_.force_on_i[k];
-          p.torque[i] += pairs_.torque_on_i[k];
+          force_i += pairs_.force_on_i[k];
+          torque_i += pairs_.torque_on_i[k];
           continue;
         }
         const Index j = chunk.j[c];
         const Vec3 f(r.fx[c], r.fy[c], r.fz[c]);
-        p.force[i] += f;
-        p.torque[i] += Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
+        force_i += f;
+        torque_i += Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
         p.force[j] -= f;
         p.torque[j] += Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
         keep_spring(c, k);
         track(r.overlap_fraction[c], k);
       }
+      p.force[row] = force_i, p.torque[row] = torque_i;
     };
     const auto run_chunk = [&](const auto& use_results) {
       if (chunk.count == 0) return;
@@ -664,8 +690,8 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     for (int blk = member; blk < blocks && !alone; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
       for (Index i = a; i < b; ++i) {
-        const Vec3 xi = x[i];
-        const double ri = radius[i];
+        const Vec3 xi(xr[i].x, xr[i].y, xr[i].z);
+        const double ri = xr[i].r;
         for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
           if (partner[k] < b) continue;
           offer(i, xi, ri, k, partner[k]);  // a release is already in the buffers
@@ -681,8 +707,9 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       const Index a = row_block_[blk], b = row_block_[blk + 1];
       start_from_earlier_blocks(a, b, alone);
       for (Index i = a; i < b; ++i) {
-        const Vec3 xi = x[i];
-        const double ri = radius[i];
+        const Vec3 xi(xr[i].x, xr[i].y, xr[i].z);
+        const double ri = xr[i].r;
+        prefetch_partners(i + kPrefetchRows, b);
         for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
           const Index j = partner[k];
           if (j >= b) {
@@ -823,6 +850,7 @@ inline void Simulation::add_body_forces(Index i, bool gravity) {
 }
 
 void Simulation::refresh_forces() {
+  if (!position_radius_.empty()) copy_position_radius(0, static_cast<Index>(s_.particles.size()));
   const bool gravity = s_.config.gravity.squaredNorm() > 0.0;
   const bool body_forces = gravity || s_.config.damping.viscous > 0.0;
   compute_forces(0.0, [&](Index a, Index b) {
@@ -884,6 +912,7 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
       p.position[i] += dt * p.velocity[i];
       if (!lane_rotations && advance_orientation_[i]) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
       s_.box.wrap(p.position[i], p.image[i]);
+      if (lane_rotations) position_radius_[i] = {p.position[i][0], p.position[i][1], p.position[i][2], p.radius[i]};
       if (!s_.box.contains(p.position[i])) escaped = std::max(escaped, i);
       if (have_reference) moved2 = std::max(moved2, s_.box.min_image(p.position[i] - reference[i]).squaredNorm());
     }

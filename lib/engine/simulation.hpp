@@ -181,6 +181,17 @@ class Simulation {
   // Velocities at the step's time, v_{n-1/2} + dt/2 F_{n-1} / m, for the contact dashpot
   // (lib/contact/damping.hpp); kept only when the law damps contacts.
   std::vector<Vec3> step_velocity_;
+  // Position and radius side by side, one 32-byte record per sphere, for the lane pass's
+  // filter: a partner's test then reads one cache line instead of two. Kept only for the
+  // lanes (kernel_ != scalar); drift_blocks() writes it after each move, refresh_forces() first.
+  struct alignas(32) PositionRadius {
+    double x, y, z, r;
+  };
+  std::vector<PositionRadius> position_radius_;
+  void copy_position_radius(Index a, Index b) {
+    const Particles& p = s_.particles;
+    for (Index i = a; i < b; ++i) position_radius_[i] = {p.position[i][0], p.position[i][1], p.position[i][2], p.radius[i]};
+  }
   std::vector<std::uint8_t> released_;  // per candidate pair, this pass: separated, dashpot force stored
   // Whether pair k's buffered force (a later-block partner) is to be added in this pass.
   bool buffered(Index k) const { return pairs_.touching[k] || (!released_.empty() && released_[k]); }

@@ -5,6 +5,7 @@
 // scalar reference computes for the same contact.
 #pragma once
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -35,14 +36,24 @@ struct Avx2 {
     const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
     return {_mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, at, all, 8)};  // explicit source: see Avx512
   }
-  // Lanes where the byte at base + (ids * stride + field) * 8 (the low byte of that 8-byte
-  // word) is non-zero: a flag stored as a byte in an array of records.
-  static Mask gather_flag(const double* base, Ids ids, int stride, int field) {
-    const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ids));
-    const __m128i at = _mm_add_epi32(_mm_mullo_epi32(i, _mm_set1_epi32(stride)), _mm_set1_epi32(field));
-    const __m256i words = _mm256_mask_i32gather_epi64(_mm256_setzero_si256(), reinterpret_cast<const long long*>(base),
-                                                      at, _mm256_set1_epi64x(-1), 8);
-    const __m256i zero = _mm256_cmpeq_epi64(_mm256_and_si256(words, _mm256_set1_epi64x(0xff)), _mm256_setzero_si256());
+  // The records base + ids[l] * stride (stride 3 or 4 doubles) as 3 or 4 lanes of fields: one
+  // load per lane and a 4 x 4 transpose, where gathers would load every field on its own. The
+  // masked load reads 3 doubles of a 3-double record (nothing past an array's end).
+  static void load_records(const double* base, Ids ids, int stride, Real* field, int fields) {
+    const __m256i mask = fields == 4 ? _mm256_set1_epi64x(-1) : _mm256_set_epi64x(0, -1, -1, -1);
+    const auto row = [&](int l) { return _mm256_maskload_pd(base + static_cast<std::ptrdiff_t>(stride) * ids[l], mask); };
+    const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 z0 z1, y0 y1 w0 w1
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    field[0] = {_mm256_permute2f128_pd(t0, t2, 0x20)};
+    field[1] = {_mm256_permute2f128_pd(t1, t3, 0x20)};
+    field[2] = {_mm256_permute2f128_pd(t0, t2, 0x31)};
+    if (fields == 4) field[3] = {_mm256_permute2f128_pd(t1, t3, 0x31)};
+  }
+  // Lanes whose low byte is non-zero (a flag byte at the start of an 8-byte word, as loaded).
+  static Mask low_byte_set(Real word) {
+    const __m256i w = _mm256_castpd_si256(word.v);
+    const __m256i zero = _mm256_cmpeq_epi64(_mm256_and_si256(w, _mm256_set1_epi64x(0xff)), _mm256_setzero_si256());
     return {_mm256_castsi256_pd(_mm256_xor_si256(zero, _mm256_set1_epi64x(-1)))};
   }
   static Real sqrt(Real a) { return {_mm256_sqrt_pd(a.v)}; }
@@ -78,11 +89,30 @@ struct Avx512 {
     // vector through and warn (-Wmaybe-uninitialized) wherever they are inlined.
     return {_mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, at, base, 8)};
   }
-  static Mask gather_flag(const double* base, Ids ids, int stride, int field) {
-    const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ids));
-    const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(i, _mm256_set1_epi32(stride)), _mm256_set1_epi32(field));
-    const __m512i words = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), 0xff, at, base, 8);
-    return _mm512_test_epi64_mask(words, _mm512_set1_epi64(0xff));
+  // As Avx2::load_records for 8 lanes: lanes l and l + 4 share a register, then two unpacks
+  // and a two-source permute per field. Masked-off elements of a load do not fault.
+  static void load_records(const double* base, Ids ids, int stride, Real* field, int fields) {
+    const __mmask8 mask = fields == 4 ? 0xf : 0x7;
+    const auto row = [&](int l) { return _mm256_maskz_loadu_pd(mask, base + static_cast<std::ptrdiff_t>(stride) * ids[l]); };
+    // The masked forms with an explicit source, as in gather() (GCC 12's plain ones warn).
+    const __m512d zero = _mm512_setzero_pd();
+    const auto pair = [&](int l) {
+      const __m512d low = _mm512_maskz_loadu_pd(mask, base + static_cast<std::ptrdiff_t>(stride) * ids[l]);
+      return _mm512_mask_insertf64x4(zero, 0xff, low, row(l + 4), 1);
+    };
+    const auto lo = [&](__m512d x, __m512d y) { return _mm512_mask_unpacklo_pd(zero, 0xff, x, y); };
+    const auto hi = [&](__m512d x, __m512d y) { return _mm512_mask_unpackhi_pd(zero, 0xff, x, y); };
+    const __m512d a = pair(0), b = pair(1), c = pair(2), d = pair(3);
+    const __m512d ab_lo = lo(a, b), ab_hi = hi(a, b);  // x0 x1 z0 z1 x4 x5 z4 z5; y0 y1 w0 w1 ...
+    const __m512d cd_lo = lo(c, d), cd_hi = hi(c, d);
+    const __m512i first = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), second = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    field[0] = {_mm512_permutex2var_pd(ab_lo, first, cd_lo)};
+    field[1] = {_mm512_permutex2var_pd(ab_hi, first, cd_hi)};
+    field[2] = {_mm512_permutex2var_pd(ab_lo, second, cd_lo)};
+    if (fields == 4) field[3] = {_mm512_permutex2var_pd(ab_hi, second, cd_hi)};
+  }
+  static Mask low_byte_set(Real word) {
+    return _mm512_test_epi64_mask(_mm512_castpd_si512(word.v), _mm512_set1_epi64(0xff));
   }
   static Real sqrt(Real a) { return {_mm512_mask_sqrt_pd(a.v, 0xff, a.v)}; }
   static Real select(Mask m, Real a, Real b) { return {_mm512_mask_blend_pd(m, b.v, a.v)}; }

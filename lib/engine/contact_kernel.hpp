@@ -120,12 +120,13 @@ template <class L>
                                                            typename L::Real stiffness) {
   using R = typename L::Real;
   const auto k = [](double v) { return L::broadcast(v); };
-  const auto gather3 = [&](const std::int32_t* ids, int f) { return L::gather(src.step_velocity, ids, 3, f); };
   const R inverse_mass_sum = L::gather(src.inverse_mass, b.i, 1, 0) + L::gather(src.inverse_mass, b.j, 1, 0);
   const R c = k(law.factor_beta) * L::sqrt(stiffness / inverse_mass_sum);
   // g.step_normal_velocity = (u_j - u_i) . n
-  const R step_vn = ((gather3(b.j, 0) - gather3(b.i, 0)) * n0 + (gather3(b.j, 1) - gather3(b.i, 1)) * n1) +
-                    (gather3(b.j, 2) - gather3(b.i, 2)) * n2;
+  R ui[3], uj[3];
+  L::load_records(src.step_velocity, b.i, 3, ui, 3);
+  L::load_records(src.step_velocity, b.j, 3, uj, 3);
+  const R step_vn = ((uj[0] - ui[0]) * n0 + (uj[1] - ui[1]) * n1) + (uj[2] - ui[2]) * n2;
   if (dt == 0.0) return k(-1.0) * c * vn;  // no step: the instantaneous -c d' (RestitutionDamping::force)
   const R before = overlap + vn * k(dt);
   const R rise = overlap - L::select(before < k(0.0), k(0.0), before);  // d - std::max(before, 0)
@@ -141,17 +142,19 @@ template <class L>
                                                  const LaneSources& src, double spring_dt,
                                                  LaneResults<L::width>& out) {
   using R = typename L::Real;
-  const auto gather3 = [&](const double* base, const std::int32_t* ids, int f) { return L::gather(base, ids, 3, f); };
   const auto gather1 = [&](const double* base, const std::int32_t* ids) { return L::gather(base, ids, 1, 0); };
   const auto k = [](double v) { return L::broadcast(v); };
   const auto dot = [](R a0, R a1, R a2, R b0, R b1, R b2) { return (a0 * b0 + a1 * b1) + a2 * b2; };
 
   const R d0 = L::load(b.dx), d1 = L::load(b.dy), d2 = L::load(b.dz);
   const R ri = gather1(src.radius, b.i), rj = gather1(src.radius, b.j);
-  const R vi0 = gather3(src.velocity, b.i, 0), vi1 = gather3(src.velocity, b.i, 1), vi2 = gather3(src.velocity, b.i, 2);
-  const R vj0 = gather3(src.velocity, b.j, 0), vj1 = gather3(src.velocity, b.j, 1), vj2 = gather3(src.velocity, b.j, 2);
-  const R wi0 = gather3(src.spin, b.i, 0), wi1 = gather3(src.spin, b.i, 1), wi2 = gather3(src.spin, b.i, 2);
-  const R wj0 = gather3(src.spin, b.j, 0), wj1 = gather3(src.spin, b.j, 1), wj2 = gather3(src.spin, b.j, 2);
+  R vi[3], vj[3], wi[3], wj[3];
+  L::load_records(src.velocity, b.i, 3, vi, 3);
+  L::load_records(src.velocity, b.j, 3, vj, 3);
+  L::load_records(src.spin, b.i, 3, wi, 3);
+  L::load_records(src.spin, b.j, 3, wj, 3);
+  const R vi0 = vi[0], vi1 = vi[1], vi2 = vi[2], vj0 = vj[0], vj1 = vj[1], vj2 = vj[2];
+  const R wi0 = wi[0], wi1 = wi[1], wi2 = wi[2], wj0 = wj[0], wj1 = wj[1], wj2 = wj[2];
 
   // pair_contact()
   const R dist = L::sqrt(L::load(b.dist2));
@@ -186,8 +189,9 @@ template <class L>
   const R fn_cap = L::select(fn < k(0.0), k(0.0), fn);  // std::max(fn, 0.0)
 
   // TangentialSpring::evaluate: keep the spring in the tangent plane, restore its length, turn it.
-  R s0 = L::gather(src.history, b.pair, 4, 0), s1 = L::gather(src.history, b.pair, 4, 1),
-    s2 = L::gather(src.history, b.pair, 4, 2);
+  R history[4];  // spring x, y, z and the word that starts with the sliding byte
+  L::load_records(src.history, b.pair, 4, history, 4);
+  R s0 = history[0], s1 = history[1], s2 = history[2];
   const R len2 = dot(s0, s1, s2, s0, s1, s2);
   const auto loaded = len2 > k(0.0);
   if (L::any(loaded)) {
@@ -222,7 +226,7 @@ template <class L>
 
   // Coulomb cap
   R f0 = kt * s0, f1 = kt * s1, f2 = kt * s2;
-  const auto was_sliding = L::gather_flag(src.history, b.pair, 4, 3);
+  const auto was_sliding = L::low_byte_set(history[3]);
   const R limit = L::select(was_sliding, k(law.mu_dynamic), k(law.mu_static)) * fn_cap;
   const R f_sq = dot(f0, f1, f2, f0, f1, f2);
   const auto slides = f_sq > limit * limit;

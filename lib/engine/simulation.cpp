@@ -21,22 +21,15 @@ namespace {
 
 std::string id_text(const Particles& p, Index i) { return "particle id " + std::to_string(p.id[i]); }
 
-// Runs pass(member, team) on a team of up to `threads` (each member calls it once), or
-// directly on one thread: a parallel region costs a trip through the OpenMP runtime even when
-// it runs one thread. The pass must take its member number and team size from here, not from
-// the runtime, and meet at a barrier only if team > 1: called directly inside someone else's
-// parallel region, the runtime would report (and an orphaned barrier would wait for) that team.
+// Runs pass(member, team) on the whole team when `members` > 1, else directly on the caller's
+// thread (team of one). The pass takes its member number and team size from here and meets
+// at the team's barrier only if team > 1.
 template <class Pass>
-void run_team(int threads, const Pass& pass) {
-#ifdef _OPENMP
-  if (threads > 1) {
-#pragma omp parallel num_threads(threads)
-    pass(omp_get_thread_num(), omp_get_num_threads());
-    return;
-  }
-#endif
-  (void)threads;
-  pass(0, 1);
+void run_team(Team& team, int members, const Pass& pass) {
+  if (members > 1)
+    team.run(pass);
+  else
+    pass(0, 1);
 }
 
 // Rotates q by the spin w over dt: q <- exp(w dt / 2) q (w in the lab frame).
@@ -137,11 +130,16 @@ struct PairContact {
 
 Simulation::Simulation(State state) : s_(std::move(state)) {
   law_ = make_contact_model(s_.config.contact);
-  // The thread count stays local: every parallel region names it (num_threads), so a
-  // Simulation never changes the process-wide default another one (or the caller) relies on.
-#ifdef _OPENMP
+  // The thread count stays local: the Simulation's own team runs its steps, and no
+  // process-wide setting changes. Where OpenMP would grant fewer threads (inside a caller's
+  // parallel region that allows no nested team, or under OMP_THREAD_LIMIT), the team has as many
+  // as OpenMP would have given, so that a caller's limit holds.
   threads_ = static_cast<int>(s_.config.threads);
+#ifdef _OPENMP
+  if (omp_get_active_level() >= omp_get_max_active_levels()) threads_ = 1;
+  threads_ = std::max(1, std::min(threads_, omp_get_thread_limit()));
 #endif
+  workers_ = OwnedTeam(threads_);
   team_ = TeamChooser(threads_);
   kernel_ = choose_simd_path(s_.config.kernel);
   validate_scene();
@@ -481,7 +479,7 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
       }
     }
     if (team > 1) {
-#pragma omp barrier
+      workers_->meet();
     }
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
@@ -644,7 +642,7 @@ void Simulation::pair_pass_lanes(const LaneLaw& lane_form, double spring_dt, int
       run_chunk(buffer_results);
     }
     if (team > 1) {
-#pragma omp barrier
+      workers_->meet();
     }
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
@@ -728,6 +726,7 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
   // buffers of BondTable::compute_loads, whatever the team.
   const bool buffered_bonds = row_block_.size() > 2;
   LargestOverlap pair_overlap, wall_overlap;
+  std::vector<LargestOverlap> pairs_by_member(team_.size()), walls_by_member(team_.size());
   // Pairs that separated in this pass but still carry a dashpot force (evaluate_pair).
   if (!step_velocity_.empty()) released_.assign(pairs_.partner.size(), 0);
   std::visit(
@@ -735,7 +734,8 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
         LaneLaw lane_form;
         const bool use_lanes = kernel_ != SimdPath::scalar && lane_law(law, lane_form);
         const auto pass = [&](int member, int team) {
-          LargestOverlap pairs_seen, walls_seen;
+          LargestOverlap& pairs_seen = pairs_by_member[member];
+          LargestOverlap& walls_seen = walls_by_member[member];
           if (buffered_bonds) s_.bonds.compute_loads(p, s_.box, member, team, kernel_);
           const auto block_done = [&](Index a, Index b) {
             wall_block(law, spring_dt, a, b, walls_seen);
@@ -754,15 +754,15 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
             pair_pass_lanes<lanes::Avx2>(lane_form, spring_dt, member, team, pairs_seen, block_done);
 #endif
           if (!use_lanes) pair_pass(law, spring_dt, member, team, pairs_seen, block_done);
-#pragma omp critical
-          {
-            pair_overlap.merge(pairs_seen);
-            wall_overlap.merge(walls_seen);
-          }
         };
-        run_team(team_.size(), pass);
+        run_team(*workers_, team_.size(), pass);
       },
       law_);
+  // The order of the merges does not matter: ties go to the smaller index.
+  for (std::size_t m = 0; m < pairs_by_member.size(); ++m) {
+    pair_overlap.merge(pairs_by_member[m]);
+    wall_overlap.merge(walls_by_member[m]);
+  }
   // The walls' totals in contact order, as a serial pass adds them.
   for (auto& w : s_.walls) w.force = Vec3::Zero();
   // force_on_particle is zero where nothing acts, and holds the dashpot share of a contact
@@ -878,16 +878,15 @@ void Simulation::step() {
   double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const bool have_reference = pairs_.reference_positions().size() == p.size();
   if (static_cast<int>(row_block_.size()) - 1 != team_.size()) balance_row_blocks();
-  run_team(team_.size(), [&](int member, int team) {
-    Index my_escaped = -1;
-    double my_moved2 = 0.0;
-    drift_blocks(member, team, my_escaped, my_moved2);
-#pragma omp critical
-    {
-      escaped = std::max(escaped, my_escaped);
-      moved2 = std::max(moved2, my_moved2);
-    }
+  std::vector<Index> escaped_by_member(team_.size(), -1);
+  std::vector<double> moved2_by_member(team_.size(), 0.0);
+  run_team(*workers_, team_.size(), [&](int member, int team) {
+    drift_blocks(member, team, escaped_by_member[member], moved2_by_member[member]);
   });
+  for (std::size_t m = 0; m < escaped_by_member.size(); ++m) {
+    escaped = std::max(escaped, escaped_by_member[m]);
+    moved2 = std::max(moved2, moved2_by_member[m]);
+  }
   ++s_.step;
   s_.time += dt;
   if (escaped >= 0) {

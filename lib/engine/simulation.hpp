@@ -9,6 +9,7 @@
 #include "contact/contact_law.hpp"
 #include "core/lanes.hpp"
 #include "engine/state.hpp"
+#include "engine/team.hpp"
 #include "engine/team_chooser.hpp"
 #include "neighbor/pair_list.hpp"
 #include "walls/walls.hpp"
@@ -183,6 +184,7 @@ class Simulation {
   // pair at a time) or lanes (engine/contact_kernel.hpp); all give the same bits.
   SimdPath kernel_ = SimdPath::scalar;
   int threads_ = 1;  // run.threads: the largest team
+  OwnedTeam workers_;  // the threads of that team
   TeamChooser team_;  // how many threads run the next step (the result is the same for any)
   double dt_ = 0.0, critical_dt_ = 0.0;
   double max_overlap_ = 0.0;

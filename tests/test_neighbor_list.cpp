@@ -7,6 +7,8 @@
 #include <limits>
 #include <string>
 
+#include "engine/team.hpp"
+
 #include "scene_builders.hpp"
 
 using namespace gouge;
@@ -151,18 +153,58 @@ TEST(NeighborList, CellIndexClampsUnrepresentableCoordinates) {
 }
 
 // The rows of the list are found on several threads and joined in row order: the same list,
-// exclusions included, for any thread count (more threads than rows too).
+// exclusions included, for any thread count (more threads than rows too), whether the shares
+// run one after the other or at once on a team; and a rebuild after the spheres have moved
+// carries the same histories and touching flags.
 TEST(NeighborList, ThreadedBuildGivesTheSameList) {
-  const State s = jammed_packing(5, 0.1, 3);  // 500 spheres
+  State s = jammed_packing(5, 0.1, 3);  // 500 spheres
   const auto excluded = [](Index i, Index j) { return (i + j) % 7 == 0; };
+  // Marks every third pair as touching with a history that names the pair.
+  const auto mark = [](PairList& list) {
+    for (Index i = 0; i + 1 < static_cast<Index>(list.start.size()); ++i)
+      for (Index k = list.first(i); k < list.last(i); ++k)
+        if (k % 3 == 0) {
+          list.touching[k] = 1;
+          list.history[k].spring = Vec3(i, list.partner[k], 1.0);
+        }
+  };
+  const auto move = [](State& t) {
+    for (std::size_t i = 0; i < t.particles.size(); ++i) {
+      t.particles.position[i][0] += 0.03 * std::sin(static_cast<double>(i));
+      t.box.wrap_fully(t.particles.position[i], t.particles.image[i]);
+    }
+  };
   PairList one;
   one.build(s.particles, s.box, 0.1, excluded, 1);
   ASSERT_GT(one.pair_count(), 1000u) << "the packing must have many candidate pairs";
+  mark(one);
+  State moved = s;
+  move(moved);
+  PairList one_again = one;
+  one_again.build(moved.particles, moved.box, 0.1, excluded, 1);
+  std::size_t carried = 0;
+  for (auto t : one_again.touching) carried += t;
+  ASSERT_GT(carried, 100u) << "the rebuild must carry histories";
+  ASSERT_LT(carried, one_again.pair_count() / 3 + 1) << "and not more than were marked";
+  Team team(3);
+  const PairList::TeamRun on_team = [&](const std::function<void(int, int)>& pass) { team.run(pass); };
   for (int threads : {2, 3, 1000}) {
-    PairList many;
-    many.build(s.particles, s.box, 0.1, excluded, threads);
-    EXPECT_EQ(many.start, one.start) << threads << " threads";
-    EXPECT_EQ(many.partner, one.partner) << threads << " threads";
-    EXPECT_EQ(many.reverse_pair, one.reverse_pair) << threads << " threads";
+    for (bool at_once : {false, true}) {
+      if (at_once && threads != team.size()) continue;
+      const std::string what = std::to_string(threads) + (at_once ? " threads at once" : " shares");
+      PairList many;
+      many.build(s.particles, s.box, 0.1, excluded, threads, at_once ? on_team : PairList::TeamRun{});
+      EXPECT_EQ(many.start, one.start) << what;
+      EXPECT_EQ(many.partner, one.partner) << what;
+      EXPECT_EQ(many.reverse_pair, one.reverse_pair) << what;
+      mark(many);
+      many.build(moved.particles, moved.box, 0.1, excluded, threads, at_once ? on_team : PairList::TeamRun{});
+      EXPECT_EQ(many.partner, one_again.partner) << what;
+      EXPECT_EQ(many.touching, one_again.touching) << what;
+      bool same_history = many.history.size() == one_again.history.size();
+      for (std::size_t k = 0; same_history && k < many.history.size(); ++k)
+        same_history = many.history[k].spring == one_again.history[k].spring;
+      EXPECT_TRUE(same_history) << what;
+    }
   }
 }

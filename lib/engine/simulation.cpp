@@ -321,9 +321,10 @@ void Simulation::prepare_kicks() {
 
 void Simulation::build_neighbors() {
   const Particles& p = s_.particles;
-  pairs_.build(p, s_.box, s_.config.neighbor.skin, [&](Index i, Index j) {
-    return (p.is_kinematic(i) && p.is_kinematic(j)) || s_.bonds.bonded(i, j);
-  }, team_.size());
+  pairs_.build(
+      p, s_.box, s_.config.neighbor.skin,
+      [&](Index i, Index j) { return (p.is_kinematic(i) && p.is_kinematic(j)) || s_.bonds.bonded(i, j); },
+      team_.size(), [&](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); });
   wall_contacts_.build(s_.walls, p, s_.config.neighbor.skin);
   wall_point_at_build_.clear();
   for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);

@@ -5,7 +5,18 @@
 
 namespace gouge {
 
-void PairList::build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads) {
+namespace {
+// Resizes a per-pair array with room for a quarter more: a list that grows a little from one
+// build to the next must not move it (and fault every page of the new copy in).
+template <class V>
+void resize_with_room(V& v, std::size_t m) {
+  if (v.capacity() < m) v.reserve(m + m / 4);
+  v.resize(m);
+}
+}  // namespace
+
+void PairList::build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads,
+                     const TeamRun& on_team) {
   const Index n = static_cast<Index>(p.size());
   std::vector<Index> members;
   members.reserve(n);
@@ -19,17 +30,28 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
 
   // The rows are independent: each member of the team lists the partners of a contiguous
   // share of the rows, and the shares are joined in row order, so the list is the same for
-  // any team.
-  std::vector<Index> new_start(n + 1, 0), new_partner;
+  // any team. The new arrays are kept from build to build (swapped with the current ones):
+  // fresh ones cost a page fault per 4 kB written, 4 of the 11 ms of a dense build on one thread.
   const int team = std::max(1, threads);
-  std::vector<std::vector<Index>> share(team);
-  const auto list_rows = [&](int member) {
-    std::vector<Index>& out = share[member];
+  const auto each_member = [&](const std::function<void(int, int)>& pass) {
+    if (team > 1 && on_team)
+      on_team(pass);
+    else
+      for (int member = 0; member < team; ++member) pass(member, team);
+  };
+  const auto first_row = [&](int member) {
+    return static_cast<Index>(static_cast<std::int64_t>(n) * member / team);
+  };
+  std::vector<Index>& new_start = spare_start_;
+  std::vector<Index>& new_partner = spare_partner_;
+  new_start.resize(n + 1);
+  new_start[0] = 0;
+  share_.resize(team);
+  each_member([&](int member, int) {
+    std::vector<Index>& out = share_[member];
     out.clear();
-    out.reserve(8 * members.size() / team);
     std::vector<Index> row;
-    const Index a = static_cast<Index>(static_cast<std::int64_t>(n) * member / team);
-    const Index b = static_cast<Index>(static_cast<std::int64_t>(n) * (member + 1) / team);
+    const Index a = first_row(member), b = first_row(member + 1);
     Index member_k = static_cast<Index>(std::lower_bound(members.begin(), members.end(), a) - members.begin());
     for (Index i = a; i < b; ++i) {
       new_start[i + 1] = static_cast<Index>(out.size());  // end of row i within the share, for now
@@ -49,57 +71,49 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
       out.insert(out.end(), row.begin(), row.end());
       new_start[i + 1] = static_cast<Index>(out.size());
     }
-  };
-  if (team > 1) {
-#pragma omp parallel for schedule(static, 1) num_threads(team)
-    for (int member = 0; member < team; ++member) list_rows(member);
-  } else {
-    list_rows(0);
-  }
-  // Row ends within each share become offsets into the joined list.
-  for (int member = 0, offset = 0; member < team; ++member) {
-    const Index a = static_cast<Index>(static_cast<std::int64_t>(n) * member / team);
-    const Index b = static_cast<Index>(static_cast<std::int64_t>(n) * (member + 1) / team);
-    for (Index i = a; i < b; ++i) new_start[i + 1] += offset;
-    offset += static_cast<Index>(share[member].size());
-    new_partner.insert(new_partner.end(), share[member].begin(), share[member].end());
-  }
-
-  // Carry the history of pairs present in both lists (rows are sorted: merge per row).
-  // The touching flag travels with it: a carried contact that separates must still be reset.
-  std::vector<TangentialHistory> new_history(new_partner.size());
-  std::vector<std::uint8_t> new_touching(new_partner.size(), 0);
-  if (start.size() == static_cast<std::size_t>(n) + 1) {
-    for (Index i = 0; i < n; ++i) {
-      Index a = start[i], b = new_start[i];
-      while (a < start[i + 1] && b < new_start[i + 1]) {
-        if (partner[a] < new_partner[b]) {
-          ++a;
-        } else if (partner[a] > new_partner[b]) {
-          ++b;
-        } else {
-          new_touching[b] = touching[a];
-          new_history[b++] = history[a++];
-        }
+  });
+  std::vector<Index> offset(team + 1, 0);
+  for (int member = 0; member < team; ++member)
+    offset[member + 1] = offset[member] + static_cast<Index>(share_[member].size());
+  const std::size_t m = static_cast<std::size_t>(offset[team]);
+  resize_with_room(new_partner, m);
+  resize_with_room(spare_history_, m);
+  resize_with_room(spare_touching_, m);
+  const bool carry = start.size() == static_cast<std::size_t>(n) + 1;
+  // Each member joins its share at its offset and carries the history of its rows' pairs
+  // that are in both lists (rows are sorted: a merge per row); every other pair starts afresh.
+  // The touching flag travels with the history: a carried contact that separates must still
+  // be reset.
+  each_member([&](int member, int) {
+    const Index a = first_row(member), b = first_row(member + 1);
+    for (Index i = a; i < b; ++i) new_start[i + 1] += offset[member];
+    std::copy(share_[member].begin(), share_[member].end(), new_partner.begin() + offset[member]);
+    for (Index i = a; i < b; ++i) {
+      Index old = carry ? start[i] : 0;
+      const Index old_end = carry ? start[i + 1] : 0;
+      for (Index k = new_start[i]; k < new_start[i + 1]; ++k) {
+        while (old < old_end && partner[old] < new_partner[k]) ++old;
+        const bool kept = old < old_end && partner[old] == new_partner[k];
+        spare_history_[k] = kept ? history[old] : TangentialHistory{};
+        spare_touching_[k] = kept ? touching[old] : 0;
       }
     }
-  }
+  });
   start.swap(new_start);
   partner.swap(new_partner);
-  history.swap(new_history);
-  touching.swap(new_touching);
+  history.swap(spare_history_);
+  touching.swap(spare_touching_);
 
-  const std::size_t m = partner.size();
   // No need to clear them: a pass reads a pair's buffer only if it touches, and then the same
   // pass wrote it (clearing 72 bytes per pair was 1.5 % of a dense run, all of it serial).
-  force_on_i.resize(m);
-  torque_on_i.resize(m);
-  torque_on_j.resize(m);
+  resize_with_room(force_on_i, m);
+  resize_with_room(torque_on_i, m);
+  resize_with_room(torque_on_j, m);
 
   reverse_start.assign(n + 1, 0);
   for (Index j : partner) ++reverse_start[j + 1];
   for (Index i = 0; i < n; ++i) reverse_start[i + 1] += reverse_start[i];
-  reverse_pair.resize(m);
+  resize_with_room(reverse_pair, m);
   std::vector<Index> fill(reverse_start.begin(), reverse_start.end() - 1);
   for (Index i = 0; i < n; ++i)
     for (Index k = start[i]; k < start[i + 1]; ++k) reverse_pair[fill[partner[k]]++] = k;

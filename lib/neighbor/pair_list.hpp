@@ -14,11 +14,15 @@ namespace gouge {
 class PairList {
  public:
   // Pairs whose surfaces are closer than skin enter the list, except excluded ones. The rows
-  // are listed on `threads` threads (excluded() is then called from all of them); the list is
-  // the same for any count.
+  // are listed in `threads` shares; on_team(pass), if given, calls pass(member, threads) for
+  // every member at once on a team of that many threads (excluded() is then called from all
+  // of them), else the shares are listed one after the other. The list is the same for any
+  // count.
   using ExcludeFn = std::function<bool(Index, Index)>;
+  using TeamRun = std::function<void(const std::function<void(int member, int team)>& pass)>;
 
-  void build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads = 1);
+  void build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads = 1,
+             const TeamRun& on_team = {});
 
   // Positions at the last build: the caller rebuilds when the largest displacement since
   // (plus wall travel) exceeds half the skin, the only way a pair can come into contact unseen.
@@ -42,6 +46,11 @@ class PairList {
 
  private:
   std::vector<Vec3> position_at_build_;
+  // The next build's arrays (the last build's, swapped out) and the shares of its rows.
+  std::vector<Index> spare_start_, spare_partner_;
+  std::vector<TangentialHistory> spare_history_;
+  std::vector<std::uint8_t> spare_touching_;
+  std::vector<std::vector<Index>> share_;
   CellGrid grid_;
 };
 

@@ -180,6 +180,29 @@ TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectory) {
   EXPECT_EQ(differing3, 0u);
 }
 
+// The sums a run samples between steps (energy budget, touching pairs) add their terms in
+// storage order whatever the team that computes them: the bits of one thread.
+TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalSums) {
+  const auto sums = [](long threads) {
+    const int n = 4;
+    const double a = 0.92, L = n * a * std::sqrt(2.0);
+    const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.5, 1.0, 5);
+    State s = frictional_packing(specs, identity_order(specs.size()), L);
+    s.config.threads = threads;
+    Simulation sim(std::move(s));
+    sim.run(10);  // within the team chooser's first window, where the whole team runs
+    const EnergyBudget e = sim.energy();
+    std::vector<double> out = {e.kinetic_translational, e.kinetic_rotational, e.contact_elastic, e.bond_elastic,
+                               e.gravitational, static_cast<double>(sim.touching_count())};
+    return out;
+  };
+  const std::vector<double> one = sums(1);
+  ASSERT_GT(one[5], 100.0) << "the packing must have many contacts";
+  ASSERT_GT(one[2], 0.0);
+  EXPECT_EQ(sums(2), one);
+  EXPECT_EQ(sums(3), one);
+}
+
 // A simulation asked for 2 threads may get fewer: inside an enclosing parallel region (nested
 // parallelism off) or under OMP_THREAD_LIMIT the runtime starts a team of one. Every row block
 // must still receive its forces, with the same bits as a 1-thread run; and the simulation must

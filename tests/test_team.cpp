@@ -82,3 +82,24 @@ TEST(Team, TeamsAreIndependent) {
   EXPECT_EQ(sums[0], 2000 * 3);
   EXPECT_EQ(sums[1], 2000 * 3);
 }
+
+// run_shares() on a team that is already running (called from one of its passes) does the
+// members' shares one after the other on the calling thread instead of waiting for itself;
+// from two threads at once, one of them gets the team and the other runs the shares alone.
+TEST(Team, SharesRunWhileTheTeamIsHeld) {
+  Team team(2);
+  std::vector<int> nested(4, 0);
+  team.run([&](int member, int) {
+    if (member != 0) return;
+    team.run_shares([&](int m, int size) { nested[2 * m + (size == 2)] += 1; });
+  });
+  EXPECT_EQ(nested, (std::vector<int>{0, 1, 0, 1}));
+  std::atomic<long> total{0};
+  std::vector<std::thread> callers;
+  for (int t = 0; t < 2; ++t)
+    callers.emplace_back([&] {
+      for (int r = 0; r < 2000; ++r) team.run_shares([&](int m, int) { total += m + 1; });
+    });
+  for (auto& c : callers) c.join();
+  EXPECT_EQ(total.load(), 2L * 2000 * 3);
+}

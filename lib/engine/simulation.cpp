@@ -933,23 +933,35 @@ EnergyBudget Simulation::energy() const {
     const Vec3 unwrapped = p.position[i] + p.image[i].cast<double>().cwiseProduct(s_.box.edges);
     e.gravitational -= p.mass[i] * s_.config.gravity.dot(unwrapped);
   }
-  // Contact energy from the current overlaps and springs (kept out of the force loop).
+  // Contact energy from the current overlaps and springs (kept out of the force loop). The
+  // team computes each pair's energy, each member over a share of the rows, and the terms are
+  // added here in pair order, as a serial walk adds them (the same bits).
   std::visit(
       [&](const auto& law) {
         const Box& box = s_.box;
-        for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
-          for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-            if (!pairs_.touching[k]) continue;
-            const Index j = pairs_.partner[k];
-            const double dist = box.min_image(p.position[j] - p.position[i]).norm();
-            ContactGeometry g{};
-            g.overlap = p.radius[i] + p.radius[j] - dist;
-            if (g.overlap <= 0.0) continue;
-            g.radius_i = p.radius[i];
-            g.radius_j = p.radius[j];
-            g.effective_radius = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-            e.contact_elastic += law.stored_energy(g, pairs_.history[k]);
-          }
+        const Index n = static_cast<Index>(p.size());
+        std::vector<std::vector<double>> terms(team_.size());
+        run_shares([&](int member, int team) {
+          std::vector<double>& out = terms[member];
+          const Index a = static_cast<Index>(std::int64_t{n} * member / team);
+          const Index b = static_cast<Index>(std::int64_t{n} * (member + 1) / team);
+          out.reserve(pairs_.first(b) - pairs_.first(a));
+          for (Index i = a; i < b; ++i)
+            for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+              if (!pairs_.touching[k]) continue;
+              const Index j = pairs_.partner[k];
+              const double dist = box.min_image(p.position[j] - p.position[i]).norm();
+              ContactGeometry g{};
+              g.overlap = p.radius[i] + p.radius[j] - dist;
+              if (g.overlap <= 0.0) continue;
+              g.radius_i = p.radius[i];
+              g.radius_j = p.radius[j];
+              g.effective_radius = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+              out.push_back(law.stored_energy(g, pairs_.history[k]));
+            }
+        });
+        for (const auto& share : terms)
+          for (double t : share) e.contact_elastic += t;
         for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
           if (!wall_contacts_.touching[k]) continue;
           const Index i = wall_contacts_.particle[k];
@@ -964,6 +976,19 @@ EnergyBudget Simulation::energy() const {
       law_);
   e.bond_elastic = s_.bonds.energy(p, s_.box);
   return e;
+}
+
+std::int64_t Simulation::touching_count() const {
+  std::vector<std::int64_t> count(team_.size(), 0);
+  const Index n = static_cast<Index>(s_.particles.size());
+  run_shares([&](int member, int team) {
+    const Index a = static_cast<Index>(std::int64_t{n} * member / team);
+    const Index b = static_cast<Index>(std::int64_t{n} * (member + 1) / team);
+    for_each_touching_in(a, b, [&](const ContactView&) { ++count[member]; });
+  });
+  std::int64_t total = 0;
+  for (std::int64_t c : count) total += c;
+  return total;
 }
 
 State Simulation::snapshot() const {

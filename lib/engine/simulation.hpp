@@ -80,7 +80,11 @@ class Simulation {
   // Calls visit(const ContactView&) for every touching pair: the one walk over particle
   // contacts for everything outside the engine.
   template <class Visit>
-  void for_each_touching(Visit&& visit) const;
+  void for_each_touching(Visit&& visit) const {
+    for_each_touching_in(0, static_cast<Index>(s_.particles.size()), visit);
+  }
+  // How many pairs touch (the walk's count), counted on the team.
+  std::int64_t touching_count() const;
   // The same walk with each contact's load: visit(const ContactView&, const ContactLoad&).
   void for_each_touching_load(const std::function<void(const ContactView&, const ContactLoad&)>& visit) const;
   std::size_t candidate_pair_count() const { return pairs_.pair_count(); }
@@ -93,6 +97,18 @@ class Simulation {
   void refresh_forces();
 
  private:
+  // The walk of for_each_touching() over the rows [a, b).
+  template <class Visit>
+  void for_each_touching_in(Index a, Index b, Visit&& visit) const;
+  // Runs pass(member, team) for work between steps that does not meet: on the team that runs
+  // the steps (one thread while the chooser holds one), see Team::run_shares.
+  template <class Pass>
+  void run_shares(const Pass& pass) const {
+    if (team_.size() > 1)
+      workers_->run_shares(pass);
+    else
+      pass(0, 1);
+  }
   void validate_scene() const;
   // Storage in cell order (at step 0 only, so a restarted run keeps the order it had), so that
   // neighbours sit close in memory.
@@ -193,9 +209,9 @@ class Simulation {
 };
 
 template <class Visit>
-void Simulation::for_each_touching(Visit&& visit) const {
+void Simulation::for_each_touching_in(Index a, Index b, Visit&& visit) const {
   const Particles& p = s_.particles;
-  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+  for (Index i = a; i < b; ++i)
     for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
       const Index j = pairs_.partner[k];
       ContactView c;

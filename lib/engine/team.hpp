@@ -47,16 +47,34 @@ class Team {
   template <class Pass>
   void run(const Pass& pass) {
     if (threads_ == 1) return pass(0, 1);
+    busy_.store(true, std::memory_order_relaxed);
+    launch(pass);
+    busy_.store(false, std::memory_order_relaxed);
+  }
+  // For a pass that does not meet (work between steps, from a const method too): on the team
+  // when it is free, else (another thread holds it, or a pass of its own calls this) the members
+  // one after the other on the caller's thread. The pass's result must not depend on which.
+  template <class Pass>
+  void run_shares(const Pass& pass) {
+    if (threads_ > 1 && !busy_.exchange(true, std::memory_order_acquire)) {
+      launch(pass);
+      busy_.store(false, std::memory_order_release);
+      return;
+    }
+    for (int member = 0; member < threads_; ++member) pass(member, threads_);
+  }
+  // The barrier of a run: returns once every member of the run has called it.
+  void meet();
+
+ private:
+  template <class Pass>
+  void launch(const Pass& pass) {
     job_ = [](const void* p, int member, int team) { (*static_cast<const Pass*>(p))(member, team); };
     context_ = &pass;
     start();
     pass(0, threads_);
     finish();
   }
-  // The barrier of a run: returns once every member of the run has called it.
-  void meet();
-
- private:
   void start();
   void finish();
   void work(int member);
@@ -70,6 +88,7 @@ class Team {
   WaitWord done_;                   // workers finished with the current run
   std::atomic<int> arrived_{0};     // at the barrier
   WaitWord passed_;                 // barrier count: a change lets the members go on
+  std::atomic<bool> busy_{false};   // a run is in progress
 };
 
 // A Team inside an object that may be copied (a Simulation is, by the modulus probe): threads

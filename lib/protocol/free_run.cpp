@@ -24,8 +24,9 @@ SystemSample SystemSample::of(const Simulation& sim) {
     out.momentum += linear;
     out.angular_momentum += unwrapped.cross(linear) + p.inertia[i] * p.angular_velocity[i];
   }
-  // Counted on the walk itself: a list of samples only to take its length cost 5 % of a dense run.
-  sim.for_each_touching([&](const ContactView&) { out.contacts += 1; });
+  // Counted on the walk itself (a list of samples only to take its length cost 5 % of a dense
+  // run), on the team: the walk was 2.5 % of a dense run, serial.
+  out.contacts = static_cast<double>(sim.touching_count());
   sim.for_each_wall_touching([&](const WallContactView&) { out.wall_contacts += 1; });
   return out;
 }

@@ -735,8 +735,8 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
         LaneLaw lane_form;
         const bool use_lanes = kernel_ != SimdPath::scalar && lane_law(law, lane_form);
         const auto pass = [&](int member, int team) {
-          LargestOverlap& pairs_seen = pairs_by_member[member];
-          LargestOverlap& walls_seen = walls_by_member[member];
+          // On the member's own stack until the end: the members' slots share a cache line.
+          LargestOverlap pairs_seen, walls_seen;
           if (buffered_bonds) s_.bonds.compute_loads(p, s_.box, member, team, kernel_);
           const auto block_done = [&](Index a, Index b) {
             wall_block(law, spring_dt, a, b, walls_seen);
@@ -755,6 +755,8 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
             pair_pass_lanes<lanes::Avx2>(lane_form, spring_dt, member, team, pairs_seen, block_done);
 #endif
           if (!use_lanes) pair_pass(law, spring_dt, member, team, pairs_seen, block_done);
+          pairs_by_member[member] = pairs_seen;
+          walls_by_member[member] = walls_seen;
         };
         run_team(*workers_, team_.size(), pass);
       },
@@ -882,7 +884,14 @@ void Simulation::step() {
   std::vector<Index> escaped_by_member(team_.size(), -1);
   std::vector<double> moved2_by_member(team_.size(), 0.0);
   run_team(*workers_, team_.size(), [&](int member, int team) {
-    drift_blocks(member, team, escaped_by_member[member], moved2_by_member[member]);
+    // Kept on the member's own stack while it drifts (drift_blocks updates them per particle):
+    // the members' slots share a cache line, and writing them in the loop made each member's
+    // half of the drift slower than the whole drift on one thread.
+    Index my_escaped = -1;
+    double my_moved2 = 0.0;
+    drift_blocks(member, team, my_escaped, my_moved2);
+    escaped_by_member[member] = my_escaped;
+    moved2_by_member[member] = my_moved2;
   });
   for (std::size_t m = 0; m < escaped_by_member.size(); ++m) {
     escaped = std::max(escaped, escaped_by_member[m]);

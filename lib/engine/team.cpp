@@ -13,10 +13,12 @@ namespace gouge {
 
 namespace {
 
-// How long a waiter spins before it sleeps: about a dense step's imbalance between the members
-// (docs/performance.md, fourth step). Longer burns a loaded machine's cores for nothing; shorter
-// sends a quiet machine's waits through the scheduler.
-constexpr auto kSpin = std::chrono::microseconds(50);
+// How long a waiter spins before it sleeps: above a dense step's imbalance between the members
+// (about 100 us at the pair pass's barrier; 200 us made a 2-thread step 5 % faster than 50 us,
+// docs/performance.md, fourth step). Longer burns a loaded machine's cores for nothing (the
+// team chooser then runs the steps on one thread, where no one waits); shorter sends a quiet
+// machine's waits through the scheduler.
+constexpr auto kSpin = std::chrono::microseconds(200);
 
 inline void relax() {
 #if defined(__x86_64__) || defined(__i386__)

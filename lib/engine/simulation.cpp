@@ -333,19 +333,45 @@ void Simulation::build_neighbors() {
 }
 
 // As many blocks as the team that runs the next step: the results do not depend on the block
-// count, and one thread on one block skips the cross-block buffers altogether.
+// count, and one thread on one block skips the cross-block buffers altogether. Block t gets
+// the share block_share_[t] of the pairs (equal until the team has been timed).
 void Simulation::balance_row_blocks() {
   const Index n = static_cast<Index>(s_.particles.size());
   const double pairs = static_cast<double>(pairs_.pair_count());
   const int blocks = team_.size();
+  if (static_cast<int>(block_share_.size()) != blocks) block_share_.assign(blocks, 1.0 / blocks);
   row_block_.assign(blocks + 1, n);
   row_block_[0] = 0;
+  double before = 0.0;  // the shares of the blocks before t
   for (int t = 1; t < blocks; ++t) {
-    const auto target = static_cast<Index>(pairs * t / blocks);
+    before += block_share_[t - 1];
+    const auto target = static_cast<Index>(pairs * before);
     const Index row = static_cast<Index>(std::lower_bound(pairs_.start.begin(), pairs_.start.end() - 1, target) -
                                          pairs_.start.begin());
     row_block_[t] = std::max(row_block_[t - 1], std::min(row, n));
   }
+}
+
+// The blocks' boundaries do not change a bit of the result, so they may follow the members'
+// speeds: a member that waited at the end of a run for the others gets a larger share of the
+// pairs for the next step, one that was waited for a smaller one. The cores of a VM need not
+// be equally fast (here one ran a dense step's share up to 1.6x slower than the other), and
+// an even split of the pairs left one member waiting 70-90 us of a 1 ms step.
+void Simulation::adapt_block_shares(const std::vector<double>& waited, double busy) {
+  const int blocks = static_cast<int>(block_share_.size());
+  if (blocks < 2 || static_cast<int>(waited.size()) != blocks || !(busy > 0.0)) return;
+  double mean = 0.0;
+  for (double w : waited) mean += w / blocks;
+  double total = 0.0;
+  for (int t = 0; t < blocks; ++t) {
+    // Half of the imbalance per step (fast enough to follow a core that slows down, slow
+    // enough that a step's jitter moves the boundary little), within [1/4, 4] of even.
+    const double change = 1.0 + kShareGain * (waited[t] - mean) / busy;
+    block_share_[t] = std::clamp(block_share_[t] * change, 0.25 / blocks, 4.0 / blocks);
+    total += block_share_[t];
+  }
+  for (double& share : block_share_) share /= total;
+  balance_row_blocks();
 }
 
 double Simulation::max_wall_travel() const {
@@ -721,13 +747,14 @@ void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, 
 // particle are those of a serial pass in the same order (pairs, walls, bonds), so the result
 // does not depend on the team.
 template <class Finish>
-void Simulation::compute_forces(double spring_dt, const Finish& finish) {
+void Simulation::compute_forces(double spring_dt, const Finish& finish, Clock::time_point started) {
   Particles& p = s_.particles;
   // With one block the bonds add straight into the particles (lanes); with more, through the
   // buffers of BondTable::compute_loads, whatever the team.
   const bool buffered_bonds = row_block_.size() > 2;
   LargestOverlap pair_overlap, wall_overlap;
   std::vector<LargestOverlap> pairs_by_member(team_.size()), walls_by_member(team_.size());
+  member_done_.resize(team_.size());
   // Pairs that separated in this pass but still carry a dashpot force (evaluate_pair).
   if (!step_velocity_.empty()) released_.assign(pairs_.partner.size(), 0);
   std::visit(
@@ -757,6 +784,7 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
           if (!use_lanes) pair_pass(law, spring_dt, member, team, pairs_seen, block_done);
           pairs_by_member[member] = pairs_seen;
           walls_by_member[member] = walls_seen;
+          if (team > 1) member_done_[member] = seconds_since(started);
         };
         run_team(*workers_, team_.size(), pass);
       },
@@ -874,13 +902,14 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
 }
 
 void Simulation::step() {
-  const auto started = std::chrono::steady_clock::now();
+  const auto started = Clock::now();
   Particles& p = s_.particles;
   const double dt = dt_;
   Index escaped = -1;
   double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const bool have_reference = pairs_.reference_positions().size() == p.size();
   if (static_cast<int>(row_block_.size()) - 1 != team_.size()) balance_row_blocks();
+  member_done_.resize(team_.size());
   std::vector<Index> escaped_by_member(team_.size(), -1);
   std::vector<double> moved2_by_member(team_.size(), 0.0);
   run_team(*workers_, team_.size(), [&](int member, int team) {
@@ -892,7 +921,15 @@ void Simulation::step() {
     drift_blocks(member, team, my_escaped, my_moved2);
     escaped_by_member[member] = my_escaped;
     moved2_by_member[member] = my_moved2;
+    if (team > 1) member_done_[member] = seconds_since(started);
   });
+  std::vector<double> waited(team_.size(), 0.0);
+  const bool timed = team_.size() > 1;
+  const auto note_waits = [&] {
+    const double last = *std::max_element(member_done_.begin(), member_done_.end());
+    for (std::size_t m = 0; m < waited.size(); ++m) waited[m] += last - member_done_[m];
+  };
+  if (timed) note_waits();
   for (std::size_t m = 0; m < escaped_by_member.size(); ++m) {
     escaped = std::max(escaped, escaped_by_member[m]);
     moved2 = std::max(moved2, moved2_by_member[m]);
@@ -907,7 +944,8 @@ void Simulation::step() {
   for (auto& w : s_.walls) w.point += dt * w.velocity;
 
   // Rebuild only when some particle may have closed the skin unseen (DESIGN: half the skin).
-  if (!have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin) build_neighbors();
+  const bool rebuild = !have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin;
+  if (rebuild) build_neighbors();
 
   // Body forces join the contact and bond forces here, in the loop of the second kick (the
   // same additions in the same order as a separate pass, one walk over the particles less).
@@ -922,10 +960,17 @@ void Simulation::step() {
       p.velocity[i] += velocity_kick_[i] * p.force[i];
       if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
     }
-  });
+  }, started);
+  const double seconds = seconds_since(started);
+  // Not after a rebuild: its serial part would count as the step's, and its new blocks are
+  // balanced already.
+  if (timed && !rebuild) {
+    note_waits();
+    adapt_block_shares(waited, seconds);
+  }
   check_overlap();
   diag_.max_overlap_fraction = max_overlap_;
-  team_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  team_.record(seconds);
 }
 
 void Simulation::run(std::int64_t steps) {

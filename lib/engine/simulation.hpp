@@ -1,6 +1,7 @@
 // Advances a State in time: neighbour search, contact, wall, bond and body forces, and
 // velocity-Verlet integration of translation and rotation, with run-time guards.
 #pragma once
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -121,8 +122,11 @@ class Simulation {
   // Contact, wall and bond forces in one team pass over the row blocks; then finish(a, b) on
   // each block's rows [a, b), once all of their forces are in (the second kick in step(), body
   // forces in refresh_forces()).
+  // `started`: when the step began (for the members' times, adapt_block_shares).
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
   template <class Finish>
-  void compute_forces(double spring_dt, const Finish& finish);
+  void compute_forces(double spring_dt, const Finish& finish, Clock::time_point started = Clock::now());
   // The first half of a step on the rows of the blocks this team member runs: kick, drift,
   // wrap and orientations. Returns the largest escaped row (or -1) and squared displacement.
   void drift_blocks(int member, int team, Index& escaped, double& moved2);
@@ -171,8 +175,12 @@ class Simulation {
   // spheres, each contact's force on its sphere kept for the walls' sums.
   template <class Law>
   void wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest);
-  // Splits the rows into team_.size() contiguous blocks of about equal pair count.
+  // Splits the rows into team_.size() contiguous blocks with block_share_ of the pairs each.
   void balance_row_blocks();
+  // Moves pairs towards the members that waited for the others in this step (waited: seconds
+  // per member; busy: the step's time), and splits the rows anew.
+  void adapt_block_shares(const std::vector<double>& waited, double busy);
+  static constexpr double kShareGain = 0.5;
   void check_overlap() const;
   double max_wall_travel() const;
 
@@ -196,6 +204,8 @@ class Simulation {
   void start_from_earlier_blocks(Index a, Index b, bool alone);
   std::vector<Vec3> wall_point_at_build_;
   std::vector<Index> row_block_;  // thread t owns rows [row_block_[t], row_block_[t+1])
+  std::vector<double> block_share_;  // of the pairs, per block (sums to 1)
+  std::vector<double> member_done_;  // when each member finished its part of a run (s into the step)
   // Which code evaluates the pair law and the bonds: the scalar reference (the law itself, one
   // pair at a time) or lanes (engine/contact_kernel.hpp); all give the same bits.
   SimdPath kernel_ = SimdPath::scalar;

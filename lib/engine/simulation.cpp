@@ -21,22 +21,15 @@ namespace {
 
 std::string id_text(const Particles& p, Index i) { return "particle id " + std::to_string(p.id[i]); }
 
-// Runs pass(member, team) on a team of up to `threads` (each member calls it once), or
-// directly on one thread: a parallel region costs a trip through the OpenMP runtime even when
-// it runs one thread. The pass must take its member number and team size from here, not from
-// the runtime, and meet at a barrier only if team > 1: called directly inside someone else's
-// parallel region, the runtime would report (and an orphaned barrier would wait for) that team.
+// Runs pass(member, team) on the whole team when `members` > 1, else directly on the caller's
+// thread (team of one). The pass takes its member number and team size from here and meets
+// at the team's barrier only if team > 1.
 template <class Pass>
-void run_team(int threads, const Pass& pass) {
-#ifdef _OPENMP
-  if (threads > 1) {
-#pragma omp parallel num_threads(threads)
-    pass(omp_get_thread_num(), omp_get_num_threads());
-    return;
-  }
-#endif
-  (void)threads;
-  pass(0, 1);
+void run_team(Team& team, int members, const Pass& pass) {
+  if (members > 1)
+    team.run(pass);
+  else
+    pass(0, 1);
 }
 
 // Rotates q by the spin w over dt: q <- exp(w dt / 2) q (w in the lab frame).
@@ -133,11 +126,16 @@ void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows,
 
 Simulation::Simulation(State state) : s_(std::move(state)) {
   law_ = make_contact_model(s_.config.contact);
-  // The thread count stays local: every parallel region names it (num_threads), so a
-  // Simulation never changes the process-wide default another one (or the caller) relies on.
-#ifdef _OPENMP
+  // The thread count stays local: the Simulation's own team runs its steps, and no
+  // process-wide setting changes. Where OpenMP would grant fewer threads (inside a caller's
+  // parallel region that allows no nested team, or under OMP_THREAD_LIMIT), the team has as many
+  // as OpenMP would have given, so that a caller's limit holds.
   threads_ = static_cast<int>(s_.config.threads);
+#ifdef _OPENMP
+  if (omp_get_active_level() >= omp_get_max_active_levels()) threads_ = 1;
+  threads_ = std::max(1, std::min(threads_, omp_get_thread_limit()));
 #endif
+  workers_ = OwnedTeam(threads_);
   team_ = TeamChooser(threads_);
   kernel_ = choose_simd_path(s_.config.kernel);
   validate_scene();
@@ -322,9 +320,10 @@ void Simulation::prepare_kicks() {
 
 void Simulation::build_neighbors() {
   const Particles& p = s_.particles;
-  pairs_.build(p, s_.box, s_.config.neighbor.skin, [&](Index i, Index j) {
-    return (p.is_kinematic(i) && p.is_kinematic(j)) || s_.bonds.bonded(i, j);
-  }, team_.size());
+  pairs_.build(
+      p, s_.box, s_.config.neighbor.skin,
+      [&](Index i, Index j) { return (p.is_kinematic(i) && p.is_kinematic(j)) || s_.bonds.bonded(i, j); },
+      team_.size(), [&](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); });
   wall_contacts_.build(s_.walls, p, s_.config.neighbor.skin);
   wall_point_at_build_.clear();
   for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);
@@ -333,19 +332,45 @@ void Simulation::build_neighbors() {
 }
 
 // As many blocks as the team that runs the next step: the results do not depend on the block
-// count, and one thread on one block skips the cross-block buffers altogether.
+// count, and one thread on one block skips the cross-block buffers altogether. Block t gets
+// the share block_share_[t] of the pairs (equal until the team has been timed).
 void Simulation::balance_row_blocks() {
   const Index n = static_cast<Index>(s_.particles.size());
   const double pairs = static_cast<double>(pairs_.pair_count());
   const int blocks = team_.size();
+  if (static_cast<int>(block_share_.size()) != blocks) block_share_.assign(blocks, 1.0 / blocks);
   row_block_.assign(blocks + 1, n);
   row_block_[0] = 0;
+  double before = 0.0;  // the shares of the blocks before t
   for (int t = 1; t < blocks; ++t) {
-    const auto target = static_cast<Index>(pairs * t / blocks);
+    before += block_share_[t - 1];
+    const auto target = static_cast<Index>(pairs * before);
     const Index row = static_cast<Index>(std::lower_bound(pairs_.start.begin(), pairs_.start.end() - 1, target) -
                                          pairs_.start.begin());
     row_block_[t] = std::max(row_block_[t - 1], std::min(row, n));
   }
+}
+
+// The blocks' boundaries do not change a bit of the result, so they may follow the members'
+// speeds: a member that waited at the end of a run for the others gets a larger share of the
+// pairs for the next step, one that was waited for a smaller one. The cores of a VM need not
+// be equally fast (here one ran a dense step's share up to 1.6x slower than the other), and
+// an even split of the pairs left one member waiting 70-90 us of a 1 ms step.
+void Simulation::adapt_block_shares(const std::vector<double>& waited, double busy) {
+  const int blocks = static_cast<int>(block_share_.size());
+  if (blocks < 2 || static_cast<int>(waited.size()) != blocks || !(busy > 0.0)) return;
+  double mean = 0.0;
+  for (double w : waited) mean += w / blocks;
+  double total = 0.0;
+  for (int t = 0; t < blocks; ++t) {
+    // Half of the imbalance per step (fast enough to follow a core that slows down, slow
+    // enough that a step's jitter moves the boundary little), within [1/4, 4] of even.
+    const double change = 1.0 + kShareGain * (waited[t] - mean) / busy;
+    block_share_[t] = std::clamp(block_share_[t] * change, 0.25 / blocks, 4.0 / blocks);
+    total += block_share_[t];
+  }
+  for (double& share : block_share_) share /= total;
+  balance_row_blocks();
 }
 
 double Simulation::max_wall_travel() const {
@@ -492,7 +517,7 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
       }
     }
     if (team > 1) {
-#pragma omp barrier
+      workers_->meet();
     }
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
@@ -701,7 +726,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       run_chunk(buffer_results);
     }
     if (team > 1) {
-#pragma omp barrier
+      workers_->meet();
     }
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
@@ -782,12 +807,14 @@ void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, 
 // particle are those of a serial pass in the same order (pairs, walls, bonds), so the result
 // does not depend on the team.
 template <class Finish>
-void Simulation::compute_forces(double spring_dt, const Finish& finish) {
+void Simulation::compute_forces(double spring_dt, const Finish& finish, Clock::time_point started) {
   Particles& p = s_.particles;
   // With one block the bonds add straight into the particles (lanes); with more, through the
   // buffers of BondTable::compute_loads, whatever the team.
   const bool buffered_bonds = row_block_.size() > 2;
   LargestOverlap pair_overlap, wall_overlap;
+  std::vector<LargestOverlap> pairs_by_member(team_.size()), walls_by_member(team_.size());
+  member_done_.resize(team_.size());
   // Pairs that separated in this pass but still carry a dashpot force (evaluate_pair).
   if (!step_velocity_.empty()) released_.assign(pairs_.partner.size(), 0);
   std::visit(
@@ -795,6 +822,7 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
         LaneLaw lane_form;
         const bool use_lanes = kernel_ != SimdPath::scalar && lane_law(law, lane_form);
         const auto pass = [&](int member, int team) {
+          // On the member's own stack until the end: the members' slots share a cache line.
           LargestOverlap pairs_seen, walls_seen;
           if (buffered_bonds) s_.bonds.compute_loads(p, s_.box, member, team, kernel_);
           const auto block_done = [&](Index a, Index b) {
@@ -814,15 +842,18 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish) {
             pair_pass_lanes<lanes::Avx2>(law, lane_form, spring_dt, member, team, pairs_seen, block_done);
 #endif
           if (!use_lanes) pair_pass(law, spring_dt, member, team, pairs_seen, block_done);
-#pragma omp critical
-          {
-            pair_overlap.merge(pairs_seen);
-            wall_overlap.merge(walls_seen);
-          }
+          pairs_by_member[member] = pairs_seen;
+          walls_by_member[member] = walls_seen;
+          if (team > 1) member_done_[member] = seconds_since(started);
         };
-        run_team(team_.size(), pass);
+        run_team(*workers_, team_.size(), pass);
       },
       law_);
+  // The order of the merges does not matter: ties go to the smaller index.
+  for (std::size_t m = 0; m < pairs_by_member.size(); ++m) {
+    pair_overlap.merge(pairs_by_member[m]);
+    wall_overlap.merge(walls_by_member[m]);
+  }
   // The walls' totals in contact order, as a serial pass adds them.
   for (auto& w : s_.walls) w.force = Vec3::Zero();
   // force_on_particle is zero where nothing acts, and holds the dashpot share of a contact
@@ -933,23 +964,38 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
 }
 
 void Simulation::step() {
-  const auto started = std::chrono::steady_clock::now();
+  const auto started = Clock::now();
   Particles& p = s_.particles;
   const double dt = dt_;
   Index escaped = -1;
   double moved2 = 0.0;  // largest squared displacement since the last neighbour build
   const bool have_reference = pairs_.reference_positions().size() == p.size();
   if (static_cast<int>(row_block_.size()) - 1 != team_.size()) balance_row_blocks();
-  run_team(team_.size(), [&](int member, int team) {
+  member_done_.resize(team_.size());
+  std::vector<Index> escaped_by_member(team_.size(), -1);
+  std::vector<double> moved2_by_member(team_.size(), 0.0);
+  run_team(*workers_, team_.size(), [&](int member, int team) {
+    // Kept on the member's own stack while it drifts (drift_blocks updates them per particle):
+    // the members' slots share a cache line, and writing them in the loop made each member's
+    // half of the drift slower than the whole drift on one thread.
     Index my_escaped = -1;
     double my_moved2 = 0.0;
     drift_blocks(member, team, my_escaped, my_moved2);
-#pragma omp critical
-    {
-      escaped = std::max(escaped, my_escaped);
-      moved2 = std::max(moved2, my_moved2);
-    }
+    escaped_by_member[member] = my_escaped;
+    moved2_by_member[member] = my_moved2;
+    if (team > 1) member_done_[member] = seconds_since(started);
   });
+  std::vector<double> waited(team_.size(), 0.0);
+  const bool timed = team_.size() > 1;
+  const auto note_waits = [&] {
+    const double last = *std::max_element(member_done_.begin(), member_done_.end());
+    for (std::size_t m = 0; m < waited.size(); ++m) waited[m] += last - member_done_[m];
+  };
+  if (timed) note_waits();
+  for (std::size_t m = 0; m < escaped_by_member.size(); ++m) {
+    escaped = std::max(escaped, escaped_by_member[m]);
+    moved2 = std::max(moved2, moved2_by_member[m]);
+  }
   ++s_.step;
   s_.time += dt;
   if (escaped >= 0) {
@@ -960,7 +1006,8 @@ void Simulation::step() {
   for (auto& w : s_.walls) w.point += dt * w.velocity;
 
   // Rebuild only when some particle may have closed the skin unseen (DESIGN: half the skin).
-  if (!have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin) build_neighbors();
+  const bool rebuild = !have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin;
+  if (rebuild) build_neighbors();
 
   // Body forces join the contact and bond forces here, in the loop of the second kick (the
   // same additions in the same order as a separate pass, one walk over the particles less).
@@ -975,10 +1022,17 @@ void Simulation::step() {
       p.velocity[i] += velocity_kick_[i] * p.force[i];
       if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
     }
-  });
+  }, started);
+  const double seconds = seconds_since(started);
+  // Not after a rebuild: its serial part would count as the step's, and its new blocks are
+  // balanced already.
+  if (timed && !rebuild) {
+    note_waits();
+    adapt_block_shares(waited, seconds);
+  }
   check_overlap();
   diag_.max_overlap_fraction = max_overlap_;
-  team_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  team_.record(seconds);
 }
 
 void Simulation::run(std::int64_t steps) {
@@ -995,23 +1049,35 @@ EnergyBudget Simulation::energy() const {
     const Vec3 unwrapped = p.position[i] + p.image[i].cast<double>().cwiseProduct(s_.box.edges);
     e.gravitational -= p.mass[i] * s_.config.gravity.dot(unwrapped);
   }
-  // Contact energy from the current overlaps and springs (kept out of the force loop).
+  // Contact energy from the current overlaps and springs (kept out of the force loop). The
+  // team computes each pair's energy, each member over a share of the rows, and the terms are
+  // added here in pair order, as a serial walk adds them (the same bits).
   std::visit(
       [&](const auto& law) {
         const Box& box = s_.box;
-        for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
-          for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-            if (!pairs_.touching[k]) continue;
-            const Index j = pairs_.partner[k];
-            const double dist = box.min_image(p.position[j] - p.position[i]).norm();
-            ContactGeometry g{};
-            g.overlap = p.radius[i] + p.radius[j] - dist;
-            if (g.overlap <= 0.0) continue;
-            g.radius_i = p.radius[i];
-            g.radius_j = p.radius[j];
-            g.effective_radius = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-            e.contact_elastic += law.stored_energy(g, pairs_.history[k]);
-          }
+        const Index n = static_cast<Index>(p.size());
+        std::vector<std::vector<double>> terms(team_.size());
+        run_shares([&](int member, int team) {
+          std::vector<double>& out = terms[member];
+          const Index a = static_cast<Index>(std::int64_t{n} * member / team);
+          const Index b = static_cast<Index>(std::int64_t{n} * (member + 1) / team);
+          out.reserve(pairs_.first(b) - pairs_.first(a));
+          for (Index i = a; i < b; ++i)
+            for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+              if (!pairs_.touching[k]) continue;
+              const Index j = pairs_.partner[k];
+              const double dist = box.min_image(p.position[j] - p.position[i]).norm();
+              ContactGeometry g{};
+              g.overlap = p.radius[i] + p.radius[j] - dist;
+              if (g.overlap <= 0.0) continue;
+              g.radius_i = p.radius[i];
+              g.radius_j = p.radius[j];
+              g.effective_radius = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+              out.push_back(law.stored_energy(g, pairs_.history[k]));
+            }
+        });
+        for (const auto& share : terms)
+          for (double t : share) e.contact_elastic += t;
         for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
           if (!wall_contacts_.touching[k]) continue;
           const Index i = wall_contacts_.particle[k];
@@ -1026,6 +1092,19 @@ EnergyBudget Simulation::energy() const {
       law_);
   e.bond_elastic = s_.bonds.energy(p, s_.box);
   return e;
+}
+
+std::int64_t Simulation::touching_count() const {
+  std::vector<std::int64_t> count(team_.size(), 0);
+  const Index n = static_cast<Index>(s_.particles.size());
+  run_shares([&](int member, int team) {
+    const Index a = static_cast<Index>(std::int64_t{n} * member / team);
+    const Index b = static_cast<Index>(std::int64_t{n} * (member + 1) / team);
+    for_each_touching_in(a, b, [&](const ContactView&) { ++count[member]; });
+  });
+  std::int64_t total = 0;
+  for (std::int64_t c : count) total += c;
+  return total;
 }
 
 State Simulation::snapshot() const {

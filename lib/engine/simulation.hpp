@@ -1,6 +1,7 @@
 // Advances a State in time: neighbour search, contact, wall, bond and body forces, and
 // velocity-Verlet integration of translation and rotation, with run-time guards.
 #pragma once
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -9,6 +10,7 @@
 #include "contact/contact_law.hpp"
 #include "core/lanes.hpp"
 #include "engine/state.hpp"
+#include "engine/team.hpp"
 #include "engine/team_chooser.hpp"
 #include "neighbor/pair_list.hpp"
 #include "walls/walls.hpp"
@@ -79,7 +81,11 @@ class Simulation {
   // Calls visit(const ContactView&) for every touching pair: the one walk over particle
   // contacts for everything outside the engine.
   template <class Visit>
-  void for_each_touching(Visit&& visit) const;
+  void for_each_touching(Visit&& visit) const {
+    for_each_touching_in(0, static_cast<Index>(s_.particles.size()), visit);
+  }
+  // How many pairs touch (the walk's count), counted on the team.
+  std::int64_t touching_count() const;
   // The same walk with each contact's load: visit(const ContactView&, const ContactLoad&).
   void for_each_touching_load(const std::function<void(const ContactView&, const ContactLoad&)>& visit) const;
   std::size_t candidate_pair_count() const { return pairs_.pair_count(); }
@@ -92,6 +98,18 @@ class Simulation {
   void refresh_forces();
 
  private:
+  // The walk of for_each_touching() over the rows [a, b).
+  template <class Visit>
+  void for_each_touching_in(Index a, Index b, Visit&& visit) const;
+  // Runs pass(member, team) for work between steps that does not meet: on the team that runs
+  // the steps (one thread while the chooser holds one), see Team::run_shares.
+  template <class Pass>
+  void run_shares(const Pass& pass) const {
+    if (team_.size() > 1)
+      workers_->run_shares(pass);
+    else
+      pass(0, 1);
+  }
   void validate_scene() const;
   // Storage in cell order (at step 0 only, so a restarted run keeps the order it had), so that
   // neighbours sit close in memory.
@@ -104,8 +122,11 @@ class Simulation {
   // Contact, wall and bond forces in one team pass over the row blocks; then finish(a, b) on
   // each block's rows [a, b), once all of their forces are in (the second kick in step(), body
   // forces in refresh_forces()).
+  // `started`: when the step began (for the members' times, adapt_block_shares).
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
   template <class Finish>
-  void compute_forces(double spring_dt, const Finish& finish);
+  void compute_forces(double spring_dt, const Finish& finish, Clock::time_point started = Clock::now());
   // The first half of a step on the rows of the blocks this team member runs: kick, drift,
   // wrap and orientations. Returns the largest escaped row (or -1) and squared displacement.
   void drift_blocks(int member, int team, Index& escaped, double& moved2);
@@ -162,8 +183,12 @@ class Simulation {
   // spheres, each contact's force on its sphere kept for the walls' sums.
   template <class Law>
   void wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest);
-  // Splits the rows into team_.size() contiguous blocks of about equal pair count.
+  // Splits the rows into team_.size() contiguous blocks with block_share_ of the pairs each.
   void balance_row_blocks();
+  // Moves pairs towards the members that waited for the others in this step (waited: seconds
+  // per member; busy: the step's time), and splits the rows anew.
+  void adapt_block_shares(const std::vector<double>& waited, double busy);
+  static constexpr double kShareGain = 0.5;
   void check_overlap() const;
   double max_wall_travel() const;
 
@@ -198,10 +223,13 @@ class Simulation {
   void start_from_earlier_blocks(Index a, Index b, bool alone);
   std::vector<Vec3> wall_point_at_build_;
   std::vector<Index> row_block_;  // thread t owns rows [row_block_[t], row_block_[t+1])
+  std::vector<double> block_share_;  // of the pairs, per block (sums to 1)
+  std::vector<double> member_done_;  // when each member finished its part of a run (s into the step)
   // Which code evaluates the pair law and the bonds: the scalar reference (the law itself, one
   // pair at a time) or lanes (engine/contact_kernel.hpp); all give the same bits.
   SimdPath kernel_ = SimdPath::scalar;
   int threads_ = 1;  // run.threads: the largest team
+  OwnedTeam workers_;  // the threads of that team
   TeamChooser team_;  // how many threads run the next step (the result is the same for any)
   double dt_ = 0.0, critical_dt_ = 0.0;
   double max_overlap_ = 0.0;
@@ -210,9 +238,9 @@ class Simulation {
 };
 
 template <class Visit>
-void Simulation::for_each_touching(Visit&& visit) const {
+void Simulation::for_each_touching_in(Index a, Index b, Visit&& visit) const {
   const Particles& p = s_.particles;
-  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+  for (Index i = a; i < b; ++i)
     for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
       const Index j = pairs_.partner[k];
       ContactView c;

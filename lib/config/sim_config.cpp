@@ -62,7 +62,7 @@ void SimConfig::register_keys(ConfigSchema& s) {
       throw UsageError("contact.mu_dynamic = " + format_double(contact.mu_dynamic) +
                        " must not exceed contact.mu_static = " + format_double(contact.mu_static));
   });
-  s.add("run.threads", &threads, "OpenMP threads (row blocks; a step runs on one when the load makes the team slower)", Range{1, 256}, false);
+  s.add("run.threads", &threads, "threads of the engine's team (row blocks; a step runs on one when the load makes the team slower)", Range{1, 256}, false);
   s.add("run.kernel", &kernel, "contact kernel (same results on every path)", {"auto", "avx512", "avx2", "scalar"},
         false);
   s.add("run.skip_idle_rotations", &skip_idle_rotations,

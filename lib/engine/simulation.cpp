@@ -478,10 +478,8 @@ template <class Law>
 // and scatters its own pairs in row order. Every particle thereby receives its contributions in
 // the serial order (pairs where it is the partner by ascending row, then its own row), so the
 // result is identical bit for bit whatever the thread count.
-// The blocks are dealt round-robin over the team that actually started, which may be smaller
-// than asked for (OMP_THREAD_LIMIT, an enclosing parallel region): the block split follows the
-// team the engine asked for (balance_row_blocks), never how many threads the runtime granted,
-// and the result depends on neither.
+// The blocks are dealt round-robin over the team that runs the pass; neither their number nor
+// their boundaries (balance_row_blocks, adapt_block_shares) change the result.
 template <class Law, class BlockDone>
 void Simulation::pair_pass(const Law& law, double spring_dt, int member, int team, LargestOverlap& largest,
                            const BlockDone& block_done) {
@@ -739,7 +737,7 @@ void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, 
   }
 }
 
-// One parallel region for every force: the members first compute their share of the bond
+// One team run for every force: the members first compute their share of the bond
 // loads and the cross-block pairs, meet at the pair pass's barrier, then each finishes its own
 // blocks one at a time: own pairs, wall contacts, bond loads, finish(). Every particle's force
 // is complete when its block is done (its contributions from earlier blocks came through the
@@ -987,35 +985,47 @@ EnergyBudget Simulation::energy() const {
     const Vec3 unwrapped = p.position[i] + p.image[i].cast<double>().cwiseProduct(s_.box.edges);
     e.gravitational -= p.mass[i] * s_.config.gravity.dot(unwrapped);
   }
-  // Contact energy from the current overlaps and springs (kept out of the force loop). The
-  // team computes each pair's energy, each member over a share of the rows, and the terms are
-  // added here in pair order, as a serial walk adds them (the same bits).
+  // Contact energy from the current overlaps and springs (kept out of the force loop). On a
+  // team, each member computes the pairs' energies of a share of the rows, and the terms are
+  // added here in pair order, as the serial walk adds them (the same bits).
   std::visit(
       [&](const auto& law) {
         const Box& box = s_.box;
         const Index n = static_cast<Index>(p.size());
-        std::vector<std::vector<double>> terms(team_.size());
-        run_shares([&](int member, int team) {
-          std::vector<double>& out = terms[member];
-          const Index a = static_cast<Index>(std::int64_t{n} * member / team);
-          const Index b = static_cast<Index>(std::int64_t{n} * (member + 1) / team);
-          out.reserve(pairs_.first(b) - pairs_.first(a));
-          for (Index i = a; i < b; ++i)
-            for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-              if (!pairs_.touching[k]) continue;
-              const Index j = pairs_.partner[k];
-              const double dist = box.min_image(p.position[j] - p.position[i]).norm();
-              ContactGeometry g{};
-              g.overlap = p.radius[i] + p.radius[j] - dist;
-              if (g.overlap <= 0.0) continue;
-              g.radius_i = p.radius[i];
-              g.radius_j = p.radius[j];
-              g.effective_radius = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-              out.push_back(law.stored_energy(g, pairs_.history[k]));
-            }
-        });
-        for (const auto& share : terms)
-          for (double t : share) e.contact_elastic += t;
+        // Pair k = (i, j)'s energy into `term`; false if it does not touch.
+        const auto pair_energy = [&](Index i, Index k, double& term) {
+          if (!pairs_.touching[k]) return false;
+          const Index j = pairs_.partner[k];
+          const double dist = box.min_image(p.position[j] - p.position[i]).norm();
+          ContactGeometry g{};
+          g.overlap = p.radius[i] + p.radius[j] - dist;
+          if (g.overlap <= 0.0) return false;
+          g.radius_i = p.radius[i];
+          g.radius_j = p.radius[j];
+          g.effective_radius = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+          term = law.stored_energy(g, pairs_.history[k]);
+          return true;
+        };
+        double term;
+        if (team_.size() == 1) {
+          for (Index i = 0; i < n; ++i)
+            for (Index k = pairs_.first(i); k < pairs_.last(i); ++k)
+              if (pair_energy(i, k, term)) e.contact_elastic += term;
+        } else {
+          std::vector<std::vector<double>> terms(team_.size());
+          run_shares([&](int member, int team) {
+            std::vector<double>& out = terms[member];
+            const Index a = static_cast<Index>(std::int64_t{n} * member / team);
+            const Index b = static_cast<Index>(std::int64_t{n} * (member + 1) / team);
+            out.reserve(pairs_.first(b) - pairs_.first(a));
+            double t;
+            for (Index i = a; i < b; ++i)
+              for (Index k = pairs_.first(i); k < pairs_.last(i); ++k)
+                if (pair_energy(i, k, t)) out.push_back(t);
+          });
+          for (const auto& share : terms)
+            for (double t : share) e.contact_elastic += t;
+        }
         for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
           if (!wall_contacts_.touching[k]) continue;
           const Index i = wall_contacts_.particle[k];

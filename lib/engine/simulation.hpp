@@ -160,7 +160,7 @@ class Simulation {
       if (o.fraction > fraction || (o.fraction == fraction && o.at >= 0 && (at < 0 || o.at < at))) *this = o;
     }
   };
-  // The pair pass of one team member (called inside the team's parallel region): the
+  // The pair pass of one team member (called in a run of the team): the
   // cross-block pairs of its blocks, a barrier, then per block its own pairs and block_done(a, b).
   template <class Law, class BlockDone>
   void pair_pass(const Law& law, double spring_dt, int member, int team, LargestOverlap& largest,

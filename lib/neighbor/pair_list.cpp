@@ -88,15 +88,20 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
     const Index a = first_row(member), b = first_row(member + 1);
     for (Index i = a; i < b; ++i) new_start[i + 1] += offset[member];
     std::copy(share_[member].begin(), share_[member].end(), new_partner.begin() + offset[member]);
+    // The share's first row starts at its offset: new_start[a] is the previous member's to
+    // write (the end of its last row), possibly at this moment.
+    Index row_begin = offset[member];
     for (Index i = a; i < b; ++i) {
       Index old = carry ? start[i] : 0;
       const Index old_end = carry ? start[i + 1] : 0;
-      for (Index k = new_start[i]; k < new_start[i + 1]; ++k) {
+      const Index row_end = new_start[i + 1];
+      for (Index k = row_begin; k < row_end; ++k) {
         while (old < old_end && partner[old] < new_partner[k]) ++old;
         const bool kept = old < old_end && partner[old] == new_partner[k];
         spare_history_[k] = kept ? history[old] : TangentialHistory{};
         spare_touching_[k] = kept ? touching[old] : 0;
       }
+      row_begin = row_end;
     }
   });
   start.swap(new_start);

@@ -926,6 +926,7 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
   Particles& p = s_.particles;
   const double dt = dt_;
   const bool lane_rotations = kernel_ != SimdPath::scalar;
+  const bool keep_records = !position_radius_.empty();
   const std::vector<Vec3>& reference = pairs_.reference_positions();
   const bool have_reference = reference.size() == p.size();
   const bool predict_velocity = !step_velocity_.empty();
@@ -941,7 +942,7 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
       p.position[i] += dt * p.velocity[i];
       if (!lane_rotations && advance_orientation_[i]) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
       s_.box.wrap(p.position[i], p.image[i]);
-      if (lane_rotations) position_radius_[i] = {p.position[i][0], p.position[i][1], p.position[i][2], p.radius[i]};
+      if (keep_records) copy_position_radius(i, i + 1);
       if (!s_.box.contains(p.position[i])) escaped = std::max(escaped, i);
       if (have_reference) moved2 = std::max(moved2, s_.box.min_image(p.position[i] - reference[i]).squaredNorm());
     }

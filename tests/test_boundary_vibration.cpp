@@ -75,7 +75,7 @@ TEST_P(RowFollowsFormula, EveryStepToRoundOff) {
   BoundaryVibration shaker(v, sim.state(), 0.0);
   const int a = v.axis();
   std::vector<Vec3> rest;
-  for (Index i : shaker.members()) rest.push_back(sim.state().particles.position[i]);
+  for (Index i : shaker.members(sim.state().particles)) rest.push_back(sim.state().particles.position[i]);
   const std::int64_t steps = std::llround((5 * sim.dt() + v.duration) / sim.dt()) + 20;
   double worst = 0, largest = 0;
   int moved_steps = 0;
@@ -89,8 +89,8 @@ TEST_P(RowFollowsFormula, EveryStepToRoundOff) {
                                     std::sin(2 * kPi * v.frequency * (t - t_v))
                               : 0.0;
     EXPECT_EQ(shaker.displacement_at(t), expect);
-    for (std::size_t m = 0; m < shaker.members().size(); ++m) {
-      const Index i = shaker.members()[m];
+    for (std::size_t m = 0; m < shaker.members(sim.state().particles).size(); ++m) {
+      const Index i = shaker.members(sim.state().particles)[m];
       const double rest_a = rest[m][a];
       const double u = unwrapped(sim.state(), i, a) - rest_a;
       worst = std::max(worst, std::abs(u - expect));
@@ -106,8 +106,8 @@ TEST_P(RowFollowsFormula, EveryStepToRoundOff) {
   EXPECT_GT(largest, 0.5 * v.amplitude) << "the row must swing by about A";
   EXPECT_LT(worst, 1e-14) << "positions follow the formula to round-off";
   // At rest again: back where it started, and no velocity left.
-  for (std::size_t m = 0; m < shaker.members().size(); ++m) {
-    const Index i = shaker.members()[m];
+  for (std::size_t m = 0; m < shaker.members(sim.state().particles).size(); ++m) {
+    const Index i = shaker.members(sim.state().particles)[m];
     EXPECT_NEAR(unwrapped(sim.state(), i, a), rest[m][a], 1e-14);
     shaker.before_step(sim);
     EXPECT_EQ(sim.state().particles.velocity[i].norm(), 0.0);
@@ -129,7 +129,7 @@ TEST(BoundaryVibration, ZeroAmplitudeLeavesTheRowAlone) {
     shaker.before_step(sim);
     sim.step();
   }
-  for (Index i : shaker.members()) EXPECT_EQ(sim.state().particles.position[i], before[i]);
+  for (Index i : shaker.members(sim.state().particles)) EXPECT_EQ(sim.state().particles.position[i], before[i]);
 }
 
 TEST(BoundaryVibration, StateSurvivesACheckpoint) {
@@ -152,7 +152,7 @@ TEST(BoundaryVibration, StateSurvivesACheckpoint) {
   Simulation a = sim, b = sim;
   shaker.before_step(a);
   restored.before_step(b);
-  for (Index i : shaker.members()) EXPECT_EQ(a.state().particles.velocity[i], b.state().particles.velocity[i]);
+  for (Index i : shaker.members(sim.state().particles)) EXPECT_EQ(a.state().particles.velocity[i], b.state().particles.velocity[i]);
   // Another amplitude is another vibration: refused.
   VibrationSettings other = v;
   other.amplitude = 2e-3;

@@ -63,6 +63,9 @@ SimConfig packing_config() {
   c.contact.restitution = 0.5;
   c.gravity = Vec3(0.0, -50.0, 0.0);
   c.neighbor.skin = 0.1;
+  // The rebuild schedules are the subject of the first test: no sorts, which force rebuilds at
+  // the same steps in both runs (StraightRunEqualsRestartAcrossSorts has them).
+  c.neighbor.sort_every = 0;
   return c;
 }
 
@@ -317,6 +320,73 @@ TEST(CheckpointRestart, StraightRunEqualsRestartBitForBit) {
   // Both end states give the same file, byte for byte.
   write_checkpoint(dir / "straight.h5", straight_end, parameters_of(start.config), test_provenance());
   write_checkpoint(dir / "restarted.h5", restart_end, parameters_of(start.config), test_provenance());
+  EXPECT_TRUE(file_bytes(dir / "straight.h5") == file_bytes(dir / "restarted.h5"));
+}
+
+// Steps sim, recording the steps at which it sorted its storage and rebuilt its list, and
+// whether any sort put a particle in another row.
+struct SortLog {
+  std::vector<std::int64_t> at, built_at;
+  std::int64_t moved = 0;
+};
+void run_recording_sorts(Simulation& sim, int steps, SortLog& log) {
+  for (int k = 0; k < steps; ++k) {
+    const StepDiagnostics before = sim.diagnostics();
+    sim.step();
+    if (sim.diagnostics().sorts != before.sorts) log.at.push_back(sim.state().step);
+    if (sim.diagnostics().neighbor_builds != before.neighbor_builds) log.built_at.push_back(sim.state().step);
+    log.moved += sim.diagnostics().rows_moved - before.rows_moved;
+  }
+}
+
+// The same with the storage sorted every 300 steps (4200, 4500, ..., 6000): the checkpoint at
+// 5000 lies between sorts, so the restarted run must sort at the straight run's steps, by a
+// key that does not depend on how it stored its particles, with the contact history, the
+// bonds and the velocities at the step carried along, whatever its list rebuilds did.
+TEST(CheckpointRestart, StraightRunEqualsRestartAcrossSorts) {
+  TempDir dir;
+  State start = settled_packing();
+  start.config.neighbor.sort_every = 300;
+  ASSERT_EQ(start.step, 4000);
+
+  Simulation straight(start);
+  SortLog straight_sorts;
+  run_recording_sorts(straight, 2 * kHalf, straight_sorts);
+  const State straight_end = straight.snapshot();
+  EXPECT_EQ(straight_sorts.at, (std::vector<std::int64_t>{4200, 4500, 4800, 5100, 5400, 5700, 6000}));
+  EXPECT_GT(straight_sorts.moved, 0) << "the sorts must have put particles in other rows";
+  EXPECT_NE(straight_end.particles.id, start.particles.id) << "the storage order must have changed";
+
+  const std::string path = dir / "mid.h5";
+  {
+    Simulation first(start);
+    SortLog first_sorts;
+    run_recording_sorts(first, kHalf, first_sorts);
+    ASSERT_EQ(first_sorts.at.size(), 3u);
+    write_checkpoint(path, first.snapshot(), parameters_of(start.config), test_provenance());
+  }
+  LoadedCheckpoint loaded = read_checkpoint(path);
+  loaded.state.config = start.config;
+  Simulation restarted(std::move(loaded.state));
+  EXPECT_EQ(restarted.diagnostics().sorts, 0) << "a run restarted past step 0 keeps the order of its file";
+  SortLog restart_sorts;
+  run_recording_sorts(restarted, kHalf, restart_sorts);
+  EXPECT_EQ(restart_sorts.at, (std::vector<std::int64_t>{5100, 5400, 5700, 6000}));
+  EXPECT_GT(restart_sorts.moved, 0);
+  // Between the load and the first sort the two runs rebuilt their lists at other steps.
+  const auto before_sort = [](const std::vector<std::int64_t>& v) {
+    std::vector<std::int64_t> out;
+    for (auto s : v)
+      if (s > 5000 && s < 5100) out.push_back(s);
+    return out;
+  };
+  EXPECT_NE(before_sort(straight_sorts.built_at), before_sort(restart_sorts.built_at));
+  EXPECT_GT(straight_sorts.built_at.size(), 2 * straight_sorts.at.size()) << "the list is also rebuilt between sorts";
+
+  expect_identical(restarted.snapshot(), straight_end);
+  EXPECT_TRUE(same_bits(straight.energy().total(), restarted.energy().total()));
+  write_checkpoint(dir / "straight.h5", straight_end, parameters_of(start.config), test_provenance());
+  write_checkpoint(dir / "restarted.h5", restarted.snapshot(), parameters_of(start.config), test_provenance());
   EXPECT_TRUE(file_bytes(dir / "straight.h5") == file_bytes(dir / "restarted.h5"));
 }
 

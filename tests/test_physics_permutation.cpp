@@ -141,6 +141,53 @@ TEST(PhysicsPermutation, ShuffledStorageOrderGivesSameTrajectory) {
                  std::to_string(std::max({worst.position, worst.velocity, worst.spin})));
 }
 
+// Sorting the storage during the run (neighbor.sort_every) moves particles to other rows
+// between a drift and the force pass: the same trajectory, by id, to the round-off of the
+// shuffled order above (the same tolerances), if every per-particle array, the contact
+// history (springs of pairs whose ends swap rows change sign) and the bonds go with them.
+TEST(PhysicsPermutation, SortingDuringTheRunGivesSameTrajectory) {
+  const int n = 6;
+  const double a = 0.92, L = n * a * std::sqrt(2.0);
+  const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.5, 1.0, 99);
+  State plain = frictional_packing(specs, identity_order(specs.size()), L);
+  plain.config.neighbor.sort_every = 0;
+  State sorting = plain;
+  sorting.config.neighbor.sort_every = 100;
+  Simulation sa(std::move(plain)), sb(std::move(sorting));
+  const std::int64_t moved_at_start = sb.diagnostics().rows_moved;  // by the sort at step 0
+  std::map<ParticleId, Vec3> start;
+  for (const auto& sp : specs) start[sp.id] = sp.position;
+  Deviation worst;
+  for (int k = 1; k <= 1000; ++k) {
+    sa.step();
+    sb.step();
+    if (k % 100 == 0) {
+      const Deviation d = compare(sa, sb, start);
+      worst.position = std::max(worst.position, d.position);
+      worst.velocity = std::max(worst.velocity, d.velocity);
+      worst.spin = std::max(worst.spin, d.spin);
+      worst.max_position = std::max(worst.max_position, d.max_position);
+      worst.max_velocity = std::max(worst.max_velocity, d.max_velocity);
+      worst.max_spin = std::max(worst.max_spin, d.max_spin);
+    }
+  }
+  const StepDiagnostics& sorted = sb.diagnostics();
+  std::cout << "[sorting] " << sorted.sorts << " sorts (step 0 included), " << sorted.rows_moved
+            << " row changes; worst rel deviation rms (particle) position " << worst.position << " ("
+            << worst.max_position << "), velocity " << worst.velocity << " (" << worst.max_velocity << "), spin "
+            << worst.spin << " (" << worst.max_spin << ")\n";
+  EXPECT_EQ(sa.diagnostics().sorts, 1);
+  EXPECT_EQ(sorted.sorts, 11);
+  EXPECT_GT(sorted.rows_moved - moved_at_start, 0);
+  EXPECT_NE(sa.state().particles.id, sb.state().particles.id) << "the sorts must have changed the storage order";
+  EXPECT_LT(worst.position, 1e-9);
+  EXPECT_LT(worst.velocity, 1e-9);
+  EXPECT_LT(worst.spin, 1e-9);
+  EXPECT_LT(worst.max_position, 1e-8);
+  EXPECT_LT(worst.max_velocity, 1e-8);
+  EXPECT_LT(worst.max_spin, 1e-8);
+}
+
 // The OpenMP split must not matter either: every pair is evaluated by one thread and every
 // particle gathers its pair forces in a fixed order, so one, two and three threads give
 // bit-identical trajectories. Only 50 steps: on a machine whose cores are busy with other
@@ -148,14 +195,21 @@ TEST(PhysicsPermutation, ShuffledStorageOrderGivesSameTrajectory) {
 // (OMP_WAIT_POLICY=passive avoids that), and bit-identity does not need a long run.
 namespace {
 
-Particles run_packing(long threads, int steps) {
+// sort_every, drift: sorts as neighbor.sort_every, and a velocity added to every sphere (the
+// packing barely moves otherwise, and keeps its rows through any sort).
+Particles run_packing(long threads, int steps, long sort_every = 0, const Vec3& drift = Vec3::Zero(),
+                      std::int64_t* rows_moved = nullptr) {
   const int n = 4;
   const double a = 0.92, L = n * a * std::sqrt(2.0);
   const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.5, 1.0, 5);
   State s = frictional_packing(specs, identity_order(specs.size()), L);
   s.config.threads = threads;
+  s.config.neighbor.sort_every = sort_every;
+  for (Vec3& v : s.particles.velocity) v += drift;
   Simulation sim(std::move(s));
+  const std::int64_t moved_at_start = sim.diagnostics().rows_moved;  // by the sort at step 0
   sim.run(steps);
+  if (rows_moved) *rows_moved = sim.diagnostics().rows_moved - moved_at_start;
   return sim.state().particles;
 }
 
@@ -178,6 +232,22 @@ TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectory) {
             << differing3 << " (3 threads) particles differ from 1 thread\n";
   EXPECT_EQ(differing, 0u);
   EXPECT_EQ(differing3, 0u);
+}
+
+// And with the storage sorted every 10 steps, which the team does serially between a drift and
+// a force pass: the rows, their blocks and the list change under the team, not the bits. The
+// packing drifts through the box, so that the sorts give its spheres other rows.
+TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectoryAcrossSorts) {
+  const Vec3 drift(100.0, 60.0, 30.0);
+  std::int64_t moved = 0;
+  const Particles one = run_packing(1, 50, 10, drift, &moved), two = run_packing(2, 50, 10, drift),
+                  three = run_packing(3, 50, 10, drift);
+  EXPECT_GT(moved, 0) << "the sorts must put particles in other rows";
+  EXPECT_NE(one.id, run_packing(1, 50, 0, drift).id) << "the sorts must change the storage order";
+  EXPECT_EQ(one.id, two.id);
+  EXPECT_EQ(one.id, three.id);
+  EXPECT_EQ(count_differing(one, two), 0u);
+  EXPECT_EQ(count_differing(one, three), 0u);
 }
 
 // The sums a run samples between steps (energy budget, touching pairs) add their terms in

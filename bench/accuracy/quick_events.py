@@ -84,12 +84,15 @@ def compare(s, ref, band):
 
 
 def identical(a, b):
-    """(bit-identical?, largest position difference) of two end states."""
+    """(bit-identical?, largest position difference) of two end states. The position difference
+    matches particles by id: two runs that differ at round-off may store them in other orders
+    (the engine re-sorts its storage by position every neighbor.sort_every steps)."""
     fa, fb = h5py.File(a), h5py.File(b)
-    names = ["particles/all/" + n + "/value" for n in ("position", "velocity", "angular_velocity", "force")]
+    names = ["particles/all/id"] + ["particles/all/" + n + "/value" for n in ("position", "velocity", "angular_velocity", "force")]
     names += ["gouge/contacts/ids", "gouge/contacts/spring"]
     same = all(fa[n].shape == fb[n].shape and np.array_equal(fa[n][...], fb[n][...]) for n in names)
-    dx = np.abs(fa[names[0]][...] - fb[names[0]][...]).max()
+    by_id = lambda f: f[names[1]][...][..., np.argsort(f[names[0]][...]), :]
+    dx = np.abs(by_id(fa) - by_id(fb)).max()
     return same, float(dx)
 
 

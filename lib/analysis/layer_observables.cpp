@@ -62,11 +62,9 @@ std::vector<double> LayerSample::values() const {
 }
 
 LayerProbe::LayerProbe(const State& s, const GougeSceneSettings& scene, const LayerLoadSettings& load)
-    : scene_(scene), load_(load), gouge_(group_members(s.particles, groups::kGouge)) {
+    : scene_(scene), load_(load), gouge_(group_rows(s.particles, groups::kGouge)) {
   const Particles& p = s.particles;
-  is_gouge_.assign(p.size(), 0);
-  for (Index i : gouge_) {
-    is_gouge_[i] = 1;
+  for (Index i : gouge_.rows_in_id_order(p)) {
     const double r = p.radius[i];
     gouge_volume_ += 4.0 / 3.0 * M_PI * r * r * r;
     gouge_mass_ += p.mass[i];
@@ -77,9 +75,11 @@ LayerProbe::LayerProbe(const State& s, const GougeSceneSettings& scene, const La
 }
 
 double LayerProbe::coordination(const Simulation& sim) const {
+  // By group, at the current rows (the engine may have re-sorted them since the last sample).
+  const std::vector<std::uint8_t> is_gouge = group_mask(sim.state().particles, {groups::kGouge});
   long ends = 0;
-  for (const ContactSample& c : gouge_contacts(sim, is_gouge_, ContactDetail::topology))
-    ends += is_gouge_[c.i] + is_gouge_[c.j];
+  for (const ContactSample& c : gouge_contacts(sim, is_gouge, ContactDetail::topology))
+    ends += is_gouge[c.i] + is_gouge[c.j];
   return static_cast<double>(ends) / gouge_.size();
 }
 
@@ -89,7 +89,7 @@ double LayerProbe::core_packing_fraction(const State& s, const LayerGeometry& g)
   const double hi = g.driver_face_y - scene_.block_radius - margin;
   if (hi <= lo) return 0.0;
   double solid = 0.0;
-  for (Index i : gouge_) {
+  for (Index i : gouge_.rows(s.particles)) {
     const double r = s.particles.radius[i], y = s.particles.position[i][1];
     // Volume of the sphere between the planes: integral of pi (r^2 - (z - y)^2) dz.
     const double a = std::max(lo, y - r) - y, b = std::min(hi, y + r) - y;
@@ -114,7 +114,7 @@ LayerSample LayerProbe::sample(const Simulation& sim, const ShearDrive& drive, d
   out.packing_fraction = gouge_volume_ / (area * out.thickness);
   out.core_packing_fraction = core_packing_fraction(s, geometry);
   double ke = 0.0;
-  for (Index i : gouge_) ke += 0.5 * s.particles.mass[i] * s.particles.velocity[i].squaredNorm();
+  for (Index i : gouge_.rows(s.particles)) ke += 0.5 * s.particles.mass[i] * s.particles.velocity[i].squaredNorm();
   out.gouge_ke = ke;
   out.coordination = coordination(sim);
   // Inertia number I = (V / h) d sqrt(rho_s / sigma_n) (GDR MiDi, Eur. Phys. J. E 14 (2004) 341);

@@ -59,8 +59,7 @@ class LayerProbe {
  private:
   GougeSceneSettings scene_;
   LayerLoadSettings load_;
-  std::vector<Index> gouge_;
-  std::vector<std::uint8_t> is_gouge_;
+  TrackedRows gouge_;
   double gouge_volume_ = 0, gouge_mass_ = 0, mean_diameter_ = 0, particle_density_ = 0;
 };
 

@@ -50,6 +50,10 @@ void SimConfig::register_keys(ConfigSchema& s) {
         "accept a dt above the safety fraction (for stress tests)");
   s.add("neighbor.skin", &neighbor.skin, "Verlet list skin distance", Range::positive());
   s.add("neighbor.sort", &neighbor.sort, "reorder particles in cell order when a run starts at step 0");
+  s.add("neighbor.sort_every", &neighbor.sort_every,
+        "with neighbor.sort, reorder them again (and rebuild the list) at every step that is a multiple of this; "
+        "0 = at step 0 only. The order of the force sums follows the storage, so results change at round-off",
+        Range{0, 1e12});
   s.add("damping.viscous", &damping.viscous, "background viscous damping rate nu (1/t0)",
         Range::non_negative());
   s.add("damping.groups", &damping.groups,

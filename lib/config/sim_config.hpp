@@ -33,6 +33,9 @@ struct TimeSettings {
 struct NeighborSettings {
   double skin = 0.1;  // Verlet skin (length); rebuild when a particle moved skin/2
   bool sort = true;   // store particles in cell order when a run starts at step 0
+  // And again at every step that is a multiple of this (0: never again): shearing mixes the
+  // storage order, and partners far apart in memory miss the cache.
+  long sort_every = 1000;
 };
 
 struct DampingSettings {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/storage_order.hpp"
+
 namespace gouge {
 
 Index Particles::add(ParticleId pid, int group_index, double r, double m, const Vec3& x,
@@ -37,15 +39,6 @@ void Particles::resize(std::size_t n) {
   orientation.resize(n, Quat::Identity());
   image.resize(n, Vec3i::Zero());
 }
-
-namespace {
-template <class T>
-void apply_order(std::vector<T>& v, const std::vector<Index>& order) {
-  std::vector<T> out(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
-  v.swap(out);
-}
-}  // namespace
 
 void Particles::permute(const std::vector<Index>& order) {
   apply_order(id, order);

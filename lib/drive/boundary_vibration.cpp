@@ -56,13 +56,14 @@ BoundaryVibration::BoundaryVibration(const VibrationSettings& settings, const St
     : settings_(settings),
       axis_(settings.axis()),
       envelope_(settings.envelope_kind()),
-      members_(group_members(state.particles, settings.group)),
+      members_(group_rows(state.particles, settings.group)),
+      rest_(members_.size()),
       start_(settings.start >= 0.0 ? settings.start : default_start) {
-  for (Index i : members_) {
-    if (!state.particles.is_kinematic(i))
+  const std::vector<Index>& rows = members_.rows(state.particles);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (!state.particles.is_kinematic(rows[k]))
       throw Error("vibration group '" + settings.group + "' holds particles that are not kinematic");
-    rest_.push_back(unwrapped(state, i));
-    member_ids_.push_back(state.particles.id[i]);
+    rest_[members_.slots()[k]] = unwrapped(state, rows[k]);
   }
 }
 
@@ -84,20 +85,22 @@ void BoundaryVibration::before_step(Simulation& sim) {
   // The step moves a kinematic particle by dt * v; the chord velocity lands it on the target
   // to round-off, and the error does not accumulate because every step aims at the formula.
   const double u = displacement_at(s.time + dt);
-  for (std::size_t k = 0; k < members_.size(); ++k) {
-    Vec3& v = s.particles.velocity[members_[k]];
+  const std::vector<Index>& rows = members_.rows(s.particles);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    Vec3& v = s.particles.velocity[rows[k]];
     v.setZero();
-    v[axis_] = (rest_[k] + u - unwrapped(s, members_[k])) / dt;
+    v[axis_] = (rest_[members_.slots()[k]] + u - unwrapped(s, rows[k])) / dt;
   }
 }
 
 double BoundaryVibration::amplitude_limit(const State& s) const {
   const Particles& p = s.particles;
   std::vector<std::uint8_t> member(p.size(), 0);
-  for (Index i : members_) member[i] = 1;
+  const std::vector<Index>& rows = members_.rows(p);
+  for (Index i : rows) member[i] = 1;
   double limit = std::numeric_limits<double>::infinity();
   // A rigid shift of the row by A along the axis changes a pair distance by at most A.
-  for (Index i : members_)
+  for (Index i : rows)
     for (std::size_t j = 0; j < p.size(); ++j) {
       if (member[j]) continue;
       const double reach = p.radius[i] + p.radius[j];
@@ -119,7 +122,8 @@ void BoundaryVibration::write(const h5::File& f) const {
   h5::set_attr(f, kGroup, "envelope", settings_.envelope);
   h5::set_attr(f, kGroup, "taper", settings_.taper);
   h5::set_attr(f, kGroup, "group", settings_.group);
-  h5::write(f, std::string(kGroup) + "/particle_id", member_ids_, {{member_ids_.size()}});
+  const std::vector<ParticleId>& ids = members_.ids();
+  h5::write(f, std::string(kGroup) + "/particle_id", std::vector<std::int64_t>(ids.begin(), ids.end()), {{ids.size()}});
   h5::write(f, std::string(kGroup) + "/rest_position", rest_, {{rest_.size()}});
 }
 
@@ -137,9 +141,19 @@ void BoundaryVibration::read(const h5::File& f) {
       text("group") != settings_.group)
     throw Error(f.path() + ": its vibration has another direction, envelope or group");
   start_ = h5::attr_double(f, kGroup, "start");
+  // Matched by id: the file lists them in id order, or (older files) in the order of the rows
+  // at the vibration's start.
   const auto ids = h5::read_ints(f, std::string(kGroup) + "/particle_id", {members_.size()});
-  if (ids != member_ids_) throw Error(f.path() + ": its vibrated row holds other particles");
-  rest_ = h5::read_doubles(f, std::string(kGroup) + "/rest_position", {members_.size()});
+  const auto rest = h5::read_doubles(f, std::string(kGroup) + "/rest_position", {members_.size()});
+  std::map<ParticleId, double> rest_of;
+  for (std::size_t k = 0; k < ids.size(); ++k) rest_of[ids[k]] = rest[k];
+  const std::vector<ParticleId>& mine = members_.ids();
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const auto it = rest_of.find(mine[k]);
+    if (it == rest_of.end() || rest_of.size() != mine.size())
+      throw Error(f.path() + ": its vibrated row holds other particles");
+    rest_[k] = it->second;
+  }
 }
 
 }  // namespace gouge

@@ -46,7 +46,7 @@ class BoundaryVibration : public Controller {
   double displacement_at(double t) const;  // u(t)
   double start_time() const { return start_; }
   double end_time() const { return start_ + settings_.duration; }
-  const std::vector<Index>& members() const { return members_; }
+  const std::vector<Index>& members(const Particles& p) const { return members_.rows(p); }
   const VibrationSettings& settings() const { return settings_; }
   // Largest amplitude for which the row, moved by A along its axis, brings no pair with the
   // rest of the scene closer than the overlap guard allows (guard.max_overlap of the smaller radius).
@@ -57,9 +57,8 @@ class BoundaryVibration : public Controller {
   VibrationSettings settings_;
   int axis_;
   Envelope envelope_;
-  std::vector<Index> members_;
-  std::vector<double> rest_;  // unwrapped coordinate along the axis, per member
-  std::vector<std::int64_t> member_ids_;
+  TrackedRows members_;
+  std::vector<double> rest_;  // unwrapped coordinate along the axis, per member in id order (members_.ids())
   double start_ = 0.0;
 };
 

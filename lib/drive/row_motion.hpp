@@ -20,12 +20,12 @@ class RowMotion : public Controller {
   std::unique_ptr<CheckpointPart> clone() const override { return std::make_unique<RowMotion>(*this); }
 
   void set_profile(Profile profile, double start_time);
-  const std::vector<Index>& members() const { return members_; }
+  const std::vector<Index>& members(const Particles& p) const { return members_.rows(p); }
   Vec3 total_force(const State& s) const;  // on the group, from the last force pass
   Vec3 displacement() const { return displacement_; }
 
  private:
-  std::vector<Index> members_;
+  TrackedRows members_;
   Profile profile_;
   double start_ = 0.0;
   Vec3 displacement_ = Vec3::Zero();

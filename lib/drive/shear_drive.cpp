@@ -42,8 +42,8 @@ ShearDrive::Mode parse_mode(const std::string& mode) {
 }  // namespace
 
 ShearDrive::ShearDrive(const DriveSettings& settings, const State& state)
-    : settings_(settings), mode_(parse_mode(settings.mode)), members_(group_members(state.particles, settings.group)) {
-  for (Index i : members_) {
+    : settings_(settings), mode_(parse_mode(settings.mode)), members_(group_rows(state.particles, settings.group)) {
+  for (Index i : members_.rows_in_id_order(state.particles)) {
     if (!state.particles.is_kinematic(i))
       throw Error("drive group '" + settings.group + "' holds particles that are not kinematic");
     row_mass_ += state.particles.mass[i];
@@ -54,7 +54,7 @@ ShearDrive::ShearDrive(const DriveSettings& settings, const State& state)
 
 void ShearDrive::measure(const State& s) {
   Vec3 f = Vec3::Zero();
-  for (Index i : members_) f += s.particles.force[i];
+  for (Index i : members_.rows(s.particles)) f += s.particles.force[i];
   normal_stress_ = f[1] / area_;
   shear_stress_ = -f[0] / area_;
 }
@@ -88,7 +88,7 @@ void ShearDrive::before_step(Simulation& sim) {
     vy = std::clamp(vy, -settings_.servo_max_speed, settings_.servo_max_speed);
     if (approaching) vy = -settings_.approach_speed;
   }
-  for (Index i : members_) s.particles.velocity[i] = Vec3(vx, vy, 0.0);
+  for (Index i : members_.rows(s.particles)) s.particles.velocity[i] = Vec3(vx, vy, 0.0);
   displacement_ += vx * dt;
 }
 

@@ -46,7 +46,7 @@ class ShearDrive : public Controller {
   double shear_stress() const { return shear_stress_; }
   double displacement() const { return displacement_; }  // travel of the driven row in X
   double area() const { return area_; }
-  const std::vector<Index>& members() const { return members_; }
+  const std::vector<Index>& members(const Particles& p) const { return members_.rows(p); }
   double shear_velocity() const { return mode_ == Mode::off ? 0.0 : settings_.velocity; }
   // The normal stress the servo holds; 0 without a servo.
   double target_normal_stress() const { return settings_.servo ? settings_.normal_stress : 0.0; }
@@ -55,7 +55,7 @@ class ShearDrive : public Controller {
   void measure(const State& s);
   DriveSettings settings_;
   Mode mode_;  // settings_.mode, parsed once: before_step runs every step
-  std::vector<Index> members_;
+  TrackedRows members_;
   double area_ = 1.0, row_mass_ = 0.0;
   double normal_stress_ = 0.0, shear_stress_ = 0.0;
   // Checkpointed state.

@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "core/small_angle.hpp"
+#include "core/storage_order.hpp"
 #include "engine/contact_kernel.hpp"
 
 namespace gouge {
@@ -142,7 +143,7 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   Particles& p = s_.particles;
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i) s_.box.wrap_fully(p.position[i], p.image[i]);
-  if (s_.step == 0 && s_.config.neighbor.sort) sort_spatially();
+  if (s_.step == 0 && s_.config.neighbor.sort) reorder(cell_order());
   inv_mass_.resize(n);
   for (std::size_t i = 0; i < n; ++i) inv_mass_[i] = p.is_kinematic(i) ? 0.0 : 1.0 / p.mass[i];
 
@@ -174,8 +175,13 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   s_.forces_valid = true;
 }
 
-void Simulation::sort_spatially() {
-  Particles& p = s_.particles;
+bool Simulation::sort_due() const {
+  const NeighborSettings& n = s_.config.neighbor;
+  return n.sort && n.sort_every > 0 && s_.step % n.sort_every == 0;
+}
+
+std::vector<Index> Simulation::cell_order() const {
+  const Particles& p = s_.particles;
   const std::size_t n = p.size();
   double rmax = 0.0;
   for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, p.radius[i]);
@@ -191,14 +197,42 @@ void Simulation::sort_spatially() {
   }
   std::vector<Index> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<Index>(i);
-  // Ties broken by id, so the order does not depend on how the input was stored.
   std::sort(order.begin(), order.end(), [&](Index a, Index b) {
     return key[a] != key[b] ? key[a] < key[b] : p.id[a] < p.id[b];
   });
-  std::vector<Index> new_of_old(n);
-  for (std::size_t k = 0; k < n; ++k) new_of_old[order[k]] = static_cast<Index>(k);
+  return order;
+}
+
+namespace {
+// A per-particle array in a new order; one the engine does not keep (empty) stays empty.
+template <class T>
+void reorder_kept(std::vector<T>& v, const std::vector<Index>& order) {
+  if (!v.empty()) apply_order(v, order);
+}
+}  // namespace
+
+// At step 0 this runs before the derived arrays exist; during a run it sits between the drift
+// and the force pass, where step_velocity_ is live, and build_neighbors() must follow.
+void Simulation::reorder(const std::vector<Index>& order) {
+  const std::vector<Index> new_of_old = inverse_order(order);
+  Particles& p = s_.particles;
   p.permute(order);
   s_.bonds.remap(new_of_old);
+  if (!inv_mass_.empty()) s_.bonds.select_active(p);
+  reorder_kept(inv_mass_, order);
+  reorder_kept(damped_, order);
+  // Permuted, not selected anew: select_rotating() reads the spins, which have moved on.
+  reorder_kept(advance_spin_, order);
+  reorder_kept(advance_orientation_, order);
+  if (!advance_orientation_.empty()) list_orientation_rows();
+  reorder_kept(velocity_kick_, order);
+  reorder_kept(spin_kick_, order);
+  reorder_kept(step_velocity_, order);
+  if (!position_radius_.empty()) copy_position_radius(0, static_cast<Index>(p.size()));
+  pairs_.renumber(new_of_old);
+  wall_contacts_.renumber(new_of_old);
+  ++diag_.sorts;
+  for (std::size_t k = 0; k < order.size(); ++k) diag_.rows_moved += order[k] != static_cast<Index>(k);
 }
 
 void Simulation::validate_scene() const {
@@ -240,8 +274,12 @@ void Simulation::select_rotating() {
                               (advance_spin_[i] || spinning || p.is_kinematic(k)) &&
                               (all_orientations || s_.bonds.has_bonds(k));
   }
+  list_orientation_rows();
+}
+
+void Simulation::list_orientation_rows() {
   orientation_rows_.clear();
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < advance_orientation_.size(); ++i)
     if (advance_orientation_[i]) orientation_rows_.push_back(static_cast<Index>(i));
 }
 
@@ -1004,8 +1042,13 @@ void Simulation::step() {
   }
   for (auto& w : s_.walls) w.point += dt * w.velocity;
 
-  // Rebuild only when some particle may have closed the skin unseen (DESIGN: half the skin).
-  const bool rebuild = !have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin;
+  // Rebuild only when some particle may have closed the skin unseen (DESIGN: half the skin),
+  // or after a sort. The sorts fall on steps fixed by the step number, not on rebuilds: a run
+  // restarted from a checkpoint rebuilds at other steps, and the force sums follow the storage.
+  const bool sorted = sort_due();
+  if (sorted) reorder(cell_order());
+  const bool rebuild =
+      sorted || !have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin;
   if (rebuild) build_neighbors();
 
   // Body forces join the contact and bond forces here, in the loop of the second kick (the

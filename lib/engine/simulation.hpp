@@ -58,6 +58,8 @@ struct ContactLoad {
 struct StepDiagnostics {
   double max_overlap_fraction = 0.0;  // largest overlap / smaller radius of the last step
   std::int64_t neighbor_builds = 0;
+  std::int64_t sorts = 0;             // storage sorts into cell order (at step 0 and every neighbor.sort_every)
+  std::int64_t rows_moved = 0;        // particles that changed rows in them, summed
 };
 
 class Simulation {
@@ -111,11 +113,18 @@ class Simulation {
       pass(0, 1);
   }
   void validate_scene() const;
-  // Storage in cell order (at step 0 only, so a restarted run keeps the order it had), so that
-  // neighbours sit close in memory.
-  void sort_spatially();
+  // Storage in cell order, so that neighbours sit close in memory: at step 0, and at every step
+  // that is a multiple of neighbor.sort_every (sort_due).
+  bool sort_due() const;
+  // The rows in cell order, ties by id: a function of the positions and ids alone, not of the
+  // order they are stored in, so a run and its restart from a checkpoint sort alike.
+  std::vector<Index> cell_order() const;
+  // Puts the particles in `order` (new row k holds old row order[k]), and with them every
+  // per-particle array of the engine, the bonds and the contact history.
+  void reorder(const std::vector<Index>& order);
   void choose_time_step();
   void select_rotating();
+  void list_orientation_rows();
   void build_neighbors();
   void restore_history();
   void prepare_kicks();

@@ -126,5 +126,38 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   position_at_build_ = p.position;
 }
 
+void PairList::renumber(const std::vector<Index>& new_of_old) {
+  const Index n = static_cast<Index>(new_of_old.size());
+  if (start.size() != static_cast<std::size_t>(n) + 1) return;  // never built
+  struct Kept {
+    Index i, j;
+    TangentialHistory history;
+    std::uint8_t touching;
+  };
+  std::vector<Kept> kept;
+  for (Index i = 0; i < n; ++i)
+    for (Index k = start[i]; k < start[i + 1]; ++k) {
+      const TangentialHistory& h = history[k];
+      if (!touching[k] && h.spring.squaredNorm() == 0.0 && !h.sliding) continue;  // as a fresh pair
+      const Index a = new_of_old[i], b = new_of_old[partner[k]];
+      // The spring is the displacement of j relative to i: a pair whose ends swap negates it.
+      Kept c{std::min(a, b), std::max(a, b), h, touching[k]};
+      if (a > b) c.history.spring = -h.spring;
+      kept.push_back(c);
+    }
+  std::sort(kept.begin(), kept.end(), [](const Kept& x, const Kept& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
+  start.assign(n + 1, 0);
+  for (const Kept& c : kept) ++start[c.i + 1];
+  for (Index i = 0; i < n; ++i) start[i + 1] += start[i];
+  partner.resize(kept.size());
+  history.resize(kept.size());
+  touching.resize(kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    partner[k] = kept[k].j;
+    history[k] = kept[k].history;
+    touching[k] = kept[k].touching;
+  }
+}
+
 
 }  // namespace gouge

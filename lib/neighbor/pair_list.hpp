@@ -24,6 +24,12 @@ class PairList {
   void build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads = 1,
              const TeamRun& on_team = {});
 
+  // After the particles were re-sorted (old row i now at new_of_old[i]): the pairs that carry a
+  // history (touching, or with a spring or sliding flag), under their new rows with i < j and
+  // partners ascending, so that the next build() carries their history as after any move. Only
+  // the next build() may follow: the other arrays are left for it to make.
+  void renumber(const std::vector<Index>& new_of_old);
+
   // Positions at the last build: the caller rebuilds when the largest displacement since
   // (plus wall travel) exceeds half the skin, the only way a pair can come into contact unseen.
   const std::vector<Vec3>& reference_positions() const { return position_at_build_; }

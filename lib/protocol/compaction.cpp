@@ -42,8 +42,7 @@ CompactedLayer compact_layer(BuiltScene built, const SimConfig& config, const Go
   packing.approach_speed = c.approach_speed;
   ShearDrive servo(packing, sim.state());
   LayerProbe probe(sim.state(), scene);
-  const std::vector<Index> gouge = group_members(sim.state().particles, groups::kGouge);
-  if (gouge.empty()) throw Error("the scene has no gouge spheres to compact");
+  const TrackedRows gouge = group_rows(sim.state().particles, groups::kGouge);
 
   const std::int64_t check = steps_of(c.check_every, sim.dt(), "pack.check_every");
   const std::int64_t last = steps_for(c.max_duration, sim.dt(), "pack.max_duration");
@@ -58,7 +57,8 @@ CompactedLayer compact_layer(BuiltScene built, const SimConfig& config, const Go
     sim.step();
     if ((k + 1) % check) continue;
     double v2 = 0.0;
-    for (Index i : gouge) v2 += sim.state().particles.velocity[i].squaredNorm();
+    const Particles& p = sim.state().particles;
+    for (Index i : gouge.rows(p)) v2 += p.velocity[i].squaredNorm();
     rms_speed = std::sqrt(v2 / gouge.size());
     error = std::abs(servo.normal_stress() - drive.normal_stress) / drive.normal_stress;
     calm_checks = (error < c.stress_tolerance && rms_speed < c.speed_tolerance) ? calm_checks + 1 : 0;
@@ -78,7 +78,7 @@ CompactedLayer compact_layer(BuiltScene built, const SimConfig& config, const Go
   out.state = sim.snapshot();
   out.state.step = 0;  // shearing starts its own clock
   out.state.time = 0.0;
-  for (Index i : servo.members()) out.state.particles.velocity[i] = Vec3::Zero();
+  for (Index i : servo.members(out.state.particles)) out.state.particles.velocity[i] = Vec3::Zero();
   // The stored physics is the user's, not the compaction's damping and friction.
   out.state.config = config;
   return out;

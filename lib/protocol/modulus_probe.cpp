@@ -75,20 +75,22 @@ void ModulusProbeSettings::check(double dt) const {
 
 namespace {
 
-// The layer's measuring instruments, fixed at the start of the probe.
+// The layer's measuring instruments, fixed at the start of the probe. The probe's steps may
+// re-sort the storage (neighbor.sort_every): the gouge is found by group and the face rows by
+// id at each use.
 struct Instruments {
-  std::vector<std::uint8_t> gouge;
   double gouge_mass = 0.0;
-  std::vector<Index> substrate_face, driver_face;  // face-row lattice spheres of each block
+  TrackedRows substrate_face, driver_face;  // face-row lattice spheres of each block
   GougeSceneSettings scene;
 
+  std::vector<std::uint8_t> gouge(const Simulation& sim) const { return group_mask(sim.state().particles, {groups::kGouge}); }
   double area(const Simulation& sim) const { return sim.state().box.edges[0] * sim.state().box.edges[2]; }
   double thickness(const Simulation& sim) const { return measure_faces(sim.state(), scene).thickness; }
-  Mat3 stress(const Simulation& sim, double h) const { return contact_moment(sim, gouge) / (area(sim) * h); }
+  Mat3 stress(const Simulation& sim, double h) const { return contact_moment(sim, gouge(sim)) / (area(sim) * h); }
 
   ContactForceMeans force_means(const Simulation& sim) const {
     ContactForceMeans m;
-    for (const ContactSample& c : gouge_contacts(sim, gouge, ContactDetail::forces)) {
+    for (const ContactSample& c : gouge_contacts(sim, gouge(sim), ContactDetail::forces)) {
       m.fn += c.fn;
       m.ft += c.ft.norm();
       ++m.contacts;
@@ -105,27 +107,37 @@ Instruments instruments(const State& s, const GougeSceneSettings& scene) {
   Instruments in;
   in.scene = scene;
   const Particles& p = s.particles;
-  in.gouge.assign(p.size(), 0);
-  for (Index i : group_members(p, groups::kGouge)) {
-    in.gouge[i] = 1;
-    in.gouge_mass += p.mass[i];
-  }
+  for (Index i : group_members(p, groups::kGouge)) in.gouge_mass += p.mass[i];
   // The same rows measure_faces() averages: in contact search, exactly the lattice radius.
   const int g_sub = p.find_group(groups::kSubstrate), g_drv = p.find_group(groups::kDriver);
+  std::vector<Index> substrate_face, driver_face;
   for (Index i = 0; i < static_cast<Index>(p.size()); ++i) {
     if ((p.flags[i] & kBondOnly) || p.radius[i] != scene.block_radius) continue;
-    if (p.group[i] == g_sub) in.substrate_face.push_back(i);
-    if (p.group[i] == g_drv) in.driver_face.push_back(i);
+    if (p.group[i] == g_sub) substrate_face.push_back(i);
+    if (p.group[i] == g_drv) driver_face.push_back(i);
   }
-  if (in.substrate_face.empty() || in.driver_face.empty()) throw Error("cannot find the block face rows");
+  if (substrate_face.empty() || driver_face.empty()) throw Error("cannot find the block face rows");
+  in.substrate_face = TrackedRows(p, substrate_face);
+  in.driver_face = TrackedRows(p, driver_face);
   return in;
 }
 
-// Mean X displacement of a row since `start` (minimum image: the rows cross X periodically).
-double mean_dx(const State& s, const std::vector<Index>& row, const std::vector<Vec3>& start) {
+// The positions of a row's spheres, in the order of its ids.
+std::vector<Vec3> positions_by_id(const State& s, const TrackedRows& row) {
+  const std::vector<Index>& rows = row.rows(s.particles);
+  std::vector<Vec3> out(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) out[row.slots()[k]] = s.particles.position[rows[k]];
+  return out;
+}
+
+// Mean X displacement of a row since `start` (positions_by_id; minimum image: the rows cross X
+// periodically).
+double mean_dx(const State& s, const TrackedRows& row, const std::vector<Vec3>& start) {
+  const std::vector<Index>& rows = row.rows(s.particles);
   double sum = 0.0;
-  for (std::size_t k = 0; k < row.size(); ++k) sum += s.box.min_image(s.particles.position[row[k]] - start[k])[0];
-  return sum / row.size();
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    sum += s.box.min_image(s.particles.position[rows[k]] - start[row.slots()[k]])[0];
+  return sum / rows.size();
 }
 
 struct Stepper {
@@ -184,9 +196,7 @@ ProbeCurve shear_cycle(Simulation sim, double gamma, const ModulusProbeSettings&
     const double k = std::round(elapsed / dt);  // elapsed is a whole number of steps
     return Vec3((u((k + 1) * dt) - u(k * dt)) / dt, 0.0, 0.0);
   });
-  std::vector<Vec3> sub0, drv0;
-  for (Index i : in.substrate_face) sub0.push_back(st.particles.position[i]);
-  for (Index i : in.driver_face) drv0.push_back(st.particles.position[i]);
+  const std::vector<Vec3> sub0 = positions_by_id(st, in.substrate_face), drv0 = positions_by_id(st, in.driver_face);
   ProbeCurve c;
   auto record = [&] {
     const Mat3 sigma = in.stress(sim, h);

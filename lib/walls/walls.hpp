@@ -31,6 +31,11 @@ struct WallContacts {
   std::size_t size() const { return wall.size(); }
   // Particles closer than radius + skin to a wall become candidates; history carries over.
   void build(const std::vector<PlaneWall>& walls, const Particles& p, double skin);
+  // After the particles were re-sorted (old row i now at new_of_old[i]); build() must follow,
+  // which lists the contacts in the new row order.
+  void renumber(const std::vector<Index>& new_of_old) {
+    for (Index& i : particle) i = new_of_old[i];
+  }
 };
 
 }  // namespace gouge

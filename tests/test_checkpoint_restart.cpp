@@ -18,6 +18,7 @@
 
 #include "config/schema.hpp"
 #include "core/error.hpp"
+#include "core/storage_order.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
 
@@ -388,6 +389,31 @@ TEST(CheckpointRestart, StraightRunEqualsRestartAcrossSorts) {
   write_checkpoint(dir / "straight.h5", straight_end, parameters_of(start.config), test_provenance());
   write_checkpoint(dir / "restarted.h5", restarted.snapshot(), parameters_of(start.config), test_provenance());
   EXPECT_TRUE(file_bytes(dir / "straight.h5") == file_bytes(dir / "restarted.h5"));
+}
+
+// The sort key is the cell and then the id, never the row: a state stored in another order (as
+// any file may be, docs/checkpoint-format.md) and continued one step before a sort is sorted
+// into the same order, and from then on the two runs agree bit for bit (the step before the
+// sort is a drift, particle by particle, from the forces stored with the state).
+TEST(CheckpointRestart, SortsDoNotDependOnTheStoredOrder) {
+  State start = settled_packing();
+  start.config.neighbor.sort_every = 300;
+  Simulation lead(start);
+  lead.run(199);  // to step 4199: the next step sorts
+  const State before = lead.snapshot();
+  State shuffled = before;
+  std::vector<Index> order(shuffled.particles.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<Index>(k);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(5));
+  shuffled.particles.permute(order);
+  shuffled.bonds.remap(inverse_order(order));
+  Simulation a(before), b(std::move(shuffled));
+  ASSERT_NE(a.state().particles.id, b.state().particles.id);
+  a.run(301);
+  b.run(301);
+  EXPECT_EQ(a.diagnostics().sorts, 2);  // at 4200 and 4500
+  EXPECT_EQ(b.diagnostics().sorts, 2);
+  expect_identical(b.snapshot(), a.snapshot());
 }
 
 // Dropping the sliding flags at the checkpoint must change the continued run: the test above

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "core/error.hpp"
 #include "drive/boundary_vibration.hpp"
@@ -74,8 +75,9 @@ TEST_P(RowFollowsFormula, EveryStepToRoundOff) {
   v.start = t_v;
   BoundaryVibration shaker(v, sim.state(), 0.0);
   const int a = v.axis();
-  std::vector<Vec3> rest;
-  for (Index i : shaker.members(sim.state().particles)) rest.push_back(sim.state().particles.position[i]);
+  // By id: the engine may sort its storage during the run (neighbor.sort_every).
+  std::map<ParticleId, Vec3> rest;
+  for (Index i : shaker.members(sim.state().particles)) rest[sim.state().particles.id[i]] = sim.state().particles.position[i];
   const std::int64_t steps = std::llround((5 * sim.dt() + v.duration) / sim.dt()) + 20;
   double worst = 0, largest = 0;
   int moved_steps = 0;
@@ -89,15 +91,14 @@ TEST_P(RowFollowsFormula, EveryStepToRoundOff) {
                                     std::sin(2 * kPi * v.frequency * (t - t_v))
                               : 0.0;
     EXPECT_EQ(shaker.displacement_at(t), expect);
-    for (std::size_t m = 0; m < shaker.members(sim.state().particles).size(); ++m) {
-      const Index i = shaker.members(sim.state().particles)[m];
-      const double rest_a = rest[m][a];
-      const double u = unwrapped(sim.state(), i, a) - rest_a;
+    for (Index i : shaker.members(sim.state().particles)) {
+      const Vec3& x0 = rest.at(sim.state().particles.id[i]);
+      const double u = unwrapped(sim.state(), i, a) - x0[a];
       worst = std::max(worst, std::abs(u - expect));
       largest = std::max(largest, std::abs(u));
       for (int b = 0; b < 3; ++b)
         if (b != a) {
-          EXPECT_EQ(sim.state().particles.position[i][b], rest[m][b]) << "off-axis motion";
+          EXPECT_EQ(sim.state().particles.position[i][b], x0[b]) << "off-axis motion";
         }
     }
     if (std::abs(expect) > 0) ++moved_steps;
@@ -106,9 +107,8 @@ TEST_P(RowFollowsFormula, EveryStepToRoundOff) {
   EXPECT_GT(largest, 0.5 * v.amplitude) << "the row must swing by about A";
   EXPECT_LT(worst, 1e-14) << "positions follow the formula to round-off";
   // At rest again: back where it started, and no velocity left.
-  for (std::size_t m = 0; m < shaker.members(sim.state().particles).size(); ++m) {
-    const Index i = shaker.members(sim.state().particles)[m];
-    EXPECT_NEAR(unwrapped(sim.state(), i, a), rest[m][a], 1e-14);
+  for (Index i : shaker.members(sim.state().particles)) {
+    EXPECT_NEAR(unwrapped(sim.state(), i, a), rest.at(sim.state().particles.id[i])[a], 1e-14);
     shaker.before_step(sim);
     EXPECT_EQ(sim.state().particles.velocity[i].norm(), 0.0);
   }

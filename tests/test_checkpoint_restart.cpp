@@ -340,14 +340,34 @@ void run_recording_sorts(Simulation& sim, int steps, SortLog& log) {
   }
 }
 
-// The same with the storage sorted every 300 steps (4200, 4500, ..., 6000): the checkpoint at
-// 5000 lies between sorts, so the restarted run must sort at the straight run's steps, by a
-// key that does not depend on how it stored its particles, with the contact history, the
-// bonds and the velocities at the step carried along, whatever its list rebuilds did.
+// The settled packing sorted every 300 steps (4200, 4500, ...), with per-particle settings that
+// differ from row to row: orientations integrated only for the bonded block, every fifth grain
+// held without spin, background damping on the grains alone. A sort that left one of the
+// engine's per-particle arrays behind would hand some sphere another's.
+State sorting_packing() {
+  State s = settled_packing();
+  s.config.neighbor.sort_every = 300;
+  s.config.orientations = "bonded";
+  s.config.damping.viscous = 0.5;
+  s.config.damping.groups = "grains";
+  const int grains = s.particles.find_group("grains");
+  int k = 0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    if (s.particles.group[i] == grains && k++ % 5 == 0) {
+      s.particles.flags[i] |= kFixedOrientation;
+      s.particles.angular_velocity[i] = Vec3::Zero();
+    }
+  return s;
+}
+
+// The checkpoint at 5000 lies between sorts: the restarted run must sort at the straight run's
+// steps, by a key that does not depend on how it stored its particles, with the contact
+// history, the bonds and the velocities at the step carried along, whatever its list
+// rebuilds did. (The restarted run derives its per-particle arrays afresh at the load, the
+// straight run carries them through the sorts.)
 TEST(CheckpointRestart, StraightRunEqualsRestartAcrossSorts) {
   TempDir dir;
-  State start = settled_packing();
-  start.config.neighbor.sort_every = 300;
+  const State start = sorting_packing();
   ASSERT_EQ(start.step, 4000);
 
   Simulation straight(start);
@@ -396,9 +416,7 @@ TEST(CheckpointRestart, StraightRunEqualsRestartAcrossSorts) {
 // into the same order, and from then on the two runs agree bit for bit (the step before the
 // sort is a drift, particle by particle, from the forces stored with the state).
 TEST(CheckpointRestart, SortsDoNotDependOnTheStoredOrder) {
-  State start = settled_packing();
-  start.config.neighbor.sort_every = 300;
-  Simulation lead(start);
+  Simulation lead(sorting_packing());
   lead.run(199);  // to step 4199: the next step sorts
   const State before = lead.snapshot();
   State shuffled = before;

@@ -196,9 +196,11 @@ TEST(PhysicsPermutation, SortingDuringTheRunGivesSameTrajectory) {
 namespace {
 
 // sort_every, drift: sorts as neighbor.sort_every, and a velocity added to every sphere (the
-// packing barely moves otherwise, and keeps its rows through any sort).
+// packing barely moves otherwise, and keeps its rows through any sort); bonded: a bond joins
+// the first two spheres of every other lattice cell (on a team of more than one thread, each
+// sphere gathers its bond loads through lists of its rows).
 Particles run_packing(long threads, int steps, long sort_every = 0, const Vec3& drift = Vec3::Zero(),
-                      std::int64_t* rows_moved = nullptr) {
+                      std::int64_t* rows_moved = nullptr, bool bonded = false) {
   const int n = 4;
   const double a = 0.92, L = n * a * std::sqrt(2.0);
   const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.5, 1.0, 5);
@@ -206,6 +208,9 @@ Particles run_packing(long threads, int steps, long sort_every = 0, const Vec3& 
   s.config.threads = threads;
   s.config.neighbor.sort_every = sort_every;
   for (Vec3& v : s.particles.velocity) v += drift;
+  const Particles& p = s.particles;
+  for (std::size_t k = 0; bonded && k + 1 < p.size(); k += 8)
+    s.bonds.add(static_cast<Index>(k), static_cast<Index>(k + 1), p.position[k + 1] - p.position[k], 1e5, 5e4);
   Simulation sim(std::move(s));
   const std::int64_t moved_at_start = sim.diagnostics().rows_moved;  // by the sort at step 0
   sim.run(steps);
@@ -235,13 +240,14 @@ TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectory) {
 }
 
 // And with the storage sorted every 10 steps, which the team does serially between a drift and
-// a force pass: the rows, their blocks and the list change under the team, not the bits. The
-// packing drifts through the box, so that the sorts give its spheres other rows.
+// a force pass: the rows, their blocks, the list and the bonds' lists change under the team,
+// not the bits. The packing drifts through the box, so that the sorts give its spheres other
+// rows; the first 16 steps run on the whole team (TeamChooser), the sort at step 10 among them.
 TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectoryAcrossSorts) {
   const Vec3 drift(100.0, 60.0, 30.0);
   std::int64_t moved = 0;
-  const Particles one = run_packing(1, 50, 10, drift, &moved), two = run_packing(2, 50, 10, drift),
-                  three = run_packing(3, 50, 10, drift);
+  const Particles one = run_packing(1, 50, 10, drift, &moved, true), two = run_packing(2, 50, 10, drift, nullptr, true),
+                  three = run_packing(3, 50, 10, drift, nullptr, true);
   EXPECT_GT(moved, 0) << "the sorts must put particles in other rows";
   EXPECT_NE(one.id, run_packing(1, 50, 0, drift).id) << "the sorts must change the storage order";
   EXPECT_EQ(one.id, two.id);

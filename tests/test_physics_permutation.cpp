@@ -195,21 +195,28 @@ TEST(PhysicsPermutation, SortingDuringTheRunGivesSameTrajectory) {
 // (OMP_WAIT_POLICY=passive avoids that), and bit-identity does not need a long run.
 namespace {
 
-// sort_every, drift: sorts as neighbor.sort_every, and a velocity added to every sphere (the
-// packing barely moves otherwise, and keeps its rows through any sort); bonded: a bond joins
-// the first two spheres of every other lattice cell (on a team of more than one thread, each
-// sphere gathers its bond loads through lists of its rows).
-Particles run_packing(long threads, int steps, long sort_every = 0, const Vec3& drift = Vec3::Zero(),
-                      std::int64_t* rows_moved = nullptr, bool bonded = false) {
+// What the packing of the thread tests may do besides: sort every sort_every steps; drift
+// through the box (a velocity added to every sphere, the lattice shifted so that half its sites
+// sit just below a cell edge: the packing barely moves otherwise, and would keep its rows
+// through any sort); carry bonds, joining the first two spheres of every other lattice cell (on
+// a team of more than one thread each sphere gathers its bond loads through lists of its rows).
+struct PackingExtras {
+  long sort_every = 0;
+  bool drifting = false, bonded = false;
+};
+
+Particles run_packing(long threads, int steps, const PackingExtras& extras = {}, std::int64_t* rows_moved = nullptr) {
   const int n = 4;
   const double a = 0.92, L = n * a * std::sqrt(2.0);
-  const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.5, 1.0, 5);
+  const Vec3 origin = extras.drifting ? Vec3(0.3, 0.3, 0.3) : Vec3::Zero();
+  const auto specs = fcc_specs(n, a, 0.35, 0.5, 0.5, 1.0, 5, origin);
   State s = frictional_packing(specs, identity_order(specs.size()), L);
   s.config.threads = threads;
-  s.config.neighbor.sort_every = sort_every;
-  for (Vec3& v : s.particles.velocity) v += drift;
+  s.config.neighbor.sort_every = extras.sort_every;
+  if (extras.drifting)
+    for (Vec3& v : s.particles.velocity) v += Vec3(100.0, 60.0, 30.0);
   const Particles& p = s.particles;
-  for (std::size_t k = 0; bonded && k + 1 < p.size(); k += 8)
+  for (std::size_t k = 0; extras.bonded && k + 1 < p.size(); k += 8)
     s.bonds.add(static_cast<Index>(k), static_cast<Index>(k + 1), p.position[k + 1] - p.position[k], 1e5, 5e4);
   Simulation sim(std::move(s));
   const std::int64_t moved_at_start = sim.diagnostics().rows_moved;  // by the sort at step 0
@@ -244,12 +251,12 @@ TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectory) {
 // not the bits. The packing drifts through the box, so that the sorts give its spheres other
 // rows; the first 16 steps run on the whole team (TeamChooser), the sort at step 10 among them.
 TEST(PhysicsPermutation, ThreadCountGivesBitIdenticalTrajectoryAcrossSorts) {
-  const Vec3 drift(100.0, 60.0, 30.0);
+  const PackingExtras sorting{10, true, true};
   std::int64_t moved = 0;
-  const Particles one = run_packing(1, 50, 10, drift, &moved, true), two = run_packing(2, 50, 10, drift, nullptr, true),
-                  three = run_packing(3, 50, 10, drift, nullptr, true);
+  const Particles one = run_packing(1, 50, sorting, &moved), two = run_packing(2, 50, sorting),
+                  three = run_packing(3, 50, sorting);
   EXPECT_GT(moved, 0) << "the sorts must put particles in other rows";
-  EXPECT_NE(one.id, run_packing(1, 50, 0, drift).id) << "the sorts must change the storage order";
+  EXPECT_NE(one.id, run_packing(1, 50, {0, true, true}).id) << "the sorts must change the storage order";
   EXPECT_EQ(one.id, two.id);
   EXPECT_EQ(one.id, three.id);
   EXPECT_EQ(count_differing(one, two), 0u);

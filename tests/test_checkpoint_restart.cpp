@@ -379,17 +379,20 @@ TEST(CheckpointRestart, StraightRunEqualsRestartAcrossSorts) {
   EXPECT_NE(straight_end.particles.id, start.particles.id) << "the storage order must have changed";
 
   const std::string path = dir / "mid.h5";
+  std::vector<ParticleId> stored_order;
   {
     Simulation first(start);
     SortLog first_sorts;
     run_recording_sorts(first, kHalf, first_sorts);
     ASSERT_EQ(first_sorts.at.size(), 3u);
+    stored_order = first.state().particles.id;
+    EXPECT_NE(stored_order, start.particles.id) << "the checkpoint must hold a sorted order";
     write_checkpoint(path, first.snapshot(), parameters_of(start.config), test_provenance());
   }
   LoadedCheckpoint loaded = read_checkpoint(path);
   loaded.state.config = start.config;
   Simulation restarted(std::move(loaded.state));
-  EXPECT_EQ(restarted.diagnostics().sorts, 0) << "a run restarted past step 0 keeps the order of its file";
+  EXPECT_EQ(restarted.state().particles.id, stored_order) << "a run restarted past step 0 keeps the order of its file";
   SortLog restart_sorts;
   run_recording_sorts(restarted, kHalf, restart_sorts);
   EXPECT_EQ(restart_sorts.at, (std::vector<std::int64_t>{5100, 5400, 5700, 6000}));

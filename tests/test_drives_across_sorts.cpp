@@ -104,7 +104,7 @@ TEST(DrivesAcrossSorts, VibrationAndShearDriveKeepTheirParticles) {
   const DriveRun r = run_drives(10);
   std::cout << "[drives] " << r.sorts << " sorts, " << r.rows_moved << " row changes; worst deviation base "
             << r.worst_base << ", top " << r.worst_top << ", shear stress " << r.worst_stress << "\n";
-  EXPECT_EQ(r.sorts, 31) << "step 0 and every 10 steps";
+  EXPECT_EQ(r.sorts, 30) << "every 10 steps";
   EXPECT_TRUE(r.members_changed_rows) << "the sorts must move the vibrated row to other rows";
   EXPECT_LT(r.worst_base, 1e-13);
   EXPECT_LT(r.worst_top, 1e-13);
@@ -114,7 +114,7 @@ TEST(DrivesAcrossSorts, VibrationAndShearDriveKeepTheirParticles) {
 // The control: the same checks pass without sorts, and the sorts are what moved the rows.
 TEST(DrivesAcrossSorts, WithoutSortsTheRowsStay) {
   const DriveRun r = run_drives(0);
-  EXPECT_EQ(r.sorts, 1);
+  EXPECT_EQ(r.sorts, 0);
   EXPECT_FALSE(r.members_changed_rows);
   EXPECT_LT(r.worst_base, 1e-13);
   EXPECT_LT(r.worst_top, 1e-13);

@@ -154,7 +154,6 @@ TEST(PhysicsPermutation, SortingDuringTheRunGivesSameTrajectory) {
   State sorting = plain;
   sorting.config.neighbor.sort_every = 100;
   Simulation sa(std::move(plain)), sb(std::move(sorting));
-  const std::int64_t moved_at_start = sb.diagnostics().rows_moved;  // by the sort at step 0
   std::map<ParticleId, Vec3> start;
   for (const auto& sp : specs) start[sp.id] = sp.position;
   Deviation worst;
@@ -172,13 +171,13 @@ TEST(PhysicsPermutation, SortingDuringTheRunGivesSameTrajectory) {
     }
   }
   const StepDiagnostics& sorted = sb.diagnostics();
-  std::cout << "[sorting] " << sorted.sorts << " sorts (step 0 included), " << sorted.rows_moved
+  std::cout << "[sorting] " << sorted.sorts << " sorts, " << sorted.rows_moved
             << " row changes; worst rel deviation rms (particle) position " << worst.position << " ("
             << worst.max_position << "), velocity " << worst.velocity << " (" << worst.max_velocity << "), spin "
             << worst.spin << " (" << worst.max_spin << ")\n";
-  EXPECT_EQ(sa.diagnostics().sorts, 1);
-  EXPECT_EQ(sorted.sorts, 11);
-  EXPECT_GT(sorted.rows_moved - moved_at_start, 0);
+  EXPECT_EQ(sa.diagnostics().sorts, 0);
+  EXPECT_EQ(sorted.sorts, 10);
+  EXPECT_GT(sorted.rows_moved, 0);
   EXPECT_NE(sa.state().particles.id, sb.state().particles.id) << "the sorts must have changed the storage order";
   EXPECT_LT(worst.position, 1e-9);
   EXPECT_LT(worst.velocity, 1e-9);
@@ -219,9 +218,8 @@ Particles run_packing(long threads, int steps, const PackingExtras& extras = {},
   for (std::size_t k = 0; extras.bonded && k + 1 < p.size(); k += 8)
     s.bonds.add(static_cast<Index>(k), static_cast<Index>(k + 1), p.position[k + 1] - p.position[k], 1e5, 5e4);
   Simulation sim(std::move(s));
-  const std::int64_t moved_at_start = sim.diagnostics().rows_moved;  // by the sort at step 0
   sim.run(steps);
-  if (rows_moved) *rows_moved = sim.diagnostics().rows_moved - moved_at_start;
+  if (rows_moved) *rows_moved = sim.diagnostics().rows_moved;
   return sim.state().particles;
 }
 

@@ -231,8 +231,6 @@ void Simulation::reorder(const std::vector<Index>& order) {
   if (!position_radius_.empty()) copy_position_radius(0, static_cast<Index>(p.size()));
   pairs_.renumber(new_of_old);
   wall_contacts_.renumber(new_of_old);
-  ++diag_.sorts;
-  for (std::size_t k = 0; k < order.size(); ++k) diag_.rows_moved += order[k] != static_cast<Index>(k);
 }
 
 void Simulation::validate_scene() const {
@@ -1046,7 +1044,14 @@ void Simulation::step() {
   // or after a sort. The sorts fall on steps fixed by the step number, not on rebuilds: a run
   // restarted from a checkpoint rebuilds at other steps, and the force sums follow the storage.
   const bool sorted = sort_due();
-  if (sorted) reorder(cell_order());
+  if (sorted) {
+    const auto sort_started = Clock::now();
+    const std::vector<Index> order = cell_order();
+    reorder(order);
+    diag_.sort_seconds += seconds_since(sort_started);
+    ++diag_.sorts;
+    for (std::size_t k = 0; k < order.size(); ++k) diag_.rows_moved += order[k] != static_cast<Index>(k);
+  }
   const bool rebuild =
       sorted || !have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin;
   if (rebuild) build_neighbors();

@@ -58,8 +58,10 @@ struct ContactLoad {
 struct StepDiagnostics {
   double max_overlap_fraction = 0.0;  // largest overlap / smaller radius of the last step
   std::int64_t neighbor_builds = 0;
-  std::int64_t sorts = 0;             // storage sorts into cell order (at step 0 and every neighbor.sort_every)
-  std::int64_t rows_moved = 0;        // particles that changed rows in them, summed
+  // The storage sorts during steps (every neighbor.sort_every; not the one at step 0), the
+  // particles they put in other rows (summed) and their wall time (the list builds they force apart).
+  std::int64_t sorts = 0, rows_moved = 0;
+  double sort_seconds = 0.0;
 };
 
 class Simulation {

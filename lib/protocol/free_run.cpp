@@ -166,10 +166,12 @@ void FreeRun::write_outputs(const FreeRunResult& result) const {
 void FreeRun::print_report(const FreeRunResult& result, double seconds) const {
   const Simulation& sim = *sim_;
   const std::int64_t n = sim.state().step - first_step_of_process_;
-  std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (dt %g, %lld neighbour builds)\n",
+  const StepDiagnostics& d = sim.diagnostics();
+  std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (dt %g, %lld neighbour builds, "
+              "%lld sorts of %.3g ms)\n",
               static_cast<long long>(n), sim.state().particles.size(), seconds,
-              n * double(sim.state().particles.size()) / seconds, sim.dt(),
-              static_cast<long long>(sim.diagnostics().neighbor_builds));
+              n * double(sim.state().particles.size()) / seconds, sim.dt(), static_cast<long long>(d.neighbor_builds),
+              static_cast<long long>(d.sorts), d.sorts ? 1e3 * d.sort_seconds / static_cast<double>(d.sorts) : 0.0);
   if (series_.rows() > 0) {
     const auto& e = series_.column("total_energy");
     std::printf("total energy: %.6g at t = %g, %.6g at t = %g (%zu samples)\n", e.front(), series_.time.front(),

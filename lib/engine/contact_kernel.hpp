@@ -17,13 +17,23 @@ namespace gouge {
 // branch vector and its squared length (the lanes gather the springs by pair). A slot marked `buffered`
 // is a pair already evaluated in the pass's cross-block phase: its lanes are computed and
 // dropped, and the scatter adds the buffered result in its place in the walk order.
+// The arrays have room for 2 W slots: the vector filter appends up to W pairs at once to a
+// chunk that holds fewer than W, and the lanes take the first W.
 template <int W>
 struct ContactChunk {
-  alignas(64) std::int32_t i[W], j[W], pair[W];
-  alignas(64) double dx[W], dy[W], dz[W], dist2[W];
-  std::uint8_t buffered[W];
+  alignas(64) std::int32_t i[2 * W], j[2 * W], pair[2 * W], buffered[2 * W];
+  alignas(64) double dx[2 * W], dy[2 * W], dz[2 * W], dist2[2 * W];
   int count = 0;
 
+  // Moves the slots [from, count) to the front.
+  void drop_front(int from) {
+    const int rest = count - from;
+    for (int c = 0; c < rest; ++c) {
+      i[c] = i[from + c], j[c] = j[from + c], pair[c] = pair[from + c], buffered[c] = buffered[from + c];
+      dx[c] = dx[from + c], dy[c] = dy[from + c], dz[c] = dz[from + c], dist2[c] = dist2[from + c];
+    }
+    count = rest;
+  }
   // Fills the slots from count on with copies of the last pair, so that every lane gathers
   // from valid rows; their results are never used.
   void pad() {
@@ -135,6 +145,91 @@ template <class L>
   const R touch = c * overlap / k(dt) - k(0.5) * c * v;
   return L::select(before >= k(0.0), deep, touch);
 }
+
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#define GOUGE_VECTOR_FILTER 1
+// What the lane pass's filter reads and writes, flat.
+struct FilterSources {
+  const double* position_radius;  // x, y, z, r per sphere (32-byte records)
+  const std::int32_t *partner, *row;  // per candidate pair
+  std::uint8_t* touching;             // per candidate pair
+  const std::uint8_t* released;       // per candidate pair, or null (no dashpot)
+  double edge[3];
+  bool periodic[3];
+};
+
+// The filter for the candidate pairs k0 .. k0 + count - 1 (count <= 8, ascending, of one
+// block whose rows end before row_end), eight at a time, with the scalar filter's arithmetic
+// (Box::min_image as selects, |d|^2 as (d0^2 + d1^2) + d2^2, the test |d|^2 < (r_i + r_j)^2).
+// A pair whose partner lies at row_end or beyond was evaluated in the cross-block phase: it
+// is kept as buffered if it touches or has just released. The kept pairs are appended to the
+// chunk in pair order and the touching flags of the block's own pairs updated. Returns false,
+// and changes nothing, when one of the block's own pairs has just separated: its spring is
+// to be forgotten and perhaps a release force added in its place, which the caller's scalar
+// filter does pair by pair.
+inline bool filter_candidates(const FilterSources& f, std::int32_t k0, int count, std::int32_t row_end,
+                              ContactChunk<8>& chunk) {
+  const __mmask8 valid = static_cast<__mmask8>(count >= 8 ? 0xff : (1u << count) - 1u);
+  // Ids beyond count repeat the last one, so that every lane loads a valid record.
+  alignas(32) std::int32_t j_ids[8], i_ids[8];
+  const __m256i last = _mm256_set1_epi32(count - 1);
+  const __m256i lane = _mm256_min_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), last);
+  const __m256i j = _mm256_permutexvar_epi32(lane, _mm256_maskz_loadu_epi32(valid, f.partner + k0));
+  const __m256i i = _mm256_permutexvar_epi32(lane, _mm256_maskz_loadu_epi32(valid, f.row + k0));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(j_ids), j);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(i_ids), i);
+  using L = lanes::Avx512;
+  using R = L::Real;
+  R xj[4], xi[4];
+  L::load_records(f.position_radius, j_ids, 4, xj, 4);
+  L::load_records(f.position_radius, i_ids, 4, xi, 4);
+  R d[3];
+  for (int a = 0; a < 3; ++a) {
+    d[a] = xj[a] - xi[a];
+    if (!f.periodic[a]) continue;
+    const R e = L::broadcast(f.edge[a]), half = L::broadcast(0.5 * f.edge[a]);
+    const R minus_half = L::broadcast(-(0.5 * f.edge[a]));
+    const auto above = d[a] > half, below = minus_half > d[a];
+    d[a] = L::select(above, d[a] - e, L::select(below, d[a] + e, d[a]));
+  }
+  const R dist2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+  const R rs = xi[3] + xj[3];
+  const __mmask8 own = valid & _mm256_cmplt_epi32_mask(j, _mm256_set1_epi32(row_end));
+  const __mmask8 beyond = valid & static_cast<__mmask8>(~own);
+  const __mmask8 touch = own & (dist2 < rs * rs);
+  const __m128i was = _mm_maskz_loadu_epi8(valid, f.touching + k0);
+  const __mmask8 touched = static_cast<__mmask8>(_mm_test_epi8_mask(was, was));
+  if (own & touched & static_cast<__mmask8>(~touch)) return false;
+  _mm_mask_storeu_epi8(f.touching + k0, own, _mm_maskz_set1_epi8(touch, 1));
+  __mmask8 released = 0;
+  if (f.released) {
+    const __m128i r = _mm_maskz_loadu_epi8(beyond, f.released + k0);
+    released = static_cast<__mmask8>(_mm_test_epi8_mask(r, r));
+  }
+  const __mmask8 keep = touch | (beyond & (touched | released));
+  if (!keep) return true;
+  const int c = chunk.count;
+  // A buffered slot's lanes are computed and dropped: a harmless geometry (as the scalar filter).
+  const R one = L::broadcast(1.0), zero = L::broadcast(0.0);
+  const R dx = L::select(beyond, one, d[0]), dy = L::select(beyond, zero, d[1]);
+  const R dz = L::select(beyond, zero, d[2]), d2 = L::select(beyond, one, dist2);
+  // The register form of compress and a plain store: the memory form is microcoded on AMD.
+  const auto put_ids = [&](std::int32_t* out, __m256i v) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + c), _mm256_maskz_compress_epi32(keep, v));
+  };
+  const auto put = [&](double* out, R v) { _mm512_storeu_pd(out + c, _mm512_maskz_compress_pd(keep, v.v)); };
+  put_ids(chunk.i, i);
+  put_ids(chunk.j, j);
+  put_ids(chunk.pair, _mm256_add_epi32(_mm256_set1_epi32(k0), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+  put_ids(chunk.buffered, _mm256_maskz_set1_epi32(beyond, 1));
+  put(chunk.dx, dx);
+  put(chunk.dy, dy);
+  put(chunk.dz, dz);
+  put(chunk.dist2, d2);
+  chunk.count = c + __builtin_popcount(keep);
+  return true;
+}
+#endif
 
 // The law for the W pairs of chunk b.
 template <class L>

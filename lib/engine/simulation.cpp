@@ -581,6 +581,8 @@ void Simulation::note_largest_overlap(double fraction, Index pair) {
 // pair_pass(), and the law gives the same bits in a lane as in the scalar code.
 // How many rows ahead the lane pass prefetches partners (a row holds 3 to 7 candidates).
 constexpr Index kPrefetchRows = 4;
+// The same for the vector filter, in pairs (about four rows).
+constexpr Index kPrefetchPairs = 24;
 
 template <class L, class Law, class BlockDone>
 void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, double spring_dt, int member, int team,
@@ -607,6 +609,11 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     ContactChunk<W> chunk;
     LaneResults<W> r;
     std::uint8_t* released = releases ? released_.data() : nullptr;
+#ifdef GOUGE_VECTOR_FILTER
+    const FilterSources filter{reinterpret_cast<const double*>(xr), partner, pairs_.row.data(), touching, released,
+                               {box.edges[0], box.edges[1], box.edges[2]},
+                               {box.periodic[0], box.periodic[1], box.periodic[2]}};
+#endif
     // Pair k = (i, j) into the next free slot, kept only if the spheres touch; a pair that has
     // just separated forgets its spring (as in evaluate_pair). With a dashpot such a pair
     // still has a force this step (rare, scalar): it is put in the pair buffers and true is
@@ -633,13 +640,14 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     };
     // The partners' records of a row a few rows ahead: the filter's loads are indirect, which
     // the hardware prefetcher cannot follow, and each candidate's test waits on its load.
+    const auto prefetch_partner = [&](Index j) {
+      __builtin_prefetch(&xr[j]);
+      __builtin_prefetch(&p.velocity[j]);
+      __builtin_prefetch(&p.angular_velocity[j]);
+    };
     const auto prefetch_partners = [&](Index row, Index end) {
       if (row >= end) return;
-      for (Index k = pairs_.first(row); k < pairs_.last(row); ++k) {
-        __builtin_prefetch(&xr[partner[k]]);
-        __builtin_prefetch(&p.velocity[partner[k]]);
-        __builtin_prefetch(&p.angular_velocity[partner[k]]);
-      }
+      for (Index k = pairs_.first(row); k < pairs_.last(row); ++k) prefetch_partner(partner[k]);
     };
     // A pair evaluated in the cross-block phase, kept (if it touches, or has just released)
     // for its place in the walk.
@@ -708,6 +716,27 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       use_results();
       chunk.count = 0;
     };
+    // A chunk of W pairs or more (the vector filter appends up to W at once): the first W
+    // through the lanes, the rest kept for the next.
+    const auto run_full_chunk = [&] {
+      const int filled = chunk.count;
+      chunk.count = W;
+      contact_lanes<L>(lane_form, chunk, src, spring_dt, r);
+      add_results();
+      chunk.count = filled;
+      chunk.drop_front(W);
+    };
+    // One of a block's own candidates through the scalar filter (rows [a, b)).
+    const auto offer_one = [&](Index i, Index k, Index b) {
+      const Index j = partner[k];
+      if (j >= b) {
+        offer_buffered(i, k, j);
+      } else if (offer(i, Vec3(xr[i].x, xr[i].y, xr[i].z), xr[i].r, k, j)) {
+        run_chunk(add_results);
+        add_release(i, k, j);
+      }
+      if (chunk.count == W) run_chunk(add_results);
+    };
 
     const bool alone = blocks == 1;  // one block: no pair has its partner in a later block
     for (int blk = member; blk < blocks && !alone; blk += team) {
@@ -729,20 +758,29 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
       start_from_earlier_blocks(a, b, alone);
-      for (Index i = a; i < b; ++i) {
-        const Vec3 xi(xr[i].x, xr[i].y, xr[i].z);
-        const double ri = xr[i].r;
-        prefetch_partners(i + kPrefetchRows, b);
-        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-          const Index j = partner[k];
-          if (j >= b) {
-            offer_buffered(i, k, j);
-          } else if (offer(i, xi, ri, k, j)) {
-            run_chunk(add_results);
-            add_release(i, k, j);
-          }
-          if (chunk.count == W) run_chunk(add_results);
+#ifdef GOUGE_VECTOR_FILTER
+      if constexpr (W == 8) {
+        // The block's candidates eight at a time, in pair order; a group in which a contact
+        // has just separated goes through the scalar filter pair by pair.
+        const Index* row = pairs_.row.data();
+        const Index end = pairs_.first(b);
+        const Index prefetch_end = std::min<Index>(end, static_cast<Index>(pairs_.pair_count()));
+        for (Index k0 = pairs_.first(a); k0 < end; k0 += W) {
+          const int count = static_cast<int>(std::min<Index>(W, end - k0));
+          for (Index k = k0 + kPrefetchPairs; k < std::min(k0 + kPrefetchPairs + W, prefetch_end); ++k)
+            prefetch_partner(partner[k]);
+          if (!filter_candidates(filter, k0, count, b, chunk))
+            for (Index k = k0; k < k0 + count; ++k) offer_one(row[k], k, b);
+          if (chunk.count >= W) run_full_chunk();
         }
+        run_chunk(add_results);
+        block_done(a, b);
+        continue;
+      }
+#endif
+      for (Index i = a; i < b; ++i) {
+        prefetch_partners(i + kPrefetchRows, b);
+        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) offer_one(i, k, b);
       }
       run_chunk(add_results);
       block_done(a, b);

@@ -50,14 +50,14 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   each_member([&](int member, int) {
     std::vector<Index>& out = share_[member];
     out.clear();
-    std::vector<Index> row;
+    std::vector<Index> near;
     const Index a = first_row(member), b = first_row(member + 1);
     Index member_k = static_cast<Index>(std::lower_bound(members.begin(), members.end(), a) - members.begin());
     for (Index i = a; i < b; ++i) {
       new_start[i + 1] = static_cast<Index>(out.size());  // end of row i within the share, for now
       if (member_k >= static_cast<Index>(members.size()) || members[member_k] != i) continue;
       ++member_k;
-      row.clear();
+      near.clear();
       const Vec3& xi = p.position[i];
       const double ri = p.radius[i];
       grid_.for_each_near(grid_.cell_of(xi), [&](Index j) {
@@ -65,10 +65,10 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
         const double cut = ri + p.radius[j] + skin;
         if (box.min_image(p.position[j] - xi).squaredNorm() >= cut * cut) return;
         if (excluded && excluded(i, j)) return;
-        row.push_back(j);
+        near.push_back(j);
       });
-      std::sort(row.begin(), row.end());
-      out.insert(out.end(), row.begin(), row.end());
+      std::sort(near.begin(), near.end());
+      out.insert(out.end(), near.begin(), near.end());
       new_start[i + 1] = static_cast<Index>(out.size());
     }
   });
@@ -79,6 +79,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   resize_with_room(new_partner, m);
   resize_with_room(spare_history_, m);
   resize_with_room(spare_touching_, m);
+  resize_with_room(spare_row_, m);
   const bool carry = start.size() == static_cast<std::size_t>(n) + 1;
   // Each member joins its share at its offset and carries the history of its rows' pairs
   // that are in both lists (rows are sorted: a merge per row); every other pair starts afresh.
@@ -95,6 +96,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
       Index old = carry ? start[i] : 0;
       const Index old_end = carry ? start[i + 1] : 0;
       const Index row_end = new_start[i + 1];
+      std::fill(spare_row_.begin() + row_begin, spare_row_.begin() + row_end, i);
       for (Index k = row_begin; k < row_end; ++k) {
         while (old < old_end && partner[old] < new_partner[k]) ++old;
         const bool kept = old < old_end && partner[old] == new_partner[k];
@@ -108,6 +110,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   partner.swap(new_partner);
   history.swap(spare_history_);
   touching.swap(spare_touching_);
+  row.swap(spare_row_);
 
   // No need to clear them: a pass reads a pair's buffer only if it touches, and then the same
   // pass wrote it (clearing 72 bytes per pair was 1.5 % of a dense run, all of it serial).

@@ -34,6 +34,9 @@ class PairList {
 
   // Per-pair data, index-aligned: CSR rows by i, partners ascending within a row.
   std::vector<Index> start, partner;
+  // The row of each pair (start[row[k]] <= k < start[row[k] + 1]), for passes that walk the
+  // pairs without walking the rows.
+  std::vector<Index> row;
   std::vector<TangentialHistory> history;
   // Whether the pair touched in the last force pass (a contact that separates forgets its spring).
   std::vector<std::uint8_t> touching;
@@ -50,6 +53,7 @@ class PairList {
   std::vector<Index> spare_start_, spare_partner_;
   std::vector<TangentialHistory> spare_history_;
   std::vector<std::uint8_t> spare_touching_;
+  std::vector<Index> spare_row_;
   std::vector<std::vector<Index>> share_;
   CellGrid grid_;
 };

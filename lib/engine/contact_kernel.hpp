@@ -25,14 +25,13 @@ struct ContactChunk {
   alignas(64) double dx[2 * W], dy[2 * W], dz[2 * W], dist2[2 * W];
   int count = 0;
 
-  // Moves the slots [from, count) to the front.
-  void drop_front(int from) {
-    const int rest = count - from;
-    for (int c = 0; c < rest; ++c) {
-      i[c] = i[from + c], j[c] = j[from + c], pair[c] = pair[from + c], buffered[c] = buffered[from + c];
-      dx[c] = dx[from + c], dy[c] = dy[from + c], dz[c] = dz[from + c], dist2[c] = dist2[from + c];
+  // Moves the slots [W, count) to the front (all W of the upper half: a fixed-size copy).
+  void drop_front() {
+    for (int c = 0; c < W; ++c) {
+      i[c] = i[W + c], j[c] = j[W + c], pair[c] = pair[W + c], buffered[c] = buffered[W + c];
+      dx[c] = dx[W + c], dy[c] = dy[W + c], dz[c] = dz[W + c], dist2[c] = dist2[W + c];
     }
-    count = rest;
+    count -= W;
   }
   // Fills the slots from count on with copies of the last pair, so that every lane gathers
   // from valid rows; their results are never used.
@@ -167,7 +166,7 @@ struct FilterSources {
 // and changes nothing, when one of the block's own pairs has just separated: its spring is
 // to be forgotten and perhaps a release force added in its place, which the caller's scalar
 // filter does pair by pair.
-inline bool filter_candidates(const FilterSources& f, std::int32_t k0, int count, std::int32_t row_end,
+[[gnu::always_inline]] inline bool filter_candidates(const FilterSources& f, std::int32_t k0, int count, std::int32_t row_end,
                               ContactChunk<8>& chunk) {
   const __mmask8 valid = static_cast<__mmask8>(count >= 8 ? 0xff : (1u << count) - 1u);
   // Ids beyond count repeat the last one, so that every lane loads a valid record.

@@ -349,6 +349,20 @@ void Simulation::balance_row_blocks() {
                                          pairs_.start.begin());
     row_block_[t] = std::max(row_block_[t - 1], std::min(row, n));
   }
+  list_cross_block_pairs();
+}
+
+// The pairs whose partner lies in a later block, ascending: the members evaluate equal shares
+// of them before the pair pass's barrier, whichever blocks they belong to (they cluster at the
+// ends of a block: at its last rows and, across a periodic edge, its first).
+void Simulation::list_cross_block_pairs() {
+  cross_pairs_.clear();
+  const int blocks = static_cast<int>(row_block_.size()) - 1;
+  for (int blk = 0; blk + 1 < blocks; ++blk) {
+    const Index b = row_block_[blk + 1];
+    for (Index k = pairs_.first(row_block_[blk]); k < pairs_.first(b); ++k)
+      if (pairs_.partner[k] >= b) cross_pairs_.push_back(k);
+  }
 }
 
 // The blocks' boundaries do not change a bit of the result, so they may follow the members'
@@ -485,7 +499,7 @@ template <class Law>
 
 // The rows are split into blocks() contiguous blocks (balanced by pair count, fixed at the
 // neighbour build). A pair whose partner lies in a later block is evaluated first into the
-// pair buffers; then each block starts its particles from those earlier-block contributions
+// pair buffers (by any member: they share these pairs out evenly); then each block starts its particles from those earlier-block contributions
 // and scatters its own pairs in row order. Every particle thereby receives its contributions in
 // the serial order (pairs where it is the partner by ascending row, then its own row), so the
 // result is identical bit for bit whatever the thread count.
@@ -500,19 +514,14 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
     const auto track = [&](const PairContribution& c, Index k) { largest.offer(c.overlap_fraction, k); };
     PairContribution c;
     const bool alone = blocks == 1;  // one block: no pair has its partner in a later block
-    for (int blk = member; blk < blocks && !alone; blk += team) {
-      const Index a = row_block_[blk], b = row_block_[blk + 1];
-      for (Index i = a; i < b; ++i) {
-        const RowParticle row = row_particle(i);
-        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-          if (pairs_.partner[k] < b) continue;
-          if (!evaluate_pair(law, row, k, spring_dt, c)) continue;
-          pairs_.force_on_i[k] = c.force_on_i;
-          pairs_.torque_on_i[k] = c.torque_on_i;
-          pairs_.torque_on_j[k] = c.torque_on_j;
-          track(c, k);
-        }
-      }
+    const auto [from, to] = cross_share(member, team);
+    for (std::size_t q = from; q < to; ++q) {
+      const Index k = cross_pairs_[q];
+      if (!evaluate_pair(law, row_particle(pairs_.row[k]), k, spring_dt, c)) continue;
+      pairs_.force_on_i[k] = c.force_on_i;
+      pairs_.torque_on_i[k] = c.torque_on_i;
+      pairs_.torque_on_j[k] = c.torque_on_j;
+      track(c, k);
     }
     if (team > 1) {
       workers_->meet();
@@ -724,7 +733,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       contact_lanes<L>(lane_form, chunk, src, spring_dt, r);
       add_results();
       chunk.count = filled;
-      chunk.drop_front(W);
+      chunk.drop_front();
     };
     // One of a block's own candidates through the scalar filter (rows [a, b)).
     const auto offer_one = [&](Index i, Index k, Index b) {
@@ -739,19 +748,13 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     };
 
     const bool alone = blocks == 1;  // one block: no pair has its partner in a later block
-    for (int blk = member; blk < blocks && !alone; blk += team) {
-      const Index a = row_block_[blk], b = row_block_[blk + 1];
-      for (Index i = a; i < b; ++i) {
-        const Vec3 xi(xr[i].x, xr[i].y, xr[i].z);
-        const double ri = xr[i].r;
-        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-          if (partner[k] < b) continue;
-          offer(i, xi, ri, k, partner[k]);  // a release is already in the buffers
-          if (chunk.count == W) run_chunk(buffer_results);
-        }
-      }
-      run_chunk(buffer_results);
+    const auto [from, to] = cross_share(member, team);
+    for (std::size_t q = from; q < to; ++q) {
+      const Index k = cross_pairs_[q], i = pairs_.row[k];
+      offer(i, Vec3(xr[i].x, xr[i].y, xr[i].z), xr[i].r, k, partner[k]);  // a release is already in the buffers
+      if (chunk.count == W) run_chunk(buffer_results);
     }
+    run_chunk(buffer_results);
     if (team > 1) {
       workers_->meet();
     }
@@ -1065,7 +1068,15 @@ void Simulation::step() {
   // balanced already.
   if (timed && !rebuild) {
     note_waits();
-    adapt_block_shares(waited, seconds);
+    waited_since_adapt_.resize(waited.size(), 0.0);
+    for (std::size_t m = 0; m < waited.size(); ++m) waited_since_adapt_[m] += waited[m];
+    busy_since_adapt_ += seconds;
+    if (++steps_since_adapt_ == kAdaptEvery) {
+      adapt_block_shares(waited_since_adapt_, busy_since_adapt_);
+      waited_since_adapt_.assign(waited.size(), 0.0);
+      busy_since_adapt_ = 0.0;
+      steps_since_adapt_ = 0;
+    }
   }
   check_overlap();
   diag_.max_overlap_fraction = max_overlap_;

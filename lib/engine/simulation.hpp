@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "contact/contact_law.hpp"
 #include "core/lanes.hpp"
@@ -168,8 +169,8 @@ class Simulation {
       if (o.fraction > fraction || (o.fraction == fraction && o.at >= 0 && (at < 0 || o.at < at))) *this = o;
     }
   };
-  // The pair pass of one team member (called in a run of the team): the
-  // cross-block pairs of its blocks, a barrier, then per block its own pairs and block_done(a, b).
+  // The pair pass of one team member (called in a run of the team): its share of the
+  // cross-block pairs, a barrier, then per block its own pairs and block_done(a, b).
   template <class Law, class BlockDone>
   void pair_pass(const Law& law, double spring_dt, int member, int team, LargestOverlap& largest,
                  const BlockDone& block_done);
@@ -185,10 +186,23 @@ class Simulation {
   void wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest);
   // Splits the rows into team_.size() contiguous blocks with block_share_ of the pairs each.
   void balance_row_blocks();
-  // Moves pairs towards the members that waited for the others in this step (waited: seconds
-  // per member; busy: the step's time), and splits the rows anew.
+  // Moves pairs towards the members that waited for the others in the last steps (waited:
+  // seconds per member; busy: the steps' time), and splits the rows anew.
   void adapt_block_shares(const std::vector<double>& waited, double busy);
   static constexpr double kShareGain = 0.5;
+  // Every kAdaptEvery timed steps, with their waits summed: each new split lists the
+  // cross-block pairs anew (a scan of the pairs).
+  static constexpr int kAdaptEvery = 8;
+  std::vector<double> waited_since_adapt_;
+  double busy_since_adapt_ = 0.0;
+  int steps_since_adapt_ = 0;
+  void list_cross_block_pairs();
+  std::vector<Index> cross_pairs_;  // pairs whose partner lies in a later block, ascending
+  // Member `member`'s share [from, to) of cross_pairs_.
+  std::pair<std::size_t, std::size_t> cross_share(int member, int team) const {
+    const std::size_t m = cross_pairs_.size();
+    return {m * member / team, m * (member + 1) / team};
+  }
   void check_overlap() const;
   double max_wall_travel() const;
 

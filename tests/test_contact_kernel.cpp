@@ -86,7 +86,8 @@ std::size_t differences(const State& a, const State& b) {
   for (std::size_t i = 0; i < p.size(); ++i)
     n += !same_bits(p.position[i], q.position[i]) || !same_bits(p.velocity[i], q.velocity[i]) ||
          !same_bits(p.angular_velocity[i], q.angular_velocity[i]) || !same_bits(p.force[i], q.force[i]) ||
-         !same_bits(p.torque[i], q.torque[i]) || !same_bits(p.orientation[i], q.orientation[i]);
+         !same_bits(p.torque[i], q.torque[i]) || !same_bits(p.orientation[i], q.orientation[i]) ||
+         p.image[i] != q.image[i];
   if (a.contacts.size() != b.contacts.size()) return n + 1000000;
   for (std::size_t c = 0; c < a.contacts.size(); ++c) {
     const ContactRecord &x = a.contacts[c], &y = b.contacts[c];
@@ -143,4 +144,68 @@ TEST(ContactKernel, VelocityDashpotAllPathsBitIdentical) {
 TEST(ContactKernel, OverlapDashpotAndTangentialDampingAllPathsBitIdentical) {
   expect_all_paths_identical("linear", false, 1.0, Dampings{0.5, "overlap", 0.3});
   expect_all_paths_identical("hertz", false, 1.0, Dampings{0.7, "velocity", 0.2});
+}
+
+// The drift in lanes (kicks, step velocities, drift, periodic wrap with its image count, the
+// records of the filter, the displacement that triggers a rebuild) against the scalar drift:
+// the packing streams through the periodic box in +x and -z, so that hundreds of crossings
+// happen both ways, and every seventh sphere is kinematic (its velocity prescribed, no kick).
+namespace {
+State streaming_packing() {
+  State s = packing("linear", false, 1.0, Dampings{0.5});
+  Particles& p = s.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity[i] += Vec3(120.0, 0.0, -100.0);
+    if (i % 7 == 3) p.flags[i] |= kKinematic;
+  }
+  return s;
+}
+}  // namespace
+
+TEST(ContactKernel, DriftAllPathsBitIdentical) {
+  const int steps = 300;
+  const Outcome reference = run(streaming_packing(), "scalar", 1, steps);
+  std::size_t crossed_up = 0, crossed_down = 0, kinematic = 0;
+  const Particles& p = reference.end.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    crossed_up += p.image[i][0] > 0;
+    crossed_down += p.image[i][2] < 0;
+    kinematic += p.is_kinematic(static_cast<Index>(i));
+  }
+  std::cout << "[kernel] streaming: " << crossed_up << " spheres crossed +x, " << crossed_down << " crossed -z, "
+            << kinematic << " kinematic, " << reference.end.contacts.size() << " contacts\n";
+  EXPECT_GT(crossed_up, p.size() / 2) << "the spheres must cross the periodic edges";
+  EXPECT_GT(crossed_down, p.size() / 2);
+  EXPECT_GT(reference.end.contacts.size(), 50u) << "the packing must stay in contact";
+  for (const std::string kernel : {"avx2", "avx512"}) {
+    if (!available(kernel)) continue;
+    for (long threads : {1L, 2L})
+      EXPECT_EQ(differences(reference.end, run(streaming_packing(), kernel, threads, steps).end), 0u)
+          << kernel << " on " << threads << " threads differs from the scalar reference";
+  }
+}
+
+// Spheres that leave through a closed side are named the same way by every drift: the last
+// row (in storage order) of those that left at the first such step. Sixteen apart, side by
+// side, leave through the top at one speed: two groups of eight rows leave together.
+TEST(ContactKernel, EscapeNamedAlikeOnAllPaths) {
+  const auto message = [](const std::string& kernel) {
+    State s;
+    s.box = open_box(Vec3(17.0, 4.0, 3.0));
+    s.config = linear_config(1e5);
+    for (int k = 0; k < 16; ++k) add_sphere(s, 100 + k, 0.4, Vec3(0.5 + k, 2.0, 1.5), Vec3(0.0, 30.0, 0.0));
+    s.config.kernel = kernel;
+    Simulation sim(std::move(s));
+    try {
+      sim.run(100000);
+    } catch (const SimulationError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no escape");
+  };
+  const std::string reference = message("scalar");
+  std::cout << "[kernel] escape: " << reference << "\n";
+  EXPECT_NE(reference.find("particle id 115 left the box"), std::string::npos) << reference;
+  for (const std::string kernel : {"avx2", "avx512"})
+    if (available(kernel)) EXPECT_EQ(message(kernel), reference) << kernel;
 }

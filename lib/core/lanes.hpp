@@ -114,6 +114,51 @@ struct Avx512 {
   static Mask low_byte_set(Real word) {
     return _mm512_test_epi64_mask(_mm512_castpd_si512(word.v), _mm512_set1_epi64(0xff));
   }
+  // Lanes whose byte at p[l] has one of `bits` set.
+  static Mask bytes_have(const std::uint8_t* p, std::uint8_t bits) {
+    const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+    return static_cast<Mask>(_mm_test_epi8_mask(b, _mm_set1_epi8(static_cast<char>(bits))));
+  }
+  // Eight consecutive 3-vectors (24 doubles at p) as their x, y and z lanes, and back.
+  static void load_xyz(const double* p, Real* xyz) {
+    const __m512d a = _mm512_loadu_pd(p), b = _mm512_loadu_pd(p + 8), c = _mm512_loadu_pd(p + 16);
+    // x: a0 a3 a6 b1 b4 b7 c2 c5; y: a1 a4 a7 b2 b5 c0 c3 c6; z: a2 a5 b0 b3 b6 c1 c4 c7
+    const auto pick = [&](__m512i from_ab, __mmask8 from_c, __m512i index_c) {
+      return Real{_mm512_mask_permutexvar_pd(_mm512_permutex2var_pd(a, from_ab, b), from_c, index_c, c)};
+    };
+    xyz[0] = pick(_mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0), 0xc0, _mm512_setr_epi64(0, 0, 0, 0, 0, 0, 2, 5));
+    xyz[1] = pick(_mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0), 0xe0, _mm512_setr_epi64(0, 0, 0, 0, 0, 0, 3, 6));
+    xyz[2] = pick(_mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0), 0xe0, _mm512_setr_epi64(0, 0, 0, 0, 0, 1, 4, 7));
+  }
+  static void store_xyz(double* p, const Real* xyz) {
+    const __m512d x = xyz[0].v, y = xyz[1].v, z = xyz[2].v;
+    // Each output register takes x and y lanes from (x, y), then its z lanes from z.
+    const auto put = [&](double* out, __m512i from_xy, __mmask8 from_z, __m512i index_z) {
+      _mm512_storeu_pd(out, _mm512_mask_permutexvar_pd(_mm512_permutex2var_pd(x, from_xy, y), from_z, index_z, z));
+    };
+    put(p, _mm512_setr_epi64(0, 8, 0, 1, 9, 0, 2, 10), 0x24, _mm512_setr_epi64(0, 0, 0, 0, 0, 1, 0, 0));
+    put(p + 8, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), 0x49, _mm512_setr_epi64(2, 0, 0, 3, 0, 0, 4, 0));
+    put(p + 16, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), 0x92, _mm512_setr_epi64(0, 5, 0, 0, 6, 0, 0, 7));
+  }
+  // Eight consecutive 4-double records (32 doubles at p) from their four fields' lanes.
+  static void store_records4(double* p, const Real* field) {
+    // The masked forms with an explicit source, as in gather() (GCC 12's plain ones warn).
+    const __m512d zero = _mm512_setzero_pd();
+    const auto lo = [&](__m512d a, __m512d b) { return _mm512_mask_unpacklo_pd(zero, 0xff, a, b); };
+    const auto hi = [&](__m512d a, __m512d b) { return _mm512_mask_unpackhi_pd(zero, 0xff, a, b); };
+    const __m512d xy_lo = lo(field[0].v, field[1].v), xy_hi = hi(field[0].v, field[1].v);
+    const __m512d zr_lo = lo(field[2].v, field[3].v), zr_hi = hi(field[2].v, field[3].v);
+    // xy_lo: x0y0 x2y2 x4y4 x6y6 (pairs of doubles); xy_hi: x1y1 x3y3 ...; the same for z, r.
+    const __m512d even_front = _mm512_mask_shuffle_f64x2(zero, 0xff, xy_lo, zr_lo, 0x44);
+    const __m512d odd_front = _mm512_mask_shuffle_f64x2(zero, 0xff, xy_hi, zr_hi, 0x44);
+    const __m512d even_back = _mm512_mask_shuffle_f64x2(zero, 0xff, xy_lo, zr_lo, 0xee);
+    const __m512d odd_back = _mm512_mask_shuffle_f64x2(zero, 0xff, xy_hi, zr_hi, 0xee);
+    const __m512i first = _mm512_setr_epi64(0, 1, 4, 5, 8, 9, 12, 13), second = _mm512_setr_epi64(2, 3, 6, 7, 10, 11, 14, 15);
+    _mm512_storeu_pd(p, _mm512_permutex2var_pd(even_front, first, odd_front));
+    _mm512_storeu_pd(p + 8, _mm512_permutex2var_pd(even_front, second, odd_front));
+    _mm512_storeu_pd(p + 16, _mm512_permutex2var_pd(even_back, first, odd_back));
+    _mm512_storeu_pd(p + 24, _mm512_permutex2var_pd(even_back, second, odd_back));
+  }
   static Real sqrt(Real a) { return {_mm512_mask_sqrt_pd(a.v, 0xff, a.v)}; }
   static Real select(Mask m, Real a, Real b) { return {_mm512_mask_blend_pd(m, b.v, a.v)}; }
   static bool any(Mask m) { return m != 0; }
@@ -128,6 +173,7 @@ inline __mmask8 operator<(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd
 inline __mmask8 operator>(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_GT_OQ); }
 inline __mmask8 operator>=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_GE_OQ); }
 inline __mmask8 operator!=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ); }
+inline __mmask8 operator<=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ); }
 #endif
 
 // Lane-wise and / not, spelled the same for both lane types.

@@ -963,6 +963,88 @@ void Simulation::check_overlap() const {
                         format_double(s_.config.guard.max_overlap));
 }
 
+#ifdef GOUGE_VECTOR_FILTER
+// The drift of drift_blocks() for the rows [a, a + 8 * groups), eight at a time, with its
+// arithmetic (kicks, step velocity, drift, Box::wrap and the displacement since the build as
+// selects); the rare row that crosses a periodic edge counts its image in scalar code.
+void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double& moved2) {
+  using L = lanes::Avx512;
+  using R = L::Real;
+  Particles& p = s_.particles;
+  const Box& box = s_.box;
+  const auto k = [](double v) { return L::broadcast(v); };
+  const auto flat = [](std::vector<Vec3>& v) { return reinterpret_cast<double*>(v.data()); };
+  const std::vector<Vec3>& reference = pairs_.reference_positions();
+  const bool have_reference = reference.size() == p.size();
+  const bool predict_velocity = !step_velocity_.empty();
+  R farthest = k(moved2);
+  for (Index g = 0; g < groups; ++g) {
+    const Index i = a + 8 * g;
+    const __mmask8 moving = lanes::negate(L::bytes_have(&p.flags[i], kKinematic));
+    const __mmask8 spinning = moving & L::bytes_have(&advance_spin_[i], 1);
+    const R kick = L::load(&velocity_kick_[i]), spin_kick = L::load(&spin_kick_[i]);
+    R v[3], f[3], w[3], t[3], x[3];
+    L::load_xyz(flat(p.velocity) + 3 * i, v);
+    L::load_xyz(flat(p.force) + 3 * i, f);
+    L::load_xyz(flat(p.angular_velocity) + 3 * i, w);
+    L::load_xyz(flat(p.torque) + 3 * i, t);
+    L::load_xyz(flat(p.position) + 3 * i, x);
+    __mmask8 up[3] = {0, 0, 0}, down[3] = {0, 0, 0}, outside = 0;  // up: crossed the upper edge
+    for (int c = 0; c < 3; ++c) {
+      v[c] = L::select(moving, v[c] + kick * f[c], v[c]);
+      w[c] = L::select(spinning, w[c] + spin_kick * t[c], w[c]);
+    }
+    if (predict_velocity) {
+      R u[3];
+      for (int c = 0; c < 3; ++c) u[c] = v[c] + kick * f[c];
+      L::store_xyz(flat(step_velocity_) + 3 * i, u);
+    }
+    for (int c = 0; c < 3; ++c) {
+      x[c] = x[c] + k(dt_) * v[c];
+      const R edge = k(box.edges[c]);
+      if (box.periodic[c]) {
+        up[c] = x[c] >= edge;
+        down[c] = lanes::negate(up[c]) & (x[c] < k(0.0));
+        x[c] = L::select(up[c], x[c] - edge, L::select(down[c], x[c] + edge, x[c]));
+        const R largest = k(std::numeric_limits<double>::max());
+        outside |= lanes::negate(lanes::both(x[c] <= largest, k(-std::numeric_limits<double>::max()) <= x[c]));
+      } else {
+        outside |= lanes::negate(lanes::both(x[c] >= k(0.0), x[c] <= edge));
+      }
+    }
+    L::store_xyz(flat(p.velocity) + 3 * i, v);
+    L::store_xyz(flat(p.angular_velocity) + 3 * i, w);
+    L::store_xyz(flat(p.position) + 3 * i, x);
+    for (int c = 0; c < 3; ++c) {
+      for (unsigned m = up[c]; m; m &= m - 1) ++p.image[i + __builtin_ctz(m)][c];
+      for (unsigned m = down[c]; m; m &= m - 1) --p.image[i + __builtin_ctz(m)][c];
+    }
+    if (!position_radius_.empty()) {
+      const R record[4] = {x[0], x[1], x[2], L::load(&p.radius[i])};
+      L::store_records4(reinterpret_cast<double*>(&position_radius_[i]), record);
+    }
+    if (outside) escaped = std::max(escaped, i + 31 - __builtin_clz(outside));
+    if (have_reference) {
+      R ref[3], d2 = k(0.0);
+      L::load_xyz(reinterpret_cast<const double*>(reference.data()) + 3 * i, ref);
+      R d[3];
+      for (int c = 0; c < 3; ++c) {
+        d[c] = x[c] - ref[c];
+        if (!box.periodic[c]) continue;
+        const R half = k(0.5 * box.edges[c]), edge = k(box.edges[c]);
+        const __mmask8 above = d[c] > half, below = k(-(0.5 * box.edges[c])) > d[c];
+        d[c] = L::select(above, d[c] - edge, L::select(below, d[c] + edge, d[c]));
+      }
+      d2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+      farthest = L::select(farthest < d2, d2, farthest);  // std::max(farthest, d2)
+    }
+  }
+  alignas(64) double lanes_of[8];
+  L::store(lanes_of, farthest);
+  for (double d2 : lanes_of) moved2 = std::max(moved2, d2);
+}
+#endif
+
 void Simulation::drift_blocks(int member, int team, Index& escaped, double& moved2) {
   Particles& p = s_.particles;
   const double dt = dt_;
@@ -974,7 +1056,14 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   for (int blk = member; blk < blocks; blk += team) {
     const Index a = row_block_[blk], b = row_block_[blk + 1];
-    for (Index i = a; i < b; ++i) {
+    Index tail = a;  // the rows from here on take the scalar drift
+#ifdef GOUGE_VECTOR_FILTER
+    if (kernel_ == SimdPath::avx512 && keep_records) {
+      drift_rows_lanes(a, (b - a) / 8, escaped, moved2);
+      tail = a + (b - a) / 8 * 8;
+    }
+#endif
+    for (Index i = tail; i < b; ++i) {
       if (!p.is_kinematic(i)) {
         p.velocity[i] += velocity_kick_[i] * p.force[i];
         if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];

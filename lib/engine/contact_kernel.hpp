@@ -14,7 +14,7 @@
 namespace gouge {
 
 // Up to W touching pairs in walk order, as the filter found them: the pair, its rows, the
-// branch vector and its squared length (the lanes gather the springs by pair). A slot marked `buffered`
+// branch vector, its squared length and the radii (the lanes gather the springs by pair). A slot marked `buffered`
 // is a pair already evaluated in the pass's cross-block phase: its lanes are computed and
 // dropped, and the scatter adds the buffered result in its place in the walk order.
 // The arrays have room for 2 W slots: the vector filter appends up to W pairs at once to a
@@ -22,7 +22,7 @@ namespace gouge {
 template <int W>
 struct ContactChunk {
   alignas(64) std::int32_t i[2 * W], j[2 * W], pair[2 * W], buffered[2 * W];
-  alignas(64) double dx[2 * W], dy[2 * W], dz[2 * W], dist2[2 * W];
+  alignas(64) double dx[2 * W], dy[2 * W], dz[2 * W], dist2[2 * W], ri[2 * W], rj[2 * W];  // r: radii
   int count = 0;
 
   // Moves the slots [W, count) to the front (all W of the upper half: a fixed-size copy).
@@ -30,6 +30,7 @@ struct ContactChunk {
     for (int c = 0; c < W; ++c) {
       i[c] = i[W + c], j[c] = j[W + c], pair[c] = pair[W + c], buffered[c] = buffered[W + c];
       dx[c] = dx[W + c], dy[c] = dy[W + c], dz[c] = dz[W + c], dist2[c] = dist2[W + c];
+      ri[c] = ri[W + c], rj[c] = rj[W + c];
     }
     count -= W;
   }
@@ -39,7 +40,7 @@ struct ContactChunk {
     for (int c = count; c < W; ++c) {
       const int l = count - 1;
       i[c] = i[l], j[c] = j[l], pair[c] = pair[l];
-      dx[c] = dx[l], dy[c] = dy[l], dz[c] = dz[l], dist2[c] = dist2[l];
+      dx[c] = dx[l], dy[c] = dy[l], dz[c] = dz[l], dist2[c] = dist2[l], ri[c] = ri[l], rj[c] = rj[l];
     }
   }
 };
@@ -56,7 +57,7 @@ struct LaneResults {
 
 // Where the lanes gather the particles' data (the engine's own arrays, Vec3 as 3 doubles).
 struct LaneSources {
-  const double *velocity, *spin, *radius;
+  const double *velocity, *spin;
   const double* history;  // the pair list's TangentialHistory records: spring x, y, z, then the sliding byte
   // Only for a damped law: the velocities at the step (StepDashpot) and 1 / m (0: kinematic).
   const double *step_velocity = nullptr, *inverse_mass = nullptr;
@@ -225,6 +226,8 @@ struct FilterSources {
   put(chunk.dy, dy);
   put(chunk.dz, dz);
   put(chunk.dist2, d2);
+  put(chunk.ri, xi[3]);
+  put(chunk.rj, xj[3]);
   chunk.count = c + __builtin_popcount(keep);
   return true;
 }
@@ -236,12 +239,11 @@ template <class L>
                                                  const LaneSources& src, double spring_dt,
                                                  LaneResults<L::width>& out) {
   using R = typename L::Real;
-  const auto gather1 = [&](const double* base, const std::int32_t* ids) { return L::gather(base, ids, 1, 0); };
   const auto k = [](double v) { return L::broadcast(v); };
   const auto dot = [](R a0, R a1, R a2, R b0, R b1, R b2) { return (a0 * b0 + a1 * b1) + a2 * b2; };
 
   const R d0 = L::load(b.dx), d1 = L::load(b.dy), d2 = L::load(b.dz);
-  const R ri = gather1(src.radius, b.i), rj = gather1(src.radius, b.j);
+  const R ri = L::load(b.ri), rj = L::load(b.rj);
   R vi[3], vj[3], wi[3], wj[3];
   L::load_records(src.velocity, b.i, 3, vi, 3);
   L::load_records(src.velocity, b.j, 3, vj, 3);

@@ -602,7 +602,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
   // A damped law keeps the velocities at the step (lane_form.damped implies them).
   const bool releases = !step_velocity_.empty();
   const LaneSources src{reinterpret_cast<const double*>(p.velocity.data()),
-                        reinterpret_cast<const double*>(p.angular_velocity.data()), p.radius.data(),
+                        reinterpret_cast<const double*>(p.angular_velocity.data()),
                         reinterpret_cast<const double*>(pairs_.history.data()),
                         releases ? reinterpret_cast<const double*>(step_velocity_.data()) : nullptr,
                         inv_mass_.data()};
@@ -638,6 +638,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       const int c = chunk.count;
       chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 0;
       chunk.dx[c] = d[0], chunk.dy[c] = d[1], chunk.dz[c] = d[2], chunk.dist2[c] = dist2;
+      chunk.ri[c] = ri, chunk.rj[c] = sj.r;
       chunk.count = c + touch;
       if (!separates) return false;
       history[k] = TangentialHistory{};
@@ -664,6 +665,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       const int c = chunk.count;
       chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 1;
       chunk.dx[c] = 1.0, chunk.dy[c] = 0.0, chunk.dz[c] = 0.0, chunk.dist2[c] = 1.0;
+      chunk.ri[c] = chunk.rj[c] = 1.0;
       chunk.count = c + (touching[k] | (releases && released[k]));
     };
     // A block's own pair that has just released: the chunk so far first, then its force

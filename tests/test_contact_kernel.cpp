@@ -206,6 +206,8 @@ TEST(ContactKernel, EscapeNamedAlikeOnAllPaths) {
   const std::string reference = message("scalar");
   std::cout << "[kernel] escape: " << reference << "\n";
   EXPECT_NE(reference.find("particle id 115 left the box"), std::string::npos) << reference;
-  for (const std::string kernel : {"avx2", "avx512"})
-    if (available(kernel)) EXPECT_EQ(message(kernel), reference) << kernel;
+  for (const std::string kernel : {"avx2", "avx512"}) {
+    if (!available(kernel)) continue;
+    EXPECT_EQ(message(kernel), reference) << kernel;
+  }
 }

@@ -82,38 +82,40 @@ void BondTable::loads_in_lanes(const Particles& p, const Box& box, std::size_t b
                 "the lanes gather Vec3 and Quat arrays as doubles");
   const double* x = reinterpret_cast<const double*>(p.position.data());
   const double* q = reinterpret_cast<const double*>(p.orientation.data());  // x, y, z, w
-  const double* rest_xyz = reinterpret_cast<const double*>(rest.data());
   const auto k = [](double v) { return L::broadcast(v); };
-  alignas(64) std::int32_t ids_a[W], ids_b[W], bond[W];
   alignas(64) double f[3][W], ta[3][W], tb[3][W];
+  alignas(64) std::int32_t consecutive[W];  // offsets of W consecutive records
+  for (int l = 0; l < W; ++l) consecutive[l] = l;
   const std::size_t n = end;
   std::size_t first = begin;
   for (; first + W <= n; first += W) {
-    for (int l = 0; l < W; ++l) {
-      bond[l] = static_cast<std::int32_t>(active_[first + l]);
-      ids_a[l] = i[bond[l]];
-      ids_b[l] = j[bond[l]];
-    }
+    // The active bonds' own copies, in active order: loads where the bond's arrays would take gathers.
+    const ActiveBond* bonds = active_bond_.data() + first;
+    const std::int32_t* ids_a = active_a_.data() + first;
+    const std::int32_t* ids_b = active_b_.data() + first;
     const R one = k(1.0);
     if (L::any(L::gather(q, ids_a, 4, 3) != one) || L::any(L::gather(q, ids_b, 4, 3) != one)) {
-      for (int l = 0; l < W; ++l) use(first + l, load(bond[l], p, box));
+      for (int l = 0; l < W; ++l) use(first + l, load(active_[first + l], p, box));
       continue;
     }
+    R xa[3], xb[3], r[4], stiffness[4];
+    L::load_records(x, ids_a, 3, xa, 3);
+    L::load_records(x, ids_b, 3, xb, 3);
+    L::load_records(reinterpret_cast<const double*>(bonds), consecutive, 8, r, 4);  // rest x, y, z, |rest|
+    L::load_records(reinterpret_cast<const double*>(bonds) + 4, consecutive, 8, stiffness, 4);  // kn, ks
     R d[3];
     for (int a = 0; a < 3; ++a) {
-      d[a] = L::gather(x, ids_b, 3, a) - L::gather(x, ids_a, 3, a);
+      d[a] = xb[a] - xa[a];
       if (box.periodic[a]) {  // Box::min_image
         const R half = k(0.5 * box.edges[a]), edge = k(box.edges[a]);
         d[a] = L::select(d[a] > half, d[a] - edge, L::select(d[a] < k(0.0) - half, d[a] + edge, d[a]));
       }
     }
     const R len = L::sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]);
-    const R stretch = len - L::gather(rest_length_.data(), bond, 1, 0);
-    const R kn_b = L::gather(kn.data(), bond, 1, 0), ks_b = L::gather(ks.data(), bond, 1, 0);
+    const R stretch = len - r[3];
+    const R kn_b = stiffness[0], ks_b = stiffness[1];
     const R radial = (kn_b - ks_b) * stretch / len;
     const R shear = k(0.5) * ks_b;
-    R r[3];
-    for (int a = 0; a < 3; ++a) r[a] = L::gather(rest_xyz, bond, 3, a);
     const R torque[3] = {shear * (r[1] * d[2] - r[2] * d[1]), shear * (r[2] * d[0] - r[0] * d[2]),
                          shear * (r[0] * d[1] - r[1] * d[0])};
     for (int a = 0; a < 3; ++a) {
@@ -207,6 +209,15 @@ void BondTable::select_active(const Particles& p) {
   for (std::uint32_t n_k = 0; n_k < active_.size(); ++n_k) {
     particle_bonds_[fill[i[active_[n_k]]]++] = n_k;
     particle_bonds_[fill[j[active_[n_k]]]++] = n_k;
+  }
+  active_a_.resize(active_.size());
+  active_b_.resize(active_.size());
+  active_bond_.resize(active_.size());
+  for (std::size_t n_k = 0; n_k < active_.size(); ++n_k) {
+    const std::uint32_t k = active_[n_k];
+    active_a_[n_k] = i[k];
+    active_b_[n_k] = j[k];
+    active_bond_[n_k] = {rest[k][0], rest[k][1], rest[k][2], rest_length_[k], kn[k], ks[k], 0.0, 0.0};
   }
   force_buffer_.resize(active_.size());
   torque_buffer_.resize(2 * active_.size());

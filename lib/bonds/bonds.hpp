@@ -56,6 +56,12 @@ struct BondTable {
 
   std::vector<Index> partner_start_, partners_;
   std::vector<std::uint32_t> active_;
+  // Copies in active order for the lanes: the ends, and per bond one 64-byte record.
+  struct ActiveBond {
+    double rest_x, rest_y, rest_z, rest_length, kn, ks, unused0, unused1;
+  };
+  std::vector<Index> active_a_, active_b_;
+  std::vector<ActiveBond> active_bond_;
   std::vector<double> rest_length_;  // |rest|, as accumulate would compute it every step
   std::vector<Index> particle_bond_start_;
   std::vector<std::uint32_t> particle_bonds_;

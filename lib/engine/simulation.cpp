@@ -385,6 +385,20 @@ void Simulation::balance_row_blocks() {
                                          pairs_.start.begin());
     row_block_[t] = std::max(row_block_[t - 1], std::min(row, n));
   }
+  list_cross_block_pairs();
+}
+
+// The pairs whose partner lies in a later block, ascending: the members evaluate equal shares
+// of them before the pair pass's barrier, whichever blocks they belong to (they cluster at the
+// ends of a block: at its last rows and, across a periodic edge, its first).
+void Simulation::list_cross_block_pairs() {
+  cross_pairs_.clear();
+  const int blocks = static_cast<int>(row_block_.size()) - 1;
+  for (int blk = 0; blk + 1 < blocks; ++blk) {
+    const Index b = row_block_[blk + 1];
+    for (Index k = pairs_.first(row_block_[blk]); k < pairs_.first(b); ++k)
+      if (pairs_.partner[k] >= b) cross_pairs_.push_back(k);
+  }
 }
 
 // The blocks' boundaries do not change a bit of the result, so they may follow the members'
@@ -521,7 +535,7 @@ template <class Law>
 
 // The rows are split into blocks() contiguous blocks (balanced by pair count, fixed at the
 // neighbour build). A pair whose partner lies in a later block is evaluated first into the
-// pair buffers; then each block starts its particles from those earlier-block contributions
+// pair buffers (by any member: they share these pairs out evenly); then each block starts its particles from those earlier-block contributions
 // and scatters its own pairs in row order. Every particle thereby receives its contributions in
 // the serial order (pairs where it is the partner by ascending row, then its own row), so the
 // result is identical bit for bit whatever the thread count.
@@ -536,19 +550,14 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
     const auto track = [&](const PairContribution& c, Index k) { largest.offer(c.overlap_fraction, k); };
     PairContribution c;
     const bool alone = blocks == 1;  // one block: no pair has its partner in a later block
-    for (int blk = member; blk < blocks && !alone; blk += team) {
-      const Index a = row_block_[blk], b = row_block_[blk + 1];
-      for (Index i = a; i < b; ++i) {
-        const RowParticle row = row_particle(i);
-        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-          if (pairs_.partner[k] < b) continue;
-          if (!evaluate_pair(law, row, k, spring_dt, c)) continue;
-          pairs_.force_on_i[k] = c.force_on_i;
-          pairs_.torque_on_i[k] = c.torque_on_i;
-          pairs_.torque_on_j[k] = c.torque_on_j;
-          track(c, k);
-        }
-      }
+    const auto [from, to] = cross_share(member, team);
+    for (std::size_t q = from; q < to; ++q) {
+      const Index k = cross_pairs_[q];
+      if (!evaluate_pair(law, row_particle(pairs_.row[k]), k, spring_dt, c)) continue;
+      pairs_.force_on_i[k] = c.force_on_i;
+      pairs_.torque_on_i[k] = c.torque_on_i;
+      pairs_.torque_on_j[k] = c.torque_on_j;
+      track(c, k);
     }
     if (team > 1) {
       workers_->meet();
@@ -617,6 +626,8 @@ void Simulation::note_largest_overlap(double fraction, Index pair) {
 // pair_pass(), and the law gives the same bits in a lane as in the scalar code.
 // How many rows ahead the lane pass prefetches partners (a row holds 3 to 7 candidates).
 constexpr Index kPrefetchRows = 4;
+// The same for the vector filter, in pairs (about four rows).
+constexpr Index kPrefetchPairs = 24;
 
 template <class L, class Law, class BlockDone>
 void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, double spring_dt, int member, int team,
@@ -627,7 +638,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
   // A damped law keeps the velocities at the step (lane_form.damped implies them).
   const bool releases = !step_velocity_.empty();
   const LaneSources src{reinterpret_cast<const double*>(p.velocity.data()),
-                        reinterpret_cast<const double*>(p.angular_velocity.data()), p.radius.data(),
+                        reinterpret_cast<const double*>(p.angular_velocity.data()),
                         reinterpret_cast<const double*>(pairs_.history.data()),
                         releases ? reinterpret_cast<const double*>(step_velocity_.data()) : nullptr,
                         inv_mass_.data()};
@@ -643,6 +654,11 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     ContactChunk<W> chunk;
     LaneResults<W> r;
     std::uint8_t* released = releases ? released_.data() : nullptr;
+#ifdef GOUGE_VECTOR_FILTER
+    const FilterSources filter{reinterpret_cast<const double*>(xr), partner, pairs_.row.data(), touching, released,
+                               {box.edges[0], box.edges[1], box.edges[2]},
+                               {box.periodic[0], box.periodic[1], box.periodic[2]}};
+#endif
     // Pair k = (i, j) into the next free slot, kept only if the spheres touch; a pair that has
     // just separated forgets its spring (as in evaluate_pair). With a dashpot such a pair
     // still has a force this step (rare, scalar): it is put in the pair buffers and true is
@@ -658,6 +674,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       const int c = chunk.count;
       chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 0;
       chunk.dx[c] = d[0], chunk.dy[c] = d[1], chunk.dz[c] = d[2], chunk.dist2[c] = dist2;
+      chunk.ri[c] = ri, chunk.rj[c] = sj.r;
       chunk.count = c + touch;
       if (!separates) return false;
       history[k] = TangentialHistory{};
@@ -669,13 +686,14 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     };
     // The partners' records of a row a few rows ahead: the filter's loads are indirect, which
     // the hardware prefetcher cannot follow, and each candidate's test waits on its load.
+    const auto prefetch_partner = [&](Index j) {
+      __builtin_prefetch(&xr[j]);
+      __builtin_prefetch(&p.velocity[j]);
+      __builtin_prefetch(&p.angular_velocity[j]);
+    };
     const auto prefetch_partners = [&](Index row, Index end) {
       if (row >= end) return;
-      for (Index k = pairs_.first(row); k < pairs_.last(row); ++k) {
-        __builtin_prefetch(&xr[partner[k]]);
-        __builtin_prefetch(&p.velocity[partner[k]]);
-        __builtin_prefetch(&p.angular_velocity[partner[k]]);
-      }
+      for (Index k = pairs_.first(row); k < pairs_.last(row); ++k) prefetch_partner(partner[k]);
     };
     // A pair evaluated in the cross-block phase, kept (if it touches, or has just released)
     // for its place in the walk.
@@ -683,6 +701,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       const int c = chunk.count;
       chunk.i[c] = i, chunk.j[c] = j, chunk.pair[c] = k, chunk.buffered[c] = 1;
       chunk.dx[c] = 1.0, chunk.dy[c] = 0.0, chunk.dz[c] = 0.0, chunk.dist2[c] = 1.0;
+      chunk.ri[c] = chunk.rj[c] = 1.0;
       chunk.count = c + (touching[k] | (releases && released[k]));
     };
     // A block's own pair that has just released: the chunk so far first, then its force
@@ -744,41 +763,65 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       use_results();
       chunk.count = 0;
     };
+    // A chunk of W pairs or more (the vector filter appends up to W at once): the first W
+    // through the lanes, the rest kept for the next.
+    const auto run_full_chunk = [&] {
+      const int filled = chunk.count;
+      chunk.count = W;
+      contact_lanes<L>(lane_form, chunk, src, spring_dt, r);
+      add_results();
+      chunk.count = filled;
+      chunk.drop_front();
+    };
+    // One of a block's own candidates through the scalar filter (rows [a, b)).
+    const auto offer_one = [&](Index i, Index k, Index b) {
+      const Index j = partner[k];
+      if (j >= b) {
+        offer_buffered(i, k, j);
+      } else if (offer(i, Vec3(xr[i].x, xr[i].y, xr[i].z), xr[i].r, k, j)) {
+        run_chunk(add_results);
+        add_release(i, k, j);
+      }
+      if (chunk.count == W) run_chunk(add_results);
+    };
 
     const bool alone = blocks == 1;  // one block: no pair has its partner in a later block
-    for (int blk = member; blk < blocks && !alone; blk += team) {
-      const Index a = row_block_[blk], b = row_block_[blk + 1];
-      for (Index i = a; i < b; ++i) {
-        const Vec3 xi(xr[i].x, xr[i].y, xr[i].z);
-        const double ri = xr[i].r;
-        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-          if (partner[k] < b) continue;
-          offer(i, xi, ri, k, partner[k]);  // a release is already in the buffers
-          if (chunk.count == W) run_chunk(buffer_results);
-        }
-      }
-      run_chunk(buffer_results);
+    const auto [from, to] = cross_share(member, team);
+    for (std::size_t q = from; q < to; ++q) {
+      const Index k = cross_pairs_[q], i = pairs_.row[k];
+      offer(i, Vec3(xr[i].x, xr[i].y, xr[i].z), xr[i].r, k, partner[k]);  // a release is already in the buffers
+      if (chunk.count == W) run_chunk(buffer_results);
     }
+    run_chunk(buffer_results);
     if (team > 1) {
       workers_->meet();
     }
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
       start_from_earlier_blocks(a, b, alone);
-      for (Index i = a; i < b; ++i) {
-        const Vec3 xi(xr[i].x, xr[i].y, xr[i].z);
-        const double ri = xr[i].r;
-        prefetch_partners(i + kPrefetchRows, b);
-        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-          const Index j = partner[k];
-          if (j >= b) {
-            offer_buffered(i, k, j);
-          } else if (offer(i, xi, ri, k, j)) {
-            run_chunk(add_results);
-            add_release(i, k, j);
-          }
-          if (chunk.count == W) run_chunk(add_results);
+#ifdef GOUGE_VECTOR_FILTER
+      if constexpr (W == 8) {
+        // The block's candidates eight at a time, in pair order; a group in which a contact
+        // has just separated goes through the scalar filter pair by pair.
+        const Index* row = pairs_.row.data();
+        const Index end = pairs_.first(b);
+        const Index prefetch_end = std::min<Index>(end, static_cast<Index>(pairs_.pair_count()));
+        for (Index k0 = pairs_.first(a); k0 < end; k0 += W) {
+          const int count = static_cast<int>(std::min<Index>(W, end - k0));
+          for (Index k = k0 + kPrefetchPairs; k < std::min(k0 + kPrefetchPairs + W, prefetch_end); ++k)
+            prefetch_partner(partner[k]);
+          if (!filter_candidates(filter, k0, count, b, chunk))
+            for (Index k = k0; k < k0 + count; ++k) offer_one(row[k], k, b);
+          if (chunk.count >= W) run_full_chunk();
         }
+        run_chunk(add_results);
+        block_done(a, b);
+        continue;
+      }
+#endif
+      for (Index i = a; i < b; ++i) {
+        prefetch_partners(i + kPrefetchRows, b);
+        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) offer_one(i, k, b);
       }
       run_chunk(add_results);
       block_done(a, b);
@@ -958,6 +1001,88 @@ void Simulation::check_overlap() const {
                         format_double(s_.config.guard.max_overlap));
 }
 
+#ifdef GOUGE_VECTOR_FILTER
+// The drift of drift_blocks() for the rows [a, a + 8 * groups), eight at a time, with its
+// arithmetic (kicks, step velocity, drift, Box::wrap and the displacement since the build as
+// selects); the rare row that crosses a periodic edge counts its image in scalar code.
+void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double& moved2) {
+  using L = lanes::Avx512;
+  using R = L::Real;
+  Particles& p = s_.particles;
+  const Box& box = s_.box;
+  const auto k = [](double v) { return L::broadcast(v); };
+  const auto flat = [](std::vector<Vec3>& v) { return reinterpret_cast<double*>(v.data()); };
+  const std::vector<Vec3>& reference = pairs_.reference_positions();
+  const bool have_reference = reference.size() == p.size();
+  const bool predict_velocity = !step_velocity_.empty();
+  R farthest = k(moved2);
+  for (Index g = 0; g < groups; ++g) {
+    const Index i = a + 8 * g;
+    const __mmask8 moving = lanes::negate(L::bytes_have(&p.flags[i], kKinematic));
+    const __mmask8 spinning = moving & L::bytes_have(&advance_spin_[i], 1);
+    const R kick = L::load(&velocity_kick_[i]), spin_kick = L::load(&spin_kick_[i]);
+    R v[3], f[3], w[3], t[3], x[3];
+    L::load_xyz(flat(p.velocity) + 3 * i, v);
+    L::load_xyz(flat(p.force) + 3 * i, f);
+    L::load_xyz(flat(p.angular_velocity) + 3 * i, w);
+    L::load_xyz(flat(p.torque) + 3 * i, t);
+    L::load_xyz(flat(p.position) + 3 * i, x);
+    __mmask8 up[3] = {0, 0, 0}, down[3] = {0, 0, 0}, outside = 0;  // up: crossed the upper edge
+    for (int c = 0; c < 3; ++c) {
+      v[c] = L::select(moving, v[c] + kick * f[c], v[c]);
+      w[c] = L::select(spinning, w[c] + spin_kick * t[c], w[c]);
+    }
+    if (predict_velocity) {
+      R u[3];
+      for (int c = 0; c < 3; ++c) u[c] = v[c] + kick * f[c];
+      L::store_xyz(flat(step_velocity_) + 3 * i, u);
+    }
+    for (int c = 0; c < 3; ++c) {
+      x[c] = x[c] + k(dt_) * v[c];
+      const R edge = k(box.edges[c]);
+      if (box.periodic[c]) {
+        up[c] = x[c] >= edge;
+        down[c] = lanes::negate(up[c]) & (x[c] < k(0.0));
+        x[c] = L::select(up[c], x[c] - edge, L::select(down[c], x[c] + edge, x[c]));
+        const R largest = k(std::numeric_limits<double>::max());
+        outside |= lanes::negate(lanes::both(x[c] <= largest, k(-std::numeric_limits<double>::max()) <= x[c]));
+      } else {
+        outside |= lanes::negate(lanes::both(x[c] >= k(0.0), x[c] <= edge));
+      }
+    }
+    L::store_xyz(flat(p.velocity) + 3 * i, v);
+    L::store_xyz(flat(p.angular_velocity) + 3 * i, w);
+    L::store_xyz(flat(p.position) + 3 * i, x);
+    for (int c = 0; c < 3; ++c) {
+      for (unsigned m = up[c]; m; m &= m - 1) ++p.image[i + __builtin_ctz(m)][c];
+      for (unsigned m = down[c]; m; m &= m - 1) --p.image[i + __builtin_ctz(m)][c];
+    }
+    if (!position_radius_.empty()) {
+      const R record[4] = {x[0], x[1], x[2], L::load(&p.radius[i])};
+      L::store_records4(reinterpret_cast<double*>(&position_radius_[i]), record);
+    }
+    if (outside) escaped = std::max(escaped, i + 31 - __builtin_clz(outside));
+    if (have_reference) {
+      R ref[3], d2 = k(0.0);
+      L::load_xyz(reinterpret_cast<const double*>(reference.data()) + 3 * i, ref);
+      R d[3];
+      for (int c = 0; c < 3; ++c) {
+        d[c] = x[c] - ref[c];
+        if (!box.periodic[c]) continue;
+        const R half = k(0.5 * box.edges[c]), edge = k(box.edges[c]);
+        const __mmask8 above = d[c] > half, below = k(-(0.5 * box.edges[c])) > d[c];
+        d[c] = L::select(above, d[c] - edge, L::select(below, d[c] + edge, d[c]));
+      }
+      d2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+      farthest = L::select(farthest < d2, d2, farthest);  // std::max(farthest, d2)
+    }
+  }
+  alignas(64) double lanes_of[8];
+  L::store(lanes_of, farthest);
+  for (double d2 : lanes_of) moved2 = std::max(moved2, d2);
+}
+#endif
+
 void Simulation::drift_blocks(int member, int team, Index& escaped, double& moved2) {
   Particles& p = s_.particles;
   const double dt = dt_;
@@ -969,7 +1094,14 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   for (int blk = member; blk < blocks; blk += team) {
     const Index a = row_block_[blk], b = row_block_[blk + 1];
-    for (Index i = a; i < b; ++i) {
+    Index tail = a;  // the rows from here on take the scalar drift
+#ifdef GOUGE_VECTOR_FILTER
+    if (kernel_ == SimdPath::avx512 && keep_records) {
+      drift_rows_lanes(a, (b - a) / 8, escaped, moved2);
+      tail = a + (b - a) / 8 * 8;
+    }
+#endif
+    for (Index i = tail; i < b; ++i) {
       if (!p.is_kinematic(i)) {
         p.velocity[i] += velocity_kick_[i] * p.force[i];
         if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
@@ -1075,7 +1207,15 @@ void Simulation::step() {
   // balanced already.
   if (timed && !rebuild) {
     note_waits();
-    adapt_block_shares(waited, seconds);
+    waited_since_adapt_.resize(waited.size(), 0.0);
+    for (std::size_t m = 0; m < waited.size(); ++m) waited_since_adapt_[m] += waited[m];
+    busy_since_adapt_ += seconds;
+    if (++steps_since_adapt_ == kAdaptEvery) {
+      adapt_block_shares(waited_since_adapt_, busy_since_adapt_);
+      waited_since_adapt_.assign(waited.size(), 0.0);
+      busy_since_adapt_ = 0.0;
+      steps_since_adapt_ = 0;
+    }
   }
   check_overlap();
   diag_.max_overlap_fraction = max_overlap_;

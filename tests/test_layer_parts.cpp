@@ -71,10 +71,11 @@ TEST(LayerProbe, CoordinationOfALatticeAndOneContactDefinition) {
   const LayerProbe probe(s, scene);
   EXPECT_DOUBLE_EQ(probe.coordination(sim), 6.0);
   const long n = kLayers * kCells * kCells;
-  EXPECT_NEAR(probe.gouge_mass(), n * sphere_mass(1.0, kR), 1e-12);
-  EXPECT_NEAR(probe.gouge_volume(), n * 4.0 / 3.0 * M_PI * kR * kR * kR, 1e-12);
-  EXPECT_DOUBLE_EQ(probe.mean_diameter(), 2 * kR);
-  EXPECT_NEAR(probe.particle_density(), 1.0, 1e-12);
+  const GougeTotals totals = probe.totals(s);
+  EXPECT_NEAR(totals.mass, n * sphere_mass(1.0, kR), 1e-12);
+  EXPECT_NEAR(totals.volume, n * 4.0 / 3.0 * M_PI * kR * kR * kR, 1e-12);
+  EXPECT_DOUBLE_EQ(totals.mean_diameter, 2 * kR);
+  EXPECT_NEAR(totals.particle_density(), 1.0, 1e-12);
 
   // The same contacts through the network export and the statistics: gouge-gouge contacts
   // (3 per sphere, minus the top layer's upward ones) plus one to a face row per sphere of
@@ -97,7 +98,7 @@ TEST(LayerProbe, CoordinationOfALatticeAndOneContactDefinition) {
   const LayerSample ls = probe.sample(sim, drive, 0.004);
   const double thickness = (kLayers + 3) * kA - 2 * 2 * kR - 2 * kR;
   EXPECT_NEAR(ls.thickness, thickness, 1e-12);
-  EXPECT_NEAR(ls.packing_fraction, probe.gouge_volume() / (kCells * kA * kCells * kA * thickness), 1e-12);
+  EXPECT_NEAR(ls.packing_fraction, totals.volume / (kCells * kA * kCells * kA * thickness), 1e-12);
   EXPECT_DOUBLE_EQ(ls.coordination, 6.0);
   EXPECT_NEAR(ls.normal_stress, drive.normal_stress(), 0.0);
   EXPECT_GT(ls.normal_stress, 0.0) << "the pre-loaded lattice pushes on the top row";

@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
     session.add_controller(shaker, false);  // an input from another perturbed run: its vibration is not ours
 
     record.start_sha256 = session.provenance().parents.front().sha256;
-    record.mean_diameter = session.probe().mean_diameter();
+    // From the input, which a run and its resumption share (the probe's state may be a restart's).
+    record.mean_diameter = session.probe().totals(start_state).mean_diameter;
     if (!modulus.empty()) record_strain(record, read_layer_elasticity(modulus, record.start_sha256));
     session.add_part(record);
     const SlipMatch rule = record.match;

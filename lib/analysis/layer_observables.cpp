@@ -62,16 +62,20 @@ std::vector<double> LayerSample::values() const {
 }
 
 LayerProbe::LayerProbe(const State& s, const GougeSceneSettings& scene, const LayerLoadSettings& load)
-    : scene_(scene), load_(load), gouge_(group_rows(s.particles, groups::kGouge)) {
+    : scene_(scene), load_(load), gouge_(group_rows(s.particles, groups::kGouge)) {}
+
+GougeTotals LayerProbe::totals(const State& s) const {
   const Particles& p = s.particles;
-  for (Index i : gouge_.rows_in_id_order(p)) {
+  const std::vector<Index>& rows = gouge_.rows(p);
+  GougeTotals t;
+  for (Index i : rows) {
     const double r = p.radius[i];
-    gouge_volume_ += 4.0 / 3.0 * M_PI * r * r * r;
-    gouge_mass_ += p.mass[i];
-    mean_diameter_ += 2.0 * r;
+    t.volume += 4.0 / 3.0 * M_PI * r * r * r;
+    t.mass += p.mass[i];
+    t.mean_diameter += 2.0 * r;
   }
-  mean_diameter_ /= gouge_.size();
-  particle_density_ = gouge_mass_ / gouge_volume_;
+  t.mean_diameter /= rows.size();
+  return t;
 }
 
 double LayerProbe::coordination(const Simulation& sim) const {
@@ -111,7 +115,8 @@ LayerSample LayerProbe::sample(const Simulation& sim, const ShearDrive& drive, d
   const LayerGeometry geometry = measure_layer(s, scene_);
   out.thickness = geometry.thickness;
   const double area = s.box.edges[0] * s.box.edges[2];
-  out.packing_fraction = gouge_volume_ / (area * out.thickness);
+  const GougeTotals gouge = totals(s);
+  out.packing_fraction = gouge.volume / (area * out.thickness);
   out.core_packing_fraction = core_packing_fraction(s, geometry);
   double ke = 0.0;
   for (Index i : gouge_.rows(s.particles)) ke += 0.5 * s.particles.mass[i] * s.particles.velocity[i].squaredNorm();
@@ -120,8 +125,8 @@ LayerSample LayerProbe::sample(const Simulation& sim, const ShearDrive& drive, d
   // Inertia number I = (V / h) d sqrt(rho_s / sigma_n) (GDR MiDi, Eur. Phys. J. E 14 (2004) 341);
   // undefined without a load.
   out.inertia_number = out.load_lost ? undefined
-                                     : shear_velocity / out.thickness * mean_diameter_ *
-                                           std::sqrt(particle_density_ / out.normal_stress);
+                                     : shear_velocity / out.thickness * gouge.mean_diameter *
+                                           std::sqrt(gouge.particle_density() / out.normal_stress);
   // Kinetic plus elastic (contacts, bonds) energy of all moving particles: it can only grow by
   // the work of the drive, so a numerical instability shows up here first.
   out.total_energy = sim.energy().total();

@@ -39,6 +39,12 @@ struct LayerSample {
   std::vector<double> values() const;
 };
 
+// Sums over the gouge spheres of a state.
+struct GougeTotals {
+  double volume = 0, mass = 0, mean_diameter = 0;
+  double particle_density() const { return mass / volume; }
+};
+
 class LayerProbe {
  public:
   LayerProbe(const State& s, const GougeSceneSettings& scene, const LayerLoadSettings& load = {});
@@ -50,17 +56,15 @@ class LayerProbe {
   double core_packing_fraction(const State& s, const LayerGeometry& g) const;
   // Contacts per gouge particle (each gouge end of a contact, gouge_contacts.hpp, counts once).
   double coordination(const Simulation& sim) const;
-  double gouge_volume() const { return gouge_volume_; }
-  double gouge_mass() const { return gouge_mass_; }
-  double mean_diameter() const { return mean_diameter_; }
-  double particle_density() const { return particle_density_; }
+  // Summed in s's storage order at each use: a run and its restart from a checkpoint store
+  // their particles alike at every step, but not at their starts (the storage is re-sorted).
+  GougeTotals totals(const State& s) const;
   const LayerLoadSettings& load_settings() const { return load_; }
 
  private:
   GougeSceneSettings scene_;
   LayerLoadSettings load_;
   TrackedRows gouge_;
-  double gouge_volume_ = 0, gouge_mass_ = 0, mean_diameter_ = 0, particle_density_ = 0;
 };
 
 }  // namespace gouge

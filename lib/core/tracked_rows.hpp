@@ -2,6 +2,7 @@
 // same particles from step to step (a driven row, the gouge, a probe's face rows).
 #pragma once
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/particles.hpp"
@@ -16,21 +17,19 @@ class TrackedRows {
   TrackedRows() = default;
   TrackedRows(const Particles& p, const std::vector<Index>& rows);
 
-  // The rows in p's current storage, ascending: sums over the set add in storage order, as
-  // sums over the whole storage do.
+  // The rows in p's current storage, ascending: a sum over the set adds in storage order, as
+  // the engine's sums do, so two runs that store alike (a run and its restart) add alike.
   const std::vector<Index>& rows(const Particles& p) const;
-  // The ids, ascending: an order that no storage order changes, for data kept per member.
+  // The ids in the order of the rows given at construction: slots for data kept per member.
   const std::vector<ParticleId>& ids() const { return ids_; }
   // slots()[k]: where in ids() the particle at rows(p)[k] is, for the rows() last returned.
   const std::vector<std::uint32_t>& slots() const { return slot_; }
-  // The rows in the order of ids(): for a constant of the run summed over the set, which must
-  // not depend on where a run resumed from a checkpoint finds its particles stored.
-  std::vector<Index> rows_in_id_order(const Particles& p) const;
   std::size_t size() const { return ids_.size(); }
 
  private:
   void look_up(const Particles& p) const;
   std::vector<ParticleId> ids_;
+  std::vector<std::pair<ParticleId, std::uint32_t>> slot_of_id_;  // sorted by id
   // Where the ids were last seen: a cache, filled by the const lookups.
   mutable std::vector<Index> rows_;
   mutable std::vector<std::uint32_t> slot_;

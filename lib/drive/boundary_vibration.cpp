@@ -141,8 +141,7 @@ void BoundaryVibration::read(const h5::File& f) {
       text("group") != settings_.group)
     throw Error(f.path() + ": its vibration has another direction, envelope or group");
   start_ = h5::attr_double(f, kGroup, "start");
-  // Matched by id: the file lists them in id order, or (older files) in the order of the rows
-  // at the vibration's start.
+  // Matched by id: the run that wrote the file may have stored its row in another order.
   const auto ids = h5::read_ints(f, std::string(kGroup) + "/particle_id", {members_.size()});
   const auto rest = h5::read_doubles(f, std::string(kGroup) + "/rest_position", {members_.size()});
   std::map<ParticleId, double> rest_of;

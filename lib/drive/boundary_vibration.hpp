@@ -58,7 +58,7 @@ class BoundaryVibration : public Controller {
   int axis_;
   Envelope envelope_;
   TrackedRows members_;
-  std::vector<double> rest_;  // unwrapped coordinate along the axis, per member in id order (members_.ids())
+  std::vector<double> rest_;  // unwrapped coordinate along the axis, per member (slots of members_.ids())
   double start_ = 0.0;
 };
 

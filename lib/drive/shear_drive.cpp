@@ -43,11 +43,9 @@ ShearDrive::Mode parse_mode(const std::string& mode) {
 
 ShearDrive::ShearDrive(const DriveSettings& settings, const State& state)
     : settings_(settings), mode_(parse_mode(settings.mode)), members_(group_rows(state.particles, settings.group)) {
-  for (Index i : members_.rows_in_id_order(state.particles)) {
+  for (Index i : members_.rows(state.particles))
     if (!state.particles.is_kinematic(i))
       throw Error("drive group '" + settings.group + "' holds particles that are not kinematic");
-    row_mass_ += state.particles.mass[i];
-  }
   area_ = state.box.edges[0] * state.box.edges[2];
   measure(state);
 }
@@ -67,10 +65,13 @@ void ShearDrive::before_step(Simulation& sim) {
   if (mode_ == Mode::kinematic) {
     vx = settings_.velocity;
   } else if (mode_ == Mode::spring) {
-    // The row moves as one body in X: M a = k (x_load - x_row) + F_x (symplectic Euler).
+    // The row moves as one body in X: M a = k (x_load - x_row) + F_x (symplectic Euler). Its
+    // mass summed here, in storage order, as a run restarted at any step would sum it.
+    double row_mass = 0.0;
+    for (Index i : members_.rows(s.particles)) row_mass += s.particles.mass[i];
     const double fx = -shear_stress_ * area_;
     load_point_ += settings_.velocity * dt;
-    row_velocity_x_ += dt * (settings_.spring_stiffness * (load_point_ - displacement_) + fx) / row_mass_;
+    row_velocity_x_ += dt * (settings_.spring_stiffness * (load_point_ - displacement_) + fx) / row_mass;
     vx = row_velocity_x_;
   }
   if (settings_.servo) {

@@ -56,7 +56,7 @@ class ShearDrive : public Controller {
   DriveSettings settings_;
   Mode mode_;  // settings_.mode, parsed once: before_step runs every step
   TrackedRows members_;
-  double area_ = 1.0, row_mass_ = 0.0;
+  double area_ = 1.0;
   double normal_stress_ = 0.0, shear_stress_ = 0.0;
   // Checkpointed state.
   double displacement_ = 0.0;   // X travel of the row since the drive began

@@ -28,10 +28,12 @@ h5dump -a /gouge/perturbation/amplitude shaken-series.h5 | grep -q "1e-05"
 h5dump -a /gouge/perturbation/stop_reason shaken.h5 | grep -q duration
 echo "amplitude 1e-5: the state differs, the vibration and the stop reason are recorded"
 
-# 3. Interrupted and resumed (SIGINT while the row is shaking) == straight, byte for byte.
+# 3. Interrupted and resumed (SIGINT while the row is shaking) == straight, byte for byte, with
+# the storage sorted every 500 steps (the resumed run continues from a restart stored in
+# another order than its input, and sorts at the straight run's steps).
 mkdir straight interrupted
 args=(--in ../stick.h5 --out run.h5 --series run-series.h5 --amplitude 1e-5 --max-duration 0.12
-      --vibration.duration 0.1 --output.checkpoint_every 0.02 --resume true -q)
+      --vibration.duration 0.1 --output.checkpoint_every 0.02 --neighbor.sort_every 500 --resume true -q)
 (cd straight && "$BIN/perturb" "${args[@]}" >/dev/null)
 (cd interrupted && exec "$BIN/perturb" "${args[@]}" >/dev/null 2>&1) &
 pid=$!

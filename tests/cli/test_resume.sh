@@ -5,8 +5,10 @@
 # agrees). A restart written by another run (other duration) must not be used.
 set -euo pipefail
 cp "$EXAMPLES/../data/prepared/quick-sheared.h5" start.h5
+# The storage is sorted every 500 steps, so the resumed run continues across sorts (the order
+# of its force sums follows the storage, which its restart file holds as it was).
 args=(--in ../start.h5 --out run.h5 --series run-series.h5 --duration 0.3 --output.checkpoint_every 0.05
-      --resume true)
+      --neighbor.sort_every 500 --resume true)
 run() { (cd "$1" && exec "$BIN/shear" "${args[@]}"); }  # run DIR: the same command in DIR
 wait_for() {  # wait_for FILE PID: until FILE exists (or the run ended)
   for _ in $(seq 600); do [ -e "$1" ] && return 0; kill -0 "$2" 2>/dev/null || return 0; sleep 0.1; done

@@ -33,9 +33,10 @@ struct TimeSettings {
 struct NeighborSettings {
   double skin = 0.1;  // Verlet skin (length); rebuild when a particle moved skin/2
   bool sort = true;   // store particles in cell order when a run starts at step 0
-  // And again at every step that is a multiple of this (0: never again): shearing mixes the
-  // storage order, and partners far apart in memory miss the cache.
-  long sort_every = 1000;
+  // And again at every step that is a multiple of this (0: never again): a run that mixes its
+  // particles would leave partners far apart in memory (a random order costs 0.8x). A sort and
+  // the list build it forces cost ~1 ms per 1000 spheres (docs/performance.md).
+  long sort_every = 10000;
 };
 
 struct DampingSettings {

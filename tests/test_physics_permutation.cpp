@@ -33,7 +33,25 @@ struct Deviation {
   double position = 0, velocity = 0, spin = 0;              // rms difference / rms value
   double max_position = 0, max_velocity = 0, max_spin = 0;  // largest difference / rms value
   double force = 0;                                         // rms force difference / rms force
+  void keep_worst(const Deviation& d) {
+    position = std::max(position, d.position);
+    velocity = std::max(velocity, d.velocity);
+    spin = std::max(spin, d.spin);
+    max_position = std::max(max_position, d.max_position);
+    max_velocity = std::max(max_velocity, d.max_velocity);
+    max_spin = std::max(max_spin, d.max_spin);
+  }
 };
+
+// The tolerances of ShuffledStorageOrderGivesSameTrajectory (why these, see there).
+void expect_round_off(const Deviation& worst) {
+  EXPECT_LT(worst.position, 1e-9);
+  EXPECT_LT(worst.velocity, 1e-9);
+  EXPECT_LT(worst.spin, 1e-9);
+  EXPECT_LT(worst.max_position, 1e-8);
+  EXPECT_LT(worst.max_velocity, 1e-8);
+  EXPECT_LT(worst.max_spin, 1e-8);
+}
 
 // Differences between the two runs, matched by id, relative to the rms displacement since the
 // start, the rms velocity, the rms spin and the rms force of run a.
@@ -112,12 +130,7 @@ TEST(PhysicsPermutation, ShuffledStorageOrderGivesSameTrajectory) {
     }
     if (k % 100 == 0) {
       const Deviation d = compare(sa, sb, start);
-      worst.position = std::max(worst.position, d.position);
-      worst.velocity = std::max(worst.velocity, d.velocity);
-      worst.spin = std::max(worst.spin, d.spin);
-      worst.max_position = std::max(worst.max_position, d.max_position);
-      worst.max_velocity = std::max(worst.max_velocity, d.max_velocity);
-      worst.max_spin = std::max(worst.max_spin, d.max_spin);
+      worst.keep_worst(d);
       std::cout << "[permutation] step " << k << ": rel deviation rms (worst particle) position " << d.position
                 << " (" << d.max_position << "), velocity " << d.velocity << " (" << d.max_velocity << "), spin "
                 << d.spin << " (" << d.max_spin << ")\n";
@@ -131,12 +144,7 @@ TEST(PhysicsPermutation, ShuffledStorageOrderGivesSameTrajectory) {
             << sliding / 1000.0 << " sliding contacts per step on average, "
             << sa.diagnostics().neighbor_builds << " list builds\n";
   EXPECT_GT(sliding, 1000) << "friction must be active";
-  EXPECT_LT(worst.position, 1e-9);
-  EXPECT_LT(worst.velocity, 1e-9);
-  EXPECT_LT(worst.spin, 1e-9);
-  EXPECT_LT(worst.max_position, 1e-8);
-  EXPECT_LT(worst.max_velocity, 1e-8);
-  EXPECT_LT(worst.max_spin, 1e-8);
+  expect_round_off(worst);
   RecordProperty("permutation_rms_rel_deviation",
                  std::to_string(std::max({worst.position, worst.velocity, worst.spin})));
 }
@@ -162,12 +170,7 @@ TEST(PhysicsPermutation, SortingDuringTheRunGivesSameTrajectory) {
     sb.step();
     if (k % 100 == 0) {
       const Deviation d = compare(sa, sb, start);
-      worst.position = std::max(worst.position, d.position);
-      worst.velocity = std::max(worst.velocity, d.velocity);
-      worst.spin = std::max(worst.spin, d.spin);
-      worst.max_position = std::max(worst.max_position, d.max_position);
-      worst.max_velocity = std::max(worst.max_velocity, d.max_velocity);
-      worst.max_spin = std::max(worst.max_spin, d.max_spin);
+      worst.keep_worst(d);
     }
   }
   const StepDiagnostics& sorted = sb.diagnostics();
@@ -179,12 +182,7 @@ TEST(PhysicsPermutation, SortingDuringTheRunGivesSameTrajectory) {
   EXPECT_EQ(sorted.sorts, 10);
   EXPECT_GT(sorted.rows_moved, 0);
   EXPECT_NE(sa.state().particles.id, sb.state().particles.id) << "the sorts must have changed the storage order";
-  EXPECT_LT(worst.position, 1e-9);
-  EXPECT_LT(worst.velocity, 1e-9);
-  EXPECT_LT(worst.spin, 1e-9);
-  EXPECT_LT(worst.max_position, 1e-8);
-  EXPECT_LT(worst.max_velocity, 1e-8);
-  EXPECT_LT(worst.max_spin, 1e-8);
+  expect_round_off(worst);
 }
 
 // The OpenMP split must not matter either: every pair is evaluated by one thread and every

@@ -106,10 +106,7 @@ void BondTable::loads_in_lanes(const Particles& p, const Box& box, std::size_t b
     R d[3];
     for (int a = 0; a < 3; ++a) {
       d[a] = xb[a] - xa[a];
-      if (box.periodic[a]) {  // Box::min_image
-        const R half = k(0.5 * box.edges[a]), edge = k(box.edges[a]);
-        d[a] = L::select(d[a] > half, d[a] - edge, L::select(d[a] < k(0.0) - half, d[a] + edge, d[a]));
-      }
+      if (box.periodic[a]) d[a] = lanes::min_image<L>(d[a], box.edges[a]);
     }
     const R len = L::sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]);
     const R stretch = len - r[3];

@@ -186,6 +186,14 @@ inline __mmask8 both(__mmask8 a, __mmask8 b) { return a & b; }
 inline __mmask8 negate(__mmask8 a) { return static_cast<__mmask8>(~a); }
 #endif
 
+// Box::min_image on one periodic axis of edge `edge`, lane by lane with the same selects (the
+// same bits): d - edge above edge / 2, d + edge below -edge / 2.
+template <class L>
+typename L::Real min_image(typename L::Real d, double edge) {
+  const typename L::Real half = L::broadcast(0.5 * edge), e = L::broadcast(edge);
+  return L::select(d > half, d - e, L::select(d < L::broadcast(-(0.5 * edge)), d + e, d));
+}
+
 // sin_cos (core/small_angle.hpp) lane by lane for the lanes in `active`: the same series below
 // |a| = 1e-2 and libm above (rarely taken), so every lane gets the scalar function's bits.
 template <class L>

@@ -186,11 +186,7 @@ struct FilterSources {
   R d[3];
   for (int a = 0; a < 3; ++a) {
     d[a] = xj[a] - xi[a];
-    if (!f.periodic[a]) continue;
-    const R e = L::broadcast(f.edge[a]), half = L::broadcast(0.5 * f.edge[a]);
-    const R minus_half = L::broadcast(-(0.5 * f.edge[a]));
-    const auto above = d[a] > half, below = minus_half > d[a];
-    d[a] = L::select(above, d[a] - e, L::select(below, d[a] + e, d[a]));
+    if (f.periodic[a]) d[a] = lanes::min_image<L>(d[a], f.edge[a]);
   }
   const R dist2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
   const R rs = xi[3] + xj[3];

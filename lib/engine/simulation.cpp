@@ -1063,17 +1063,13 @@ void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double&
     }
     if (outside) escaped = std::max(escaped, i + 31 - __builtin_clz(outside));
     if (have_reference) {
-      R ref[3], d2 = k(0.0);
+      R ref[3], d[3];
       L::load_xyz(reinterpret_cast<const double*>(reference.data()) + 3 * i, ref);
-      R d[3];
       for (int c = 0; c < 3; ++c) {
         d[c] = x[c] - ref[c];
-        if (!box.periodic[c]) continue;
-        const R half = k(0.5 * box.edges[c]), edge = k(box.edges[c]);
-        const __mmask8 above = d[c] > half, below = k(-(0.5 * box.edges[c])) > d[c];
-        d[c] = L::select(above, d[c] - edge, L::select(below, d[c] + edge, d[c]));
+        if (box.periodic[c]) d[c] = lanes::min_image<L>(d[c], box.edges[c]);
       }
-      d2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+      const R d2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
       farthest = L::select(farthest < d2, d2, farthest);  // std::max(farthest, d2)
     }
   }

@@ -164,7 +164,7 @@ TEST(NeighborList, ThreadedBuildGivesTheSameList) {
     for (Index i = 0; i + 1 < static_cast<Index>(list.start.size()); ++i)
       for (Index k = list.first(i); k < list.last(i); ++k)
         if (k % 3 == 0) {
-          list.touching[k] = 1;
+          list.history.mark_touching(k);
           list.history[k].spring = Vec3(i, list.partner[k], 1.0);
         }
   };
@@ -183,7 +183,7 @@ TEST(NeighborList, ThreadedBuildGivesTheSameList) {
   PairList one_again = one;
   one_again.build(moved.particles, moved.box, 0.1, excluded, 1);
   std::size_t carried = 0;
-  for (auto t : one_again.touching) carried += t;
+  for (auto t : one_again.history.touching_flags()) carried += t;
   ASSERT_GT(carried, 100u) << "the rebuild must carry histories";
   ASSERT_LT(carried, one_again.pair_count() / 3 + 1) << "and not more than were marked";
   Team team(3);
@@ -200,7 +200,7 @@ TEST(NeighborList, ThreadedBuildGivesTheSameList) {
       mark(many);
       many.build(moved.particles, moved.box, 0.1, excluded, threads, at_once ? on_team : PairList::TeamRun{});
       EXPECT_EQ(many.partner, one_again.partner) << what;
-      EXPECT_EQ(many.touching, one_again.touching) << what;
+      EXPECT_EQ(many.history.touching_flags(), one_again.history.touching_flags()) << what;
       bool same_history = many.history.size() == one_again.history.size();
       for (std::size_t k = 0; same_history && k < many.history.size(); ++k)
         same_history = many.history[k].spring == one_again.history[k].spring;

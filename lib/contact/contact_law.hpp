@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <string>
+#include <type_traits>
 #include <variant>
 
 #include "contact/damping.hpp"
@@ -16,8 +17,14 @@ struct ContactLaw {
   Normal normal;
   Damping damping;
   Tangential tangential;
-  // Only the tangential part carries per-contact state in the laws shipped so far.
-  using History = typename Tangential::History;
+  // What the parts declare, composed (contact/history.hpp). Only the tangential part has
+  // per-contact state in the laws shipped so far, so the stateless parts' evaluate() takes none;
+  // a stateful normal or damping part would take its own History& as TangentialSpring does.
+  static_assert(std::is_same_v<typename Normal::History, NoHistory> &&
+                    std::is_same_v<typename Damping::History, NoHistory>,
+                "evaluate() passes a history to the tangential part only");
+  using History =
+      compose_history_t<typename Normal::History, typename Damping::History, typename Tangential::History>;
 
   [[gnu::always_inline]] ContactForce evaluate(const ContactGeometry& g, History& h) const {
     const NormalResponse nr = normal.evaluate(g);
@@ -53,6 +60,19 @@ using LinearLaw = ContactLaw<LinearNormal, RestitutionDamping, TangentialSpring<
 using HertzMindlinLaw =
     ContactLaw<HertzNormal, RestitutionDamping, TangentialSpring<MindlinShear>>;
 using ContactModel = std::variant<LinearLaw, HertzMindlinLaw>;
+
+// The history every law of ContactModel declares: the engine holds the law in a variant, so
+// the pair list, the wall contacts, the state record and the checkpoint hold this one type. A
+// law with another history cannot join the variant without templating them on it.
+template <class Model>
+struct CommonHistory;
+template <class First, class... Rest>
+struct CommonHistory<std::variant<First, Rest...>> {
+  using type = typename First::History;
+  static_assert((std::is_same_v<type, typename Rest::History> && ...),
+                "every law of the variant declares the same history");
+};
+using ContactHistory = typename CommonHistory<ContactModel>::type;
 
 struct ContactSettings;  // config/sim_config.hpp
 ContactModel make_contact_model(const ContactSettings& s);

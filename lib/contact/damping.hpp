@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contact/geometry.hpp"
+#include "contact/history.hpp"
 #include "contact/normal.hpp"
 
 namespace gouge {
@@ -119,7 +120,7 @@ struct RestitutionDamping {
   // false (default): the force c times the closing speed at the step (first order at the start
   // and end of a contact); true: the dashpot impulse of each step from the overlaps (OverlapDashpot).
   bool by_overlap = false;
-  struct History {};
+  using History = NoHistory;
 
   static double beta_from_restitution(double e) {
     if (e >= 1.0) return 0.0;

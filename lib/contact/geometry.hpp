@@ -35,10 +35,4 @@ struct ContactForce {
   Vec3 tangential_force;
 };
 
-// Per-contact state of the incremental tangential spring.
-struct TangentialHistory {
-  Vec3 spring = Vec3::Zero();  // accumulated tangential displacement of j relative to i
-  std::uint8_t sliding = 0;    // 1 while the Coulomb cap is active
-};
-
 }  // namespace gouge

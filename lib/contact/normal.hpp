@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "contact/geometry.hpp"
+#include "contact/history.hpp"
 
 namespace gouge {
 
@@ -21,7 +22,7 @@ struct NormalResponse {
 struct LinearNormal {
   double kn = 1e6;
   bool scale_by_radius = true;
-  struct History {};
+  using History = NoHistory;
 
   double stiffness(double r_i, double r_j) const {
     return scale_by_radius ? kn * (r_i + r_j) * 0.25 : kn;
@@ -43,7 +44,7 @@ struct LinearNormal {
 // material (Johnson, Contact Mechanics, 1985, eq. 4.22); the wall is taken as the same material.
 struct HertzNormal {
   double effective_modulus = 1e6;  // E*
-  struct History {};
+  using History = NoHistory;
 
   NormalResponse evaluate(const ContactGeometry& g) const {
     const double root = std::sqrt(g.effective_radius * g.overlap);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contact/geometry.hpp"
+#include "contact/history.hpp"
 #include "contact/normal.hpp"
 #include "core/small_angle.hpp"
 
@@ -32,6 +33,24 @@ struct MindlinShear {
   double bound(double r_i, double r_j, double max_overlap) const {
     return 8.0 * effective_shear_modulus * std::sqrt(r_i * r_j / (r_i + r_j) * max_overlap);
   }
+};
+
+// Per-contact state of the incremental tangential spring (TangentialSpring's History).
+struct TangentialHistory {
+  Vec3 spring = Vec3::Zero();  // accumulated tangential displacement of j relative to i
+  std::uint8_t sliding = 0;    // 1 while the Coulomb cap is active
+
+  // Checkpoint datasets spring (length, 3 columns) and sliding (flag), as since version 1.
+  template <class H, class Visit>
+  static void for_each_field(H& h, Visit&& visit) {
+    visit(HistoryField{"spring", HistoryField::Quantity::length}, h.spring);
+    visit(HistoryField{"sliding", HistoryField::Quantity::none}, h.sliding);
+  }
+  // The spring is the displacement of j relative to i: from the other end it is negated.
+  TangentialHistory seen_from_other_end() const { return {-spring, sliding}; }
+  // The test the pair list and the wall contacts have always made (a spring so short that its
+  // square underflows counts as none).
+  bool at_rest() const { return spring.squaredNorm() == 0.0 && !sliding; }
 };
 
 // Without damping_ratio the spring alone carries the tangential force, undamped: a resting

@@ -58,11 +58,11 @@ struct LaneResults {
 // Where the lanes gather the particles' data (the engine's own arrays, Vec3 as 3 doubles).
 struct LaneSources {
   const double *velocity, *spin;
-  const double* history;  // the pair list's TangentialHistory records: spring x, y, z, then the sliding byte
+  const double* history;  // the pair list's ContactHistory records: spring x, y, z, then the sliding byte
   // Only for a damped law: the velocities at the step (StepDashpot) and 1 / m (0: kinematic).
   const double *step_velocity = nullptr, *inverse_mass = nullptr;
 };
-static_assert(sizeof(TangentialHistory) == 4 * sizeof(double), "the lanes gather histories as 4 doubles");
+static_assert(sizeof(ContactHistory) == 4 * sizeof(double), "the lanes gather histories as 4 doubles");
 
 // The parameters of the two shipped laws, flat. Hertz selects HertzNormal + MindlinShear,
 // otherwise LinearNormal + LinearShear; both with TangentialSpring, and with or without the

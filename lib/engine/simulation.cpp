@@ -447,9 +447,8 @@ void Simulation::restore_history() {
       const double rs = p.radius[i] + p.radius[j];
       if (s_.box.min_image(p.position[j] - p.position[i]).squaredNorm() >= rs * rs) continue;
       const ContactRecord& r = s_.contacts[it->second];
-      pairs_.history[k] = r.history;
-      pairs_.touching[k] = 1;
-      if (r.a != a) pairs_.history[k].spring = -r.history.spring;  // stored with i and j swapped
+      // A record stored with i and j swapped is seen from the other end.
+      pairs_.history.set(k, r.a == a ? r.history : r.history.seen_from_other_end(), true);
       used[it->second] = 1;
     }
   }
@@ -467,8 +466,7 @@ void Simulation::restore_history() {
   for (std::size_t k = 0; k < wall_contacts_.size() && !by_key.empty(); ++k) {
     auto it = by_key.find({wall_contacts_.wall[k], p.id[wall_contacts_.particle[k]]});
     if (it == by_key.end()) continue;
-    wall_contacts_.history[k] = s_.wall_contacts[it->second].history;
-    wall_contacts_.touching[k] = 1;  // stored contacts are the touching ones
+    wall_contacts_.history.set(k, s_.wall_contacts[it->second].history, true);  // stored contacts touch
     wall_used[it->second] = 1;
   }
   for (std::size_t c = 0; c < s_.wall_contacts.size(); ++c)
@@ -509,9 +507,8 @@ template <class Law>
   const double ri = row.r, rj = p.radius[j], rs = ri + rj;
   const double dist2 = d.squaredNorm();
   if (dist2 >= rs * rs) {
-    if (!pairs_.touching[k]) return false;
-    pairs_.touching[k] = 0;
-    pairs_.history[k] = TangentialHistory{};
+    if (!pairs_.history.touching(k)) return false;
+    pairs_.history.forget(k);
     if (step_velocity_.empty()) return false;
     // Just separated: the dashpot's share of this step (StepDashpot), central, no torque.
     out.force_on_i = release_force_on_i(law, row, j, d, dist2, spring_dt);
@@ -525,7 +522,7 @@ template <class Law>
   const double ai = c.arm_i, aj = c.arm_j;
   const ContactForce cf = law.evaluate(g, pairs_.history[k]);
   const Vec3 arm_cross_f = g.normal.cross(cf.tangential_force);
-  pairs_.touching[k] = 1;
+  pairs_.history.mark_touching(k);
   out.force_on_i = cf.force_on_i;
   out.torque_on_i = ai * arm_cross_f;
   out.torque_on_j = aj * arm_cross_f;
@@ -649,8 +646,8 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     const Box box = s_.box;
     const PositionRadius* xr = position_radius_.data();
     const Index* partner = pairs_.partner.data();
-    std::uint8_t* touching = pairs_.touching.data();
-    TangentialHistory* history = pairs_.history.data();
+    std::uint8_t* touching = pairs_.history.touching_data();
+    ContactHistory* history = pairs_.history.data();
     ContactChunk<W> chunk;
     LaneResults<W> r;
     std::uint8_t* released = releases ? released_.data() : nullptr;
@@ -677,7 +674,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       chunk.ri[c] = ri, chunk.rj[c] = sj.r;
       chunk.count = c + touch;
       if (!separates) return false;
-      history[k] = TangentialHistory{};
+      pairs_.history.forget(k);
       if (!releases) return false;
       pairs_.force_on_i[k] = release_force_on_i(law, row_particle(i), j, d, dist2, spring_dt);
       pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = Vec3::Zero();
@@ -839,12 +836,11 @@ void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, 
     const double ri = p.radius[i];
     const double gap = (p.position[i] - w.point).dot(w.normal);
     // Just separated: the step still applies the dashpot's share of it (StepDashpot).
-    const bool apart = gap >= ri, releases = apart && wall_contacts_.touching[k] && !step_velocity_.empty();
+    const bool apart = gap >= ri, releases = apart && wall_contacts_.history.touching(k) && !step_velocity_.empty();
     if (apart) {
-      wall_contacts_.history[k] = TangentialHistory{};
+      wall_contacts_.history.forget(k);
       wall_contacts_.normal_force[k] = 0.0;
       wall_contacts_.force_on_particle[k] = Vec3::Zero();
-      wall_contacts_.touching[k] = 0;
       if (!releases) continue;
     }
     ContactGeometry g;
@@ -866,7 +862,7 @@ void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, 
       p.force[i] += wall_contacts_.force_on_particle[k];
       continue;
     }
-    wall_contacts_.touching[k] = 1;
+    wall_contacts_.history.mark_touching(k);
     const ContactForce cf = law.evaluate(g, wall_contacts_.history[k]);
     p.force[i] += cf.force_on_i;
     p.torque[i] += arm * g.normal.cross(cf.tangential_force);
@@ -978,7 +974,7 @@ void Simulation::for_each_touching_load(
           const PairContact c =
               pair_contact(v.branch, v.branch.norm(), p.radius[i], p.radius[j], p.velocity[i],
                            p.angular_velocity[i], p.velocity[j], p.angular_velocity[j], inv_mass_[i] + inv_mass_[j], 0.0);
-          TangentialHistory spring = v.history;  // a copy: the stored spring stays as it is
+          ContactHistory spring = v.history;  // a copy: the stored spring stays as it is
           const ContactForce cf = law.evaluate(c.g, spring);
           ContactLoad load;
           load.normal = c.g.normal;
@@ -1241,7 +1237,7 @@ EnergyBudget Simulation::energy() const {
         const Index n = static_cast<Index>(p.size());
         // Pair k = (i, j)'s energy into `term`; false if it does not touch.
         const auto pair_energy = [&](Index i, Index k, double& term) {
-          if (!pairs_.touching[k]) return false;
+          if (!pairs_.history.touching(k)) return false;
           const Index j = pairs_.partner[k];
           const double dist = box.min_image(p.position[j] - p.position[i]).norm();
           ContactGeometry g{};
@@ -1274,7 +1270,7 @@ EnergyBudget Simulation::energy() const {
             for (double t : share) e.contact_elastic += t;
         }
         for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
-          if (!wall_contacts_.touching[k]) continue;
+          if (!wall_contacts_.history.touching(k)) continue;
           const Index i = wall_contacts_.particle[k];
           const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
           ContactGeometry g{};
@@ -1308,10 +1304,10 @@ State Simulation::snapshot() const {
   out.contacts.clear();
   for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
     for (Index k = pairs_.first(i); k < pairs_.last(i); ++k)
-      if (pairs_.touching[k]) out.contacts.push_back({p.id[i], p.id[pairs_.partner[k]], pairs_.history[k]});
+      if (pairs_.history.touching(k)) out.contacts.push_back({p.id[i], p.id[pairs_.partner[k]], pairs_.history[k]});
   out.wall_contacts.clear();
   for (std::size_t k = 0; k < wall_contacts_.size(); ++k)
-    if (wall_contacts_.touching[k])
+    if (wall_contacts_.history.touching(k))
       out.wall_contacts.push_back(
           {wall_contacts_.wall[k], p.id[wall_contacts_.particle[k]], wall_contacts_.history[k]});
   out.forces_valid = true;

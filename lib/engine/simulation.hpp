@@ -35,7 +35,7 @@ struct ContactView {
   Index i, j;                 // storage rows; the walk visits rows ascending, partners ascending
   Vec3 branch;                // x_j - x_i, minimum image
   double overlap;             // r_i + r_j - |branch| (> 0)
-  TangentialHistory history;  // spring and sliding flag as the last force pass left them
+  ContactHistory history;     // the law's history (spring, sliding flag) as the last force pass left it
 };
 
 // A sphere touching a plane wall at the current positions (its centre nearer to the plane than
@@ -44,7 +44,7 @@ struct WallContactView {
   int wall;                   // index into State::walls
   Index particle;             // storage row
   double overlap;             // r - distance of the centre from the plane (> 0)
-  TangentialHistory history;  // spring and sliding flag as the last force pass left them
+  ContactHistory history;     // the law's history as the last force pass left it
 };
 
 // The contact law evaluated at the current state on a copy of the spring, with no time
@@ -245,7 +245,7 @@ class Simulation {
   }
   std::vector<std::uint8_t> released_;  // per candidate pair, this pass: separated, dashpot force stored
   // Whether pair k's buffered force (a later-block partner) is to be added in this pass.
-  bool buffered(Index k) const { return pairs_.touching[k] || (!released_.empty() && released_[k]); }
+  bool buffered(Index k) const { return pairs_.history.touching(k) || (!released_.empty() && released_[k]); }
   void start_from_earlier_blocks(Index a, Index b, bool alone);
   std::vector<Vec3> wall_point_at_build_;
   std::vector<Index> row_block_;  // thread t owns rows [row_block_[t], row_block_[t+1])

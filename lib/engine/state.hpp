@@ -5,24 +5,25 @@
 
 #include "bonds/bonds.hpp"
 #include "config/sim_config.hpp"
-#include "contact/geometry.hpp"
+#include "contact/contact_law.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
 #include "walls/walls.hpp"
 
 namespace gouge {
 
-// Tangential history of one touching pair, keyed by persistent ids; the spring is the
-// displacement of b relative to a (either order is accepted on reading).
+// The law's history of one touching pair (ContactLaw::History), keyed by persistent ids, as
+// seen from a (a spring: the displacement of b relative to a; either order is accepted on
+// reading).
 struct ContactRecord {
   ParticleId a, b;
-  TangentialHistory history;
+  ContactHistory history;
 };
 
 struct WallContactRecord {
   int wall;
   ParticleId particle;
-  TangentialHistory history;
+  ContactHistory history;
 };
 
 struct State {

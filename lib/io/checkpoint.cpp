@@ -9,6 +9,7 @@
 
 #include "config/units.hpp"
 #include "core/error.hpp"
+#include "io/history_fields.hpp"
 #include "io/temporary_file.hpp"
 #include "io/xdmf.hpp"
 
@@ -60,6 +61,21 @@ void write_h5md_header(const h5::File& f, const Provenance& provenance) {
   h5::set_attr(f, "/h5md/creator", "version", provenance.version);
   h5::create_group(f, "/h5md/modules/gouge");
   h5::set_attr(f, "/h5md/modules/gouge", "version", std::string(kSchemaVersion));
+}
+
+// Declared in io/history_fields.hpp, whose reader uses them too.
+void require_finite(const h5::File& f, const std::string& path, const std::vector<double>& v) {
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (!std::isfinite(v[k]))
+      throw Error(f.path() + ": " + path + " holds a non-finite value (NaN or Inf) at element " + std::to_string(k));
+}
+
+// A 0/1 flag per row; any other value is a damaged or mistaken file, not "true".
+void require_flags(const h5::File& f, const std::string& path, const std::vector<std::int64_t>& v) {
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (v[k] != 0 && v[k] != 1)
+      throw Error(f.path() + ": " + path + " holds " + std::to_string(v[k]) + " at element " + std::to_string(k) +
+                  " (a flag is 0 or 1)");
 }
 
 namespace {
@@ -131,35 +147,30 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   h5::write(f, "/gouge/bonds/normal_stiffness", s.bonds.kn, {{m}});
   h5::write(f, "/gouge/bonds/shear_stiffness", s.bonds.ks, {{m}});
 
+  // Each contact's key, then the law's history fields (io/history_fields.hpp).
   const hsize_t c = s.contacts.size();
   std::vector<std::int64_t> pair_ids(2 * c);
-  std::vector<Vec3> spring(c);
-  std::vector<std::int8_t> sliding(c);
+  std::vector<ContactHistory> history(c);
   for (std::size_t k = 0; k < c; ++k) {
     pair_ids[2 * k] = s.contacts[k].a;
     pair_ids[2 * k + 1] = s.contacts[k].b;
-    spring[k] = s.contacts[k].history.spring;
-    sliding[k] = s.contacts[k].history.sliding;
+    history[k] = s.contacts[k].history;
   }
   h5::write(f, "/gouge/contacts/ids", pair_ids, {{c, 2}});
-  h5::write(f, "/gouge/contacts/spring", flatten(spring), {{c, 3}});
-  h5::write(f, "/gouge/contacts/sliding", sliding, {{c}});
+  write_history(f, "/gouge/contacts", history);
 
   const hsize_t wc = s.wall_contacts.size();
   std::vector<std::int32_t> wall_index(wc);
   std::vector<std::int64_t> wall_particle(wc);
-  std::vector<Vec3> wall_spring(wc);
-  std::vector<std::int8_t> wall_sliding(wc);
+  std::vector<ContactHistory> wall_history(wc);
   for (std::size_t k = 0; k < wc; ++k) {
     wall_index[k] = s.wall_contacts[k].wall;
     wall_particle[k] = s.wall_contacts[k].particle;
-    wall_spring[k] = s.wall_contacts[k].history.spring;
-    wall_sliding[k] = s.wall_contacts[k].history.sliding;
+    wall_history[k] = s.wall_contacts[k].history;
   }
   h5::write(f, "/gouge/wall_contacts/wall", wall_index, {{wc}});
   h5::write(f, "/gouge/wall_contacts/particle_id", wall_particle, {{wc}});
-  h5::write(f, "/gouge/wall_contacts/spring", flatten(wall_spring), {{wc, 3}});
-  h5::write(f, "/gouge/wall_contacts/sliding", wall_sliding, {{wc}});
+  write_history(f, "/gouge/wall_contacts", wall_history);
 
   const hsize_t w = s.walls.size();
   std::vector<Vec3> point, normal, velocity;
@@ -183,8 +194,7 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   using namespace units::symbol;
   const std::pair<const char*, const char*> extension_units[] = {
       {"/gouge/bonds/rest_vector", kLength},      {"/gouge/bonds/normal_stiffness", kStiffness},
-      {"/gouge/bonds/shear_stiffness", kStiffness}, {"/gouge/contacts/spring", kLength},
-      {"/gouge/wall_contacts/spring", kLength},   {"/gouge/walls/point", kLength},
+      {"/gouge/bonds/shear_stiffness", kStiffness}, {"/gouge/walls/point", kLength},
       {"/gouge/walls/velocity", kVelocity}};
   for (const auto& [path, unit] : extension_units) h5::set_unit(f, path, unit);
 
@@ -193,11 +203,6 @@ void write_state(const h5::File& f, const State& s, const std::map<std::string, 
   provenance.write(f);
 }
 
-void require_finite(const h5::File& f, const std::string& path, const std::vector<double>& v) {
-  for (std::size_t k = 0; k < v.size(); ++k)
-    if (!std::isfinite(v[k]))
-      throw Error(f.path() + ": " + path + " holds a non-finite value (NaN or Inf) at element " + std::to_string(k));
-}
 
 // Last frame of an H5MD time-dependent element (or a plain (N, width) dataset).
 std::vector<double> read_frame(const h5::File& f, const std::string& name, hsize_t n, hsize_t width) {
@@ -225,13 +230,6 @@ std::vector<Vec3> to_vec3(const std::vector<double>& d) {
   return out;
 }
 
-// A 0/1 flag per row; any other value is a damaged or mistaken file, not "true".
-void require_flags(const h5::File& f, const std::string& path, const std::vector<std::int64_t>& v) {
-  for (std::size_t k = 0; k < v.size(); ++k)
-    if (v[k] != 0 && v[k] != 1)
-      throw Error(f.path() + ": " + path + " holds " + std::to_string(v[k]) + " at element " + std::to_string(k) +
-                  " (a flag is 0 or 1)");
-}
 
 std::vector<std::int64_t> read_flag(const h5::File& f, const std::string& name, hsize_t n) {
   const std::string path = kParticles + "/" + name;
@@ -401,10 +399,7 @@ State read_state(const h5::File& f) {
   if (h5::exists(f, "/gouge/contacts/ids")) {
     auto ids = h5::read_ints(f, "/gouge/contacts/ids", {0, 2});
     const hsize_t c = ids.size() / 2;
-    auto spring = h5::read_doubles(f, "/gouge/contacts/spring", {c, 3});
-    auto sliding = h5::read_ints(f, "/gouge/contacts/sliding", {c});
-    require_finite(f, "/gouge/contacts/spring", spring);
-    require_flags(f, "/gouge/contacts/sliding", sliding);
+    const auto history = read_history<ContactHistory>(f, "/gouge/contacts", c);
     std::set<std::pair<std::int64_t, std::int64_t>> pairs;
     for (std::size_t k = 0; k < c; ++k) {
       lookup(ids[2 * k], "/gouge/contacts/ids");
@@ -412,9 +407,7 @@ State read_state(const h5::File& f) {
       if (!pairs.insert(std::minmax(ids[2 * k], ids[2 * k + 1])).second)
         throw Error(f.path() + ": /gouge/contacts/ids lists the pair " + std::to_string(ids[2 * k]) + ", " +
                     std::to_string(ids[2 * k + 1]) + " twice (row " + std::to_string(k) + ")");
-      s.contacts.push_back({ids[2 * k], ids[2 * k + 1],
-                            {Vec3(spring[3 * k], spring[3 * k + 1], spring[3 * k + 2]),
-                             static_cast<std::uint8_t>(sliding[k] ? 1 : 0)}});
+      s.contacts.push_back({ids[2 * k], ids[2 * k + 1], history[k]});
     }
   }
 
@@ -444,10 +437,7 @@ State read_state(const h5::File& f) {
     auto wall = h5::read_ints(f, "/gouge/wall_contacts/wall", {0});
     const hsize_t c = wall.size();
     auto particle = h5::read_ints(f, "/gouge/wall_contacts/particle_id", {c});
-    auto spring = h5::read_doubles(f, "/gouge/wall_contacts/spring", {c, 3});
-    auto sliding = h5::read_ints(f, "/gouge/wall_contacts/sliding", {c});
-    require_finite(f, "/gouge/wall_contacts/spring", spring);
-    require_flags(f, "/gouge/wall_contacts/sliding", sliding);
+    const auto history = read_history<ContactHistory>(f, "/gouge/wall_contacts", c);
     std::set<std::pair<std::int64_t, std::int64_t>> seen;
     for (std::size_t k = 0; k < c; ++k) {
       if (!seen.insert({wall[k], particle[k]}).second)
@@ -456,9 +446,7 @@ State read_state(const h5::File& f) {
       if (wall[k] < 0 || wall[k] >= static_cast<std::int64_t>(s.walls.size()))
         throw Error(f.path() + ": wall contact " + std::to_string(k) + " names a wall that does not exist");
       lookup(particle[k], "/gouge/wall_contacts/particle_id");
-      s.wall_contacts.push_back({static_cast<int>(wall[k]), particle[k],
-                                 {Vec3(spring[3 * k], spring[3 * k + 1], spring[3 * k + 2]),
-                                  static_cast<std::uint8_t>(sliding[k] ? 1 : 0)}});
+      s.wall_contacts.push_back({static_cast<int>(wall[k]), particle[k], history[k]});
     }
   }
 

@@ -5,16 +5,6 @@
 
 namespace gouge {
 
-namespace {
-// Resizes a per-pair array with room for a quarter more: a list that grows a little from one
-// build to the next must not move it (and fault every page of the new copy in).
-template <class V>
-void resize_with_room(V& v, std::size_t m) {
-  if (v.capacity() < m) v.reserve(m + m / 4);
-  v.resize(m);
-}
-}  // namespace
-
 void PairList::build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads,
                      const TeamRun& on_team) {
   const Index n = static_cast<Index>(p.size());
@@ -77,8 +67,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
     offset[member + 1] = offset[member] + static_cast<Index>(share_[member].size());
   const std::size_t m = static_cast<std::size_t>(offset[team]);
   resize_with_room(new_partner, m);
-  resize_with_room(spare_history_, m);
-  resize_with_room(spare_touching_, m);
+  history.begin_rebuild(m);
   resize_with_room(spare_row_, m);
   const bool carry = start.size() == static_cast<std::size_t>(n) + 1;
   // Each member joins its share at its offset and carries the history of its rows' pairs
@@ -99,17 +88,17 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
       std::fill(spare_row_.begin() + row_begin, spare_row_.begin() + row_end, i);
       for (Index k = row_begin; k < row_end; ++k) {
         while (old < old_end && partner[old] < new_partner[k]) ++old;
-        const bool kept = old < old_end && partner[old] == new_partner[k];
-        spare_history_[k] = kept ? history[old] : TangentialHistory{};
-        spare_touching_[k] = kept ? touching[old] : 0;
+        if (old < old_end && partner[old] == new_partner[k])
+          history.carry(k, old);
+        else
+          history.fresh(k);
       }
       row_begin = row_end;
     }
   });
   start.swap(new_start);
   partner.swap(new_partner);
-  history.swap(spare_history_);
-  touching.swap(spare_touching_);
+  history.end_rebuild();
   row.swap(spare_row_);
 
   // No need to clear them: a pass reads a pair's buffer only if it touches, and then the same
@@ -134,32 +123,27 @@ void PairList::renumber(const std::vector<Index>& new_of_old) {
   if (start.size() != static_cast<std::size_t>(n) + 1) return;  // never built
   struct Kept {
     Index i, j;
-    TangentialHistory history;
-    std::uint8_t touching;
+    HistoryStore<ContactHistory>::Move move;
   };
   std::vector<Kept> kept;
   for (Index i = 0; i < n; ++i)
     for (Index k = start[i]; k < start[i + 1]; ++k) {
-      const TangentialHistory& h = history[k];
-      if (!touching[k] && h.spring.squaredNorm() == 0.0 && !h.sliding) continue;  // as a fresh pair
+      if (!history.carries(k)) continue;  // as a fresh pair
       const Index a = new_of_old[i], b = new_of_old[partner[k]];
-      // The spring is the displacement of j relative to i: a pair whose ends swap negates it.
-      Kept c{std::min(a, b), std::max(a, b), h, touching[k]};
-      if (a > b) c.history.spring = -h.spring;
-      kept.push_back(c);
+      // A pair whose ends swap is seen from the other end (its spring negated).
+      kept.push_back({std::min(a, b), std::max(a, b), {static_cast<std::size_t>(k), a > b}});
     }
   std::sort(kept.begin(), kept.end(), [](const Kept& x, const Kept& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
   start.assign(n + 1, 0);
   for (const Kept& c : kept) ++start[c.i + 1];
   for (Index i = 0; i < n; ++i) start[i + 1] += start[i];
   partner.resize(kept.size());
-  history.resize(kept.size());
-  touching.resize(kept.size());
+  std::vector<HistoryStore<ContactHistory>::Move> moves(kept.size());
   for (std::size_t k = 0; k < kept.size(); ++k) {
     partner[k] = kept[k].j;
-    history[k] = kept[k].history;
-    touching[k] = kept[k].touching;
+    moves[k] = kept[k].move;
   }
+  history.permute(moves);
 }
 
 

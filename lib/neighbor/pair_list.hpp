@@ -1,10 +1,12 @@
-// Verlet list of candidate contact pairs (i < j) with their tangential history stored
-// contiguously beside them; rebuilt only when some particle moved more than half the skin.
+// Verlet list of candidate contact pairs (i < j) with the law's per-contact history in a store
+// keyed by pair (contact/history_store.hpp); rebuilt only when some particle moved more than
+// half the skin.
 #pragma once
 #include <functional>
 #include <vector>
 
-#include "contact/geometry.hpp"
+#include "contact/contact_law.hpp"
+#include "contact/history_store.hpp"
 #include "core/box.hpp"
 #include "core/particles.hpp"
 #include "neighbor/cell_grid.hpp"
@@ -43,9 +45,9 @@ class PairList {
   // The row of each pair (start[row[k]] <= k < start[row[k] + 1]), for passes that walk the
   // pairs without walking the rows.
   std::vector<Index> row;
-  std::vector<TangentialHistory> history;
-  // Whether the pair touched in the last force pass (a contact that separates forgets its spring).
-  std::vector<std::uint8_t> touching;
+  // Each pair's history and whether it touched in the last force pass (a contact that
+  // separates forgets its history).
+  HistoryStore<ContactHistory> history;
   // Results of the last force pass for pairs across a thread-block edge only (the others are
   // added straight into the particles).
   std::vector<Vec3> force_on_i, torque_on_i, torque_on_j;
@@ -57,8 +59,6 @@ class PairList {
   std::vector<Vec3> position_at_build_;
   // The next build's arrays (the last build's, swapped out) and the shares of its rows.
   std::vector<Index> spare_start_, spare_partner_;
-  std::vector<TangentialHistory> spare_history_;
-  std::vector<std::uint8_t> spare_touching_;
   std::vector<Index> spare_row_;
   std::vector<std::vector<Index>> share_;
   CellGrid grid_;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -288,4 +289,79 @@ TEST(HistoryStore, ReadsAVersionOneCheckpoint) {
   }
   EXPECT_GT(slid, 0u) << "the state must have sliding contacts";
   EXPECT_GT(loaded_springs, c / 2) << "and loaded springs";
+}
+
+// In the engine: a contact that separates forgets its spring, on every kernel, for pairs and
+// for wall contacts alike. A sphere drops onto a kinematic sphere (or a wall) with a sideways
+// velocity, bounces a little under gravity and lands again, staying within the skin, so the
+// pair stays in the list and keeps its slot between the landings. The friction is too high to
+// slide, so the spring the first landing ends with is large; the second landing's spring starts
+// afresh: at its first step it is one step's tangential displacement (a spring carried over
+// would be as large as the first one's last).
+namespace {
+struct Landing {
+  double first = 0.0, last = 0.0;  // the spring's length
+  int steps = 0;
+};
+// The first two landings, from `spring` (the spring's length, or < 0 while apart) after each step.
+template <class Spring>
+std::vector<Landing> two_landings(Simulation& sim, const Spring& spring) {
+  std::vector<Landing> landings;
+  bool was = false;
+  for (int step = 0; step < 40000; ++step) {
+    sim.step();
+    const double s = spring();
+    const bool touching = s >= 0.0;
+    if (touching && !was && landings.size() == 2) break;  // the second has ended
+    if (touching && !was) landings.push_back({s, s, 0});
+    if (touching) landings.back().last = s, ++landings.back().steps;
+    was = touching;
+  }
+  return landings;
+}
+void expect_fresh_second_landing(const std::vector<Landing>& landings, const std::string& what) {
+  ASSERT_EQ(landings.size(), 2u) << what << ": the sphere must land twice";
+  for (const Landing& e : landings) ASSERT_GT(e.steps, 10) << what << ": each landing lasts some steps";
+  EXPECT_GT(landings[0].last, 5.0 * landings[0].first) << what << ": the spring must grow in the contact";
+  EXPECT_LT(landings[1].first, 0.2 * landings[0].last) << what << ": the second landing starts afresh";
+}
+State bouncing_scene(const std::string& kernel) {
+  State s;
+  s.config = linear_config(2e3, 20.0, 1e6);  // a soft shear spring: it grows through the contact
+  s.config.kernel = kernel;
+  s.config.gravity = Vec3(0.0, -10.0, 0.0);
+  s.box = periodic_box(Vec3(4.0, 4.0, 4.0));
+  s.box.periodic = {true, false, true};
+  return s;
+}
+}  // namespace
+
+TEST(HistoryStore, SeparatedContactsStartAfresh) {
+  for (const std::string kernel : {"scalar", "auto"}) {
+    State s = bouncing_scene(kernel);
+    const Index floor = add_sphere(s, 1, 0.5, Vec3(2.0, 1.0, 2.0));
+    s.particles.flags[floor] |= kKinematic;
+    add_sphere(s, 2, 0.5, Vec3(2.0, 2.0, 2.0), Vec3(0.3, -0.5, 0.0));
+    Simulation sim(std::move(s));
+    expect_fresh_second_landing(two_landings(sim, [&] {
+                                  double spring = -1.0;
+                                  sim.for_each_touching([&](const ContactView& c) { spring = c.history.spring.norm(); });
+                                  return spring;
+                                }),
+                                "pair, " + kernel);
+  }
+  State s = bouncing_scene("auto");
+  PlaneWall wall;
+  wall.name = "floor";
+  wall.point = Vec3(0.0, 0.5, 0.0);
+  s.walls.push_back(wall);
+  add_sphere(s, 1, 0.5, Vec3(2.0, 1.0, 2.0), Vec3(0.3, -0.5, 0.0));
+  Simulation sim(std::move(s));
+  expect_fresh_second_landing(two_landings(sim, [&] {
+                                double spring = -1.0;
+                                sim.for_each_wall_touching(
+                                    [&](const WallContactView& c) { spring = c.history.spring.norm(); });
+                                return spring;
+                              }),
+                              "wall");
 }

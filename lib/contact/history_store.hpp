@@ -13,7 +13,11 @@
 // Layout: one H record per slot, contiguous (array of structures), not one array per field
 // component: the lanes (engine/contact_kernel.hpp) load the 8 histories of a chunk as 32-byte
 // records and transpose them (lanes::load_records), and the scatter writes each contact's
-// spring and flag back into its record.
+// spring and flag back into its record. Separate arrays for spring x, y, z and the flag (4
+// gathers per chunk, 4 scattered stores per contact) measured no faster on the dense bench
+// scene (records / arrays 0.99 to 1.05 over four alternating sets, within the machine's noise;
+// docs/performance.md, "Law-declared contact history"), so the records stay: one array, one
+// cache line per contact in the scatter, and the struct the scalar law takes by reference.
 #pragma once
 #include <cstddef>
 #include <cstdint>

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "core/resize_with_room.hpp"
+
 namespace gouge {
 
 void PairList::build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads,

@@ -1,5 +1,6 @@
 #include "protocol/perturbation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <utility>
@@ -165,11 +166,17 @@ void jitter_group(State& state, const std::string& group, double jitter, std::ui
   std::mt19937_64 draws(seed);  // mt19937_64's sequence is fixed by the standard
   // 53 random bits to [-1, 1): std::uniform_real_distribution is not the same on every library.
   auto uniform = [&] { return 2.0 * static_cast<double>(draws() >> 11) * 0x1.0p-53 - 1.0; };
-  for (Index i : group_members(state.particles, group))
-  {
+  // By ascending id: the same seed moves the same sphere by the same vector however the file
+  // stores its rows (the engine re-sorts them, neighbor.sort_every).
+  std::vector<Index> members = group_members(state.particles, group);
+  const std::vector<ParticleId>& id = state.particles.id;
+  std::sort(members.begin(), members.end(), [&](Index a, Index b) { return id[a] < id[b]; });
+  for (Index i : members) {
     for (int a = 0; a < 3; ++a) state.particles.position[i][a] += jitter * uniform();
     state.box.wrap(state.particles.position[i], state.particles.image[i]);
   }
+  // The stored forces (and touching flags) belong to the positions before the moves.
+  state.forces_valid = false;
 }
 
 }  // namespace gouge

@@ -72,7 +72,8 @@ void check_vibration(const VibrationSettings& v, double dt, double amplitude_lim
 void record_strain(PerturbationRecord& r, const LayerElasticity& e);
 
 // Moves every particle of `group` by a vector with components uniform in [-jitter, jitter],
-// from a generator seeded with `seed` (the same draws on every platform).
+// from a generator seeded with `seed` (the same draws on every platform), drawn by ascending
+// id; the state's forces are then recomputed when a Simulation takes it (forces_valid false).
 void jitter_group(State& state, const std::string& group, double jitter, std::uint64_t seed);
 
 }  // namespace gouge

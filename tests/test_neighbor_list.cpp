@@ -69,7 +69,8 @@ void run_case(const NeighborCase& c, int steps) {
   add_specs(s, specs, identity_order(specs.size()));
   Simulation sim(std::move(s));
 
-  std::int64_t touching_seen = 0, wall_touching_seen = 0, mismatches = 0, crossings = 0, duplicates = 0, wall_mismatches = 0;
+  std::int64_t touching_seen = 0, wall_touching_seen = 0, mismatches = 0, crossings = 0, duplicates = 0, wall_mismatches = 0,
+               count_mismatches = 0;
   std::set<std::pair<ParticleId, ParticleId>> distinct;
   std::vector<Vec3i> last_image;
   for (int k = 0; k <= steps; ++k) {
@@ -78,6 +79,9 @@ void run_case(const NeighborCase& c, int steps) {
     const auto brute = brute_touching(p, sim.state().box);
     const auto engine = engine_touching(sim);
     const std::set<std::pair<ParticleId, ParticleId>> engine_set(engine.begin(), engine.end());
+    if (sim.touching_count() != static_cast<std::int64_t>(brute.size()) && ++count_mismatches <= 3)
+      ADD_FAILURE() << c.name << " step " << k << ": touching_count() " << sim.touching_count() << ", brute "
+                    << brute.size();
     if (engine.size() != engine_set.size() && ++duplicates <= 3)
       ADD_FAILURE() << c.name << " step " << k << ": a touching pair is listed twice";
     if (brute != engine_set) {
@@ -207,4 +211,22 @@ TEST(NeighborList, ThreadedBuildGivesTheSameList) {
       EXPECT_TRUE(same_history) << what;
     }
   }
+}
+
+// A state that says its forces are valid but lists none of its touching pairs (a file written
+// by hand or by another tool): the walks outside the force pass must still see every touching
+// pair before the first step, as they do after it.
+TEST(NeighborList, UnlistedContactsAreTouchingFromTheStart) {
+  State s = jammed_packing(3, 0.0, 5, 1e5, 0.5);
+  s = Simulation(std::move(s)).snapshot();
+  ASSERT_FALSE(s.contacts.empty());
+  s.contacts.clear();  // the forces stay, flagged valid
+  ASSERT_TRUE(s.forces_valid);
+  const Simulation sim(std::move(s));
+  const auto brute = brute_touching(sim.state().particles, sim.state().box);
+  const auto engine = engine_touching(sim);
+  const std::set<std::pair<ParticleId, ParticleId>> engine_set(engine.begin(), engine.end());
+  EXPECT_EQ(engine_set, brute);
+  EXPECT_EQ(sim.touching_count(), static_cast<std::int64_t>(brute.size()));
+  EXPECT_GT(brute.size(), 50u);
 }

@@ -438,17 +438,19 @@ void Simulation::restore_history() {
     by_ids[{std::min(r.a, r.b), std::max(r.a, r.b)}] = c;
   }
   std::vector<char> used(s_.contacts.size(), 0);
-  for (Index i = 0; i < static_cast<Index>(p.size()) && !by_ids.empty(); ++i) {
+  // Every touching pair is flagged, listed or not (an unlisted one starts with a fresh spring,
+  // as the first force pass would give it): the walks outside the force pass trust the flags.
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i) {
     for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
       const Index j = pairs_.partner[k];
+      const double rs = p.radius[i] + p.radius[j];
+      pairs_.touching[k] = s_.box.min_image(p.position[j] - p.position[i]).squaredNorm() < rs * rs;
+      if (!pairs_.touching[k] || by_ids.empty()) continue;
       const ParticleId a = p.id[i], b = p.id[j];
       auto it = by_ids.find({std::min(a, b), std::max(a, b)});
       if (it == by_ids.end()) continue;
-      const double rs = p.radius[i] + p.radius[j];
-      if (s_.box.min_image(p.position[j] - p.position[i]).squaredNorm() >= rs * rs) continue;
       const ContactRecord& r = s_.contacts[it->second];
       pairs_.history[k] = r.history;
-      pairs_.touching[k] = 1;
       if (r.a != a) pairs_.history[k].spring = -r.history.spring;  // stored with i and j swapped
       used[it->second] = 1;
     }
@@ -1290,15 +1292,9 @@ EnergyBudget Simulation::energy() const {
 }
 
 std::int64_t Simulation::touching_count() const {
-  std::vector<std::int64_t> count(team_.size(), 0);
-  const Index n = static_cast<Index>(s_.particles.size());
-  run_shares([&](int member, int team) {
-    const Index a = static_cast<Index>(std::int64_t{n} * member / team);
-    const Index b = static_cast<Index>(std::int64_t{n} * (member + 1) / team);
-    for_each_touching_in(a, b, [&](const ContactView&) { ++count[member]; });
-  });
+  // The flags that for_each_touching() walks, summed (a byte sum, no geometry).
   std::int64_t total = 0;
-  for (std::int64_t c : count) total += c;
+  for (std::uint8_t t : pairs_.touching) total += t;
   return total;
 }
 

@@ -84,12 +84,13 @@ class Simulation {
   double critical_dt() const { return critical_dt_; }
   EnergyBudget energy() const;
   // Calls visit(const ContactView&) for every touching pair: the one walk over particle
-  // contacts for everything outside the engine.
+  // contacts for everything outside the engine. Touching as the last force pass found it:
+  // positions written through state() count from the next step or refresh_forces().
   template <class Visit>
   void for_each_touching(Visit&& visit) const {
     for_each_touching_in(0, static_cast<Index>(s_.particles.size()), visit);
   }
-  // How many pairs touch (the walk's count), counted on the team.
+  // How many pairs touch (the walk's count).
   std::int64_t touching_count() const;
   // The same walk with each contact's load: visit(const ContactView&, const ContactLoad&).
   void for_each_touching_load(const std::function<void(const ContactView&, const ContactLoad&)>& visit) const;
@@ -263,11 +264,13 @@ class Simulation {
   StepDiagnostics diag_;
 };
 
+// Only the pairs the last force pass (or restore_history) flagged, with their geometry now.
 template <class Visit>
 void Simulation::for_each_touching_in(Index a, Index b, Visit&& visit) const {
   const Particles& p = s_.particles;
   for (Index i = a; i < b; ++i)
     for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+      if (!pairs_.touching[k]) continue;
       const Index j = pairs_.partner[k];
       ContactView c;
       c.branch = s_.box.min_image(p.position[j] - p.position[i]);

@@ -25,6 +25,20 @@ for orientations in ${ORIENTATIONS:-all bonded}; do
       "$threads" "$orientations" "$n" "$STEPS" "$median" "$(printf '%.3g ' "${rates[@]}")"
   done
 done
+# Sampling as the peers' inputs do it (thermo at the first and last step; the rows above
+# sample the series every 0.002 t0, the tool's default): the like-for-like comparison.
+dt=$(bin/shear --in $work/dense.h5 --out $work/dense-end.h5 --steps 1 -q | sed -n 's/.*(dt \([0-9.e+-]*\),.*/\1/p')
+for threads in ${THREADS:-1 2}; do
+  rates=()
+  for rep in 1 2 3 4 5; do
+    rates+=($(bin/shear --in $work/dense.h5 --out $work/dense-end.h5 --steps $STEPS --run.threads $threads \
+                --run.orientations bonded --output.series_every "$(echo "$STEPS * $dt" | bc -l)" -q |
+              sed -n 's/.*s: \([0-9.e+]*\) particle-steps\/s.*/\1/p'))
+  done
+  median=$(printf '%s\n' "${rates[@]}" | sort -g | sed -n 3p)
+  printf 'gouge-dem threads=%d orientations=bonded sampling=as-peers particles=%d steps=%d median_particle_steps_per_s=%.4g (runs: %s)\n' \
+    "$threads" "$n" "$STEPS" "$median" "$(printf '%.3g ' "${rates[@]}")"
+done
 # Peak memory of one run, per particle (includes the program's fixed ~15 MB).
 if [ -x /usr/bin/time ]; then
   kb=$( { /usr/bin/time -f '%M' bin/shear --in $work/dense.h5 --out $work/dense-end.h5 --steps 200 -q >/dev/null; } 2>&1 | tail -1)

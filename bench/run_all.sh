@@ -39,12 +39,13 @@ results=$out/results.txt
 import re, sys
 rate = {}
 for line in open(sys.argv[1]):
-    m = re.match(r"(\S+) threads=(\d)(?: orientations=(\w+))?.*median_particle_steps_per_s=([0-9.e+]+)", line)
+    m = re.match(r"(\S+) threads=(\d)(?: orientations=(\w+))?(?: sampling=(\S+))?.*median_particle_steps_per_s=([0-9.e+]+)", line)
     if m:
         name = m.group(1) + (f" orientations={m.group(3)}" if m.group(3) and m.group(3) != "all" else "")
-        rate[(name, int(m.group(2)))] = float(m.group(4))
+        name += f" sampling={m.group(4)}" if m.group(4) else ""
+        rate[(name, int(m.group(2)))] = float(m.group(5))
 for t in (1, 2):
-    for ours_name in ("gouge-dem", "gouge-dem orientations=bonded"):
+    for ours_name in ("gouge-dem", "gouge-dem orientations=bonded", "gouge-dem orientations=bonded sampling=as-peers"):
         ours = rate.get((ours_name, t))
         for peer in ("lammps", "liggghts"):
             if ours and rate.get((peer, t)):

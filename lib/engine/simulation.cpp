@@ -1201,10 +1201,15 @@ void Simulation::step() {
     }
   }, started);
   const double seconds = seconds_since(started);
+  if (timed) {
+    note_waits();
+    ++diag_.team_steps;
+    diag_.team_seconds += seconds * static_cast<double>(waited.size());
+    for (double w : waited) diag_.team_wait_seconds += w;
+  }
   // Not after a rebuild: its serial part would count as the step's, and its new blocks are
   // balanced already.
   if (timed && !rebuild) {
-    note_waits();
     waited_since_adapt_.resize(waited.size(), 0.0);
     for (std::size_t m = 0; m < waited.size(); ++m) waited_since_adapt_[m] += waited[m];
     busy_since_adapt_ += seconds;

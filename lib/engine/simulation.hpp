@@ -63,6 +63,10 @@ struct StepDiagnostics {
   // particles they put in other rows (summed) and their wall time (the list builds they force apart).
   std::int64_t sorts = 0, rows_moved = 0;
   double sort_seconds = 0.0;
+  // Steps run on more than one thread, their wall time times the team size, and what the
+  // members of those steps waited at the ends of the drift and of the force pass for the last.
+  std::int64_t team_steps = 0;
+  double team_seconds = 0.0, team_wait_seconds = 0.0;
 };
 
 class Simulation {

@@ -6,6 +6,7 @@
 #include "cli/signals.hpp"
 #include "config/units.hpp"
 #include "core/error.hpp"
+#include "protocol/run_report.hpp"
 
 namespace gouge {
 
@@ -172,6 +173,7 @@ void FreeRun::print_report(const FreeRunResult& result, double seconds) const {
               static_cast<long long>(n), sim.state().particles.size(), seconds,
               n * double(sim.state().particles.size()) / seconds, sim.dt(), static_cast<long long>(d.neighbor_builds),
               static_cast<long long>(d.sorts), d.sorts ? 1e3 * d.sort_seconds / static_cast<double>(d.sorts) : 0.0);
+  print_team_report(d, n);
   if (series_.rows() > 0) {
     const auto& e = series_.column("total_energy");
     std::printf("total energy: %.6g at t = %g, %.6g at t = %g (%zu samples)\n", e.front(), series_.time.front(),

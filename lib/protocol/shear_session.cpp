@@ -7,6 +7,7 @@
 #include "analysis/layer_observables.hpp"
 #include "core/error.hpp"
 #include "cli/file_guard.hpp"
+#include "protocol/run_report.hpp"
 
 namespace gouge {
 
@@ -161,6 +162,7 @@ void ShearSession::print_report(const ShearRunResult& result, double seconds) co
   std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (with sampling and checkpoints)\n",
               static_cast<long long>(steps), sim.state().particles.size(), seconds,
               steps * double(sim.state().particles.size()) / seconds);
+  print_team_report(sim.diagnostics(), steps);
   print_slip_report(stdout, result.events);
   for (const auto& w : result.written) std::printf("wrote %s\n", w.c_str());
   for (const auto& w : layer_warnings(series, settings_.load)) std::printf("%s\n", w.c_str());

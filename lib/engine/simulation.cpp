@@ -438,14 +438,19 @@ void Simulation::restore_history() {
     by_ids[{std::min(r.a, r.b), std::max(r.a, r.b)}] = c;
   }
   std::vector<char> used(s_.contacts.size(), 0);
-  for (Index i = 0; i < static_cast<Index>(p.size()) && !by_ids.empty(); ++i) {
+  // Every touching pair is flagged, listed or not (an unlisted one starts with a fresh spring,
+  // as the first force pass would give it): the walks outside the force pass trust the flags.
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i) {
     for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
       const Index j = pairs_.partner[k];
+      const double rs = p.radius[i] + p.radius[j];
+      // The list is new (this runs after the first build): every pair is fresh, not flagged.
+      if (s_.box.min_image(p.position[j] - p.position[i]).squaredNorm() >= rs * rs) continue;
+      pairs_.history.mark_touching(k);
+      if (by_ids.empty()) continue;
       const ParticleId a = p.id[i], b = p.id[j];
       auto it = by_ids.find({std::min(a, b), std::max(a, b)});
       if (it == by_ids.end()) continue;
-      const double rs = p.radius[i] + p.radius[j];
-      if (s_.box.min_image(p.position[j] - p.position[i]).squaredNorm() >= rs * rs) continue;
       const ContactRecord& r = s_.contacts[it->second];
       // A record stored with i and j swapped is seen from the other end.
       pairs_.history.set(k, r.a == a ? r.history : r.history.seen_from_other_end(), true);
@@ -1195,10 +1200,15 @@ void Simulation::step() {
     }
   }, started);
   const double seconds = seconds_since(started);
+  if (timed) {
+    note_waits();
+    ++diag_.team_steps;
+    diag_.team_seconds += seconds * static_cast<double>(waited.size());
+    for (double w : waited) diag_.team_wait_seconds += w;
+  }
   // Not after a rebuild: its serial part would count as the step's, and its new blocks are
   // balanced already.
   if (timed && !rebuild) {
-    note_waits();
     waited_since_adapt_.resize(waited.size(), 0.0);
     for (std::size_t m = 0; m < waited.size(); ++m) waited_since_adapt_[m] += waited[m];
     busy_since_adapt_ += seconds;
@@ -1286,15 +1296,9 @@ EnergyBudget Simulation::energy() const {
 }
 
 std::int64_t Simulation::touching_count() const {
-  std::vector<std::int64_t> count(team_.size(), 0);
-  const Index n = static_cast<Index>(s_.particles.size());
-  run_shares([&](int member, int team) {
-    const Index a = static_cast<Index>(std::int64_t{n} * member / team);
-    const Index b = static_cast<Index>(std::int64_t{n} * (member + 1) / team);
-    for_each_touching_in(a, b, [&](const ContactView&) { ++count[member]; });
-  });
+  // The flags that for_each_touching() walks, summed (a byte sum, no geometry).
   std::int64_t total = 0;
-  for (std::int64_t c : count) total += c;
+  for (std::uint8_t t : pairs_.history.touching_flags()) total += t;
   return total;
 }
 

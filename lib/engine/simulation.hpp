@@ -63,6 +63,10 @@ struct StepDiagnostics {
   // particles they put in other rows (summed) and their wall time (the list builds they force apart).
   std::int64_t sorts = 0, rows_moved = 0;
   double sort_seconds = 0.0;
+  // Steps run on more than one thread, their wall time times the team size, and what the
+  // members of those steps waited at the ends of the drift and of the force pass for the last.
+  std::int64_t team_steps = 0;
+  double team_seconds = 0.0, team_wait_seconds = 0.0;
 };
 
 class Simulation {
@@ -84,12 +88,13 @@ class Simulation {
   double critical_dt() const { return critical_dt_; }
   EnergyBudget energy() const;
   // Calls visit(const ContactView&) for every touching pair: the one walk over particle
-  // contacts for everything outside the engine.
+  // contacts for everything outside the engine. Touching as the last force pass found it:
+  // positions written through state() count from the next step or refresh_forces().
   template <class Visit>
   void for_each_touching(Visit&& visit) const {
     for_each_touching_in(0, static_cast<Index>(s_.particles.size()), visit);
   }
-  // How many pairs touch (the walk's count), counted on the team.
+  // How many pairs touch (the walk's count).
   std::int64_t touching_count() const;
   // The same walk with each contact's load: visit(const ContactView&, const ContactLoad&).
   void for_each_touching_load(const std::function<void(const ContactView&, const ContactLoad&)>& visit) const;
@@ -263,11 +268,13 @@ class Simulation {
   StepDiagnostics diag_;
 };
 
+// Only the pairs the last force pass (or restore_history) flagged, with their geometry now.
 template <class Visit>
 void Simulation::for_each_touching_in(Index a, Index b, Visit&& visit) const {
   const Particles& p = s_.particles;
   for (Index i = a; i < b; ++i)
     for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+      if (!pairs_.history.touching(k)) continue;
       const Index j = pairs_.partner[k];
       ContactView c;
       c.branch = s_.box.min_image(p.position[j] - p.position[i]);

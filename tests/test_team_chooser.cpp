@@ -15,7 +15,7 @@ namespace {
 // or one_time (one thread); returns the fraction of steps that ran on the full team and the
 // total time.
 std::pair<double, double> run(int steps, double team_time, double one_time, int load_from = -1,
-                              double loaded_time = 0.0) {
+                              double loaded_time = 0.0, int hiccup_every = 0, double hiccup = 0.0) {
   TeamChooser chooser(2);
   int on_team = 0;
   double total = 0.0;
@@ -23,7 +23,8 @@ std::pair<double, double> run(int steps, double team_time, double one_time, int 
     const int team = chooser.size();
     EXPECT_TRUE(team == 1 || team == 2);
     on_team += team == 2;
-    const double t = team == 1 ? one_time : load_from >= 0 && k >= load_from ? loaded_time : team_time;
+    double t = team == 1 ? one_time : load_from >= 0 && k >= load_from ? loaded_time : team_time;
+    if (hiccup_every > 0 && k % hiccup_every == 0) t += hiccup;  // the VM took a core away
     total += t;
     chooser.record(t);
   }
@@ -67,4 +68,16 @@ TEST(TeamChooser, LoadArrivingDuringALongHoldEndsIt) {
   const double best = 50000 * 0.55 + 50000 * 1.0;
   std::cout << "[team] load arriving: " << total / best << "x the best time\n";
   EXPECT_LT(total, 1.1 * best);
+}
+
+TEST(TeamChooser, AnOccasionalSlowStepDoesNotDecide) {
+  // Quiet, but every 97th step loses 40 single-thread steps' time (a core taken away by the VM
+  // for a few milliseconds, on whichever team runs): the team must keep winning its windows.
+  const int steps = 200000;
+  const auto [share, total] = run(steps, 0.55, 1.0, -1, 0.0, 97, 40.0);
+  const double best = steps * 0.55 + (steps / 97 + 1) * 40.0;
+  std::cout << "[team] hiccups: " << share << " of the steps on 2 threads, " << total / best
+            << "x the all-team time\n";
+  EXPECT_GT(share, 0.98);
+  EXPECT_LT(total, 1.02 * best);
 }

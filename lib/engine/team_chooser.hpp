@@ -8,6 +8,7 @@
 #pragma once
 #include <algorithm>
 #include <limits>
+#include <vector>
 
 namespace gouge {
 
@@ -20,33 +21,39 @@ class TeamChooser {
 
   // The wall time of the step just run on size() threads. Steps are timed in windows: one on
   // the full team, then one on a single thread, then the faster of the two for hold_ windows.
-  // A window on the full team (probe or hold) ends as soon as it has taken longer than the
-  // last single-thread window would have (the team has lost: under load each of its steps can
-  // cost ten), and one thread takes over. The hold doubles (up to kMaxHold) while the same team
+  // A window is judged by its median step: a single slow step (the VM taking a core away for
+  // a few milliseconds, a list build) does not decide it, a load that slows most steps does.
+  // A window on the full team (probe or hold) ends early once more than half of its steps were
+  // slower than the single thread's median (its median can no longer win), or once it has
+  // taken twice what a single-thread window of its length would (a heavy load: each team step
+  // can cost ten), and one thread takes over. The hold doubles (up to kMaxHold) while the same team
   // keeps winning, so a quiet machine loses little to the probes. The first two windows are
   // short (kFirstWindow), so that a short run on a loaded machine does not pay a long team
   // window; the first is the full team's, so a run of a few steps (a test) runs on all threads.
   void record(double seconds) {
     if (threads_ <= 1) return;
     window_seconds_ += seconds;
-    ++window_steps_;
-    const bool team_lost = size() == threads_ && window_seconds_ > one_mean_ * window_;
-    if (window_steps_ < window_ && !team_lost) return;
-    const double mean = window_seconds_ / window_steps_;
+    times_.push_back(seconds);
+    const bool on_team = size() == threads_;
+    if (on_team && seconds > one_median_) ++slower_;
+    const bool team_lost = on_team && (2 * slower_ > window_ || window_seconds_ > 2.0 * one_median_ * window_);
+    if (static_cast<int>(times_.size()) < window_ && !team_lost) return;
+    const double median = median_of(times_);
+    times_.clear();
     window_seconds_ = 0.0;
-    window_steps_ = 0;
+    slower_ = 0;
     switch (phase_) {
       case Phase::probe_full:
         if (team_lost) {
           hold(1);
         } else {
-          full_mean_ = mean;
+          full_median_ = median;
           phase_ = Phase::probe_one;
         }
         break;
       case Phase::probe_one:
-        one_mean_ = mean;
-        hold(mean < full_mean_ ? 1 : threads_);
+        one_median_ = median;
+        hold(median < full_median_ ? 1 : threads_);
         break;
       case Phase::hold:
         if (team_lost)
@@ -59,6 +66,11 @@ class TeamChooser {
 
  private:
   enum class Phase { probe_full, probe_one, hold };
+  static double median_of(std::vector<double>& t) {
+    const std::size_t mid = t.size() / 2;
+    std::nth_element(t.begin(), t.begin() + mid, t.end());
+    return t[mid];
+  }
   void hold(int winner) {
     window_ = kWindow;
     hold_ = winner == chosen_ ? std::min(2 * hold_, kMaxHold) : kMinHold;
@@ -74,10 +86,11 @@ class TeamChooser {
   int chosen_ = threads_;
   Phase phase_ = Phase::probe_full;
   int window_ = kFirstWindow;
-  int window_steps_ = 0;
+  std::vector<double> times_;  // the step times of the current window
+  int slower_ = 0;  // its full-team steps slower than one_median_
   double window_seconds_ = 0.0;
-  double full_mean_ = 0.0;  // mean step time of the last full-team window
-  double one_mean_ = std::numeric_limits<double>::infinity();  // ... and single-thread window
+  double full_median_ = 0.0;  // median step time of the last full-team probe window
+  double one_median_ = std::numeric_limits<double>::infinity();  // ... and single-thread window
   int hold_ = kMinHold, held_ = 0;
 };
 

@@ -49,6 +49,7 @@ struct Outcome {
   State end;
   std::size_t sliding = 0;
   std::size_t ended = 0;  // contacts that ended during the run (each takes a dashpot release step)
+  std::vector<double> largest_overlap;  // the overlap guard's fraction after each step
 };
 
 std::set<std::pair<ParticleId, ParticleId>> contact_pairs(const State& s) {
@@ -65,6 +66,7 @@ Outcome run(State s, const std::string& kernel, long threads, int steps) {
   auto before = contact_pairs(sim.snapshot());
   for (int k = 0; k < steps; ++k) {
     sim.step();
+    out.largest_overlap.push_back(sim.diagnostics().max_overlap_fraction);
     const auto now = contact_pairs(sim.snapshot());
     for (const auto& c : before) out.ended += !now.count(c);
     before = now;
@@ -121,8 +123,11 @@ void expect_all_paths_identical(const std::string& model, bool scaled, double sp
     }
     for (long threads : {1L, 2L, 3L}) {
       if (kernel == "scalar" && threads == 1) continue;
-      EXPECT_EQ(differences(reference.end, run(packing(model, scaled, spin, d), kernel, threads, steps).end), 0u)
+      const Outcome other = run(packing(model, scaled, spin, d), kernel, threads, steps);
+      EXPECT_EQ(differences(reference.end, other.end), 0u)
           << kernel << " on " << threads << " threads differs from the scalar reference";
+      EXPECT_EQ(std::memcmp(reference.largest_overlap.data(), other.largest_overlap.data(), sizeof(double) * steps), 0)
+          << kernel << " on " << threads << " threads: another largest overlap than the scalar reference";
     }
   }
 }

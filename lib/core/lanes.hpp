@@ -204,7 +204,9 @@ template <class L>
   const auto k = [](double v) { return L::broadcast(v); };
   const R a2 = a * a;
   sn = a * (k(1.0) - a2 / k(6.0) * (k(1.0) - a2 / k(20.0)));
-  cs = k(1.0) - a2 / k(2.0) * (k(1.0) - a2 / k(12.0));
+  // a2 / 2 as a2 * 0.5: halving is exact, so the bits are the scalar division's, and the
+  // divider (the lanes' scarcest unit) does one pass fewer.
+  cs = k(1.0) - a2 * k(0.5) * (k(1.0) - a2 / k(12.0));
   const R abs_a = L::select(a < k(0.0), k(0.0) - a, a);
   const auto big = both(active, negate(abs_a < k(1e-2)));
   if (!L::any(big)) return;

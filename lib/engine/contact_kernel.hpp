@@ -52,7 +52,7 @@ struct LaneResults {
   alignas(64) double tix[W], tiy[W], tiz[W];  // torque on i
   alignas(64) double tjx[W], tjy[W], tjz[W];  // torque on j
   alignas(64) double sx[W], sy[W], sz[W], sliding[W];  // the advanced spring
-  alignas(64) double overlap_fraction[W];
+  alignas(64) double overlap[W], min_radius[W];  // the overlap fraction's terms (LargestOverlap::offer_overlap)
 };
 
 // Where the lanes gather the particles' data (the engine's own arrays, Vec3 as 3 doubles).
@@ -61,6 +61,8 @@ struct LaneSources {
   const double* history;  // the pair list's ContactHistory records: spring x, y, z, then the sliding byte
   // Only for a damped law: the velocities at the step (StepDashpot) and 1 / m (0: kinematic).
   const double *step_velocity = nullptr, *inverse_mass = nullptr;
+  // Per candidate pair, or null: the dashpot coefficient of a linear law (Simulation::cache_pair_damping).
+  const double* pair_damping = nullptr;
 };
 static_assert(sizeof(ContactHistory) == 4 * sizeof(double), "the lanes gather histories as 4 doubles");
 
@@ -131,7 +133,8 @@ template <class L>
   using R = typename L::Real;
   const auto k = [](double v) { return L::broadcast(v); };
   const R inverse_mass_sum = L::gather(src.inverse_mass, b.i, 1, 0) + L::gather(src.inverse_mass, b.j, 1, 0);
-  const R c = k(law.factor_beta) * L::sqrt(stiffness / inverse_mass_sum);
+  const R c = src.pair_damping ? L::gather(src.pair_damping, b.pair, 1, 0)
+                               : k(law.factor_beta) * L::sqrt(stiffness / inverse_mass_sum);
   // g.step_normal_velocity = (u_j - u_i) . n
   R ui[3], uj[3];
   L::load_records(src.step_velocity, b.i, 3, ui, 3);
@@ -142,8 +145,12 @@ template <class L>
   const R rise = overlap - L::select(before < k(0.0), k(0.0), before);  // d - std::max(before, 0)
   const R v = step_vn + k(0.5 * dt) * inverse_mass_sum * stiffness * rise;
   const R deep = k(-1.0) * c * v;  // (-c) v: negation is exact
+  // The touch step's form only where a lane needs it (a contact that began this step; rare):
+  // its division is one of the few the divider has to do per chunk.
+  const auto began = lanes::negate(before >= k(0.0));
+  if (!L::any(began)) return deep;
   const R touch = c * overlap / k(dt) - k(0.5) * c * v;
-  return L::select(before >= k(0.0), deep, touch);
+  return L::select(began, touch, deep);
 }
 
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
@@ -349,7 +356,8 @@ template <class L>
   L::store(out.sy, s1);
   L::store(out.sz, s2);
   L::store(out.sliding, L::select(slides, k(1.0), k(0.0)));
-  L::store(out.overlap_fraction, overlap / L::select(rj < ri, rj, ri));  // std::min(ri, rj)
+  L::store(out.overlap, overlap);
+  L::store(out.min_radius, L::select(rj < ri, rj, ri));  // std::min(ri, rj)
 }
 
 }  // namespace gouge

@@ -364,7 +364,24 @@ void Simulation::build_neighbors() {
   wall_point_at_build_.clear();
   for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);
   balance_row_blocks();
+  cache_pair_damping();
   ++diag_.neighbor_builds;
+}
+
+void Simulation::cache_pair_damping() {
+  pair_damping_.clear();
+  LaneLaw lane_form;
+  const bool lanes = kernel_ != SimdPath::scalar && std::visit([&](const auto& law) { return lane_law(law, lane_form); }, law_);
+  if (!lanes || !lane_form.damped || lane_form.hertz || inv_mass_.empty()) return;
+  const Particles& p = s_.particles;
+  pair_damping_.resize(pairs_.pair_count());
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+      const Index j = pairs_.partner[k];
+      // step_dashpot(): the same operations in the same order, so the same bits.
+      const double stiffness = lane_form.scale_by_radius ? lane_form.kn * (p.radius[i] + p.radius[j]) * 0.25 : lane_form.kn;
+      pair_damping_[k] = lane_form.factor_beta * std::sqrt(stiffness / (inv_mass_[i] + inv_mass_[j]));
+    }
 }
 
 // As many blocks as the team that runs the next step: the results do not depend on the block
@@ -643,10 +660,9 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
                         reinterpret_cast<const double*>(p.angular_velocity.data()),
                         reinterpret_cast<const double*>(pairs_.history.data()),
                         releases ? reinterpret_cast<const double*>(step_velocity_.data()) : nullptr,
-                        inv_mass_.data()};
+                        inv_mass_.data(), pair_damping_.empty() ? nullptr : pair_damping_.data()};
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   {
-    const auto track = [&](double fraction, Index k) { largest.offer(fraction, k); };
     // Local copies: the pass's stores (bytes among them) could otherwise alias them.
     const Box box = s_.box;
     const PositionRadius* xr = position_radius_.data();
@@ -655,6 +671,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     ContactHistory* history = pairs_.history.data();
     ContactChunk<W> chunk;
     LaneResults<W> r;
+    const auto track = [&](int c, Index k) { largest.offer_overlap(r.overlap[c], r.min_radius[c], k); };
     std::uint8_t* released = releases ? released_.data() : nullptr;
 #ifdef GOUGE_VECTOR_FILTER
     const FilterSources filter{reinterpret_cast<const double*>(xr), partner, pairs_.row.data(), touching, released,
@@ -726,7 +743,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
         pairs_.torque_on_i[k] = Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
         pairs_.torque_on_j[k] = Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
         keep_spring(c, k);
-        track(r.overlap_fraction[c], k);
+        track(c, k);
       }
     };
     // A block's own pairs: results straight into both particles, buffered ones into i.
@@ -754,7 +771,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
         p.force[j] -= f;
         p.torque[j] += Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
         keep_spring(c, k);
-        track(r.overlap_fraction[c], k);
+        track(c, k);
       }
       p.force[row] = force_i, p.torque[row] = torque_i;
     };

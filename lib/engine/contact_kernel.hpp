@@ -51,7 +51,7 @@ struct LaneResults {
   alignas(64) double fx[W], fy[W], fz[W];  // force on i
   alignas(64) double tix[W], tiy[W], tiz[W];  // torque on i
   alignas(64) double tjx[W], tjy[W], tjz[W];  // torque on j
-  alignas(64) double sx[W], sy[W], sz[W], sliding[W];  // the advanced spring
+  alignas(64) double sx[W], sy[W], sz[W], sliding[W];  // the advanced spring; sliding: the record's fourth word
   alignas(64) double overlap[W], min_radius[W];  // the overlap fraction's terms (LargestOverlap::offer_overlap)
 };
 
@@ -65,6 +65,7 @@ struct LaneSources {
   const double* pair_damping = nullptr;
 };
 static_assert(sizeof(ContactHistory) == 4 * sizeof(double), "the lanes gather histories as 4 doubles");
+static_assert(offsetof(ContactHistory, sliding) == 3 * sizeof(double), "the lanes write the sliding byte as a fourth word");
 
 // The parameters of the two shipped laws, flat. Hertz selects HertzNormal + MindlinShear,
 // otherwise LinearNormal + LinearShear; both with TangentialSpring, and with or without the
@@ -355,7 +356,8 @@ template <class L>
   L::store(out.sx, s0);
   L::store(out.sy, s1);
   L::store(out.sz, s2);
-  L::store(out.sliding, L::select(slides, k(1.0), k(0.0)));
+  // The word that starts with the sliding byte, as ContactHistory stores it (1 or 0, then zeros).
+  L::store(out.sliding, L::select(slides, k(lanes::word_of_byte(1)), k(0.0)));
   L::store(out.overlap, overlap);
   L::store(out.min_radius, L::select(rj < ri, rj, ri));  // std::min(ri, rj)
 }

@@ -731,9 +731,10 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       p.force[j] -= pairs_.force_on_i[k];
       p.torque[j] += pairs_.torque_on_j[k];
     };
-    const auto keep_spring = [&](int c, Index k) {
-      history[k].spring = Vec3(r.sx[c], r.sy[c], r.sz[c]);
-      history[k].sliding = r.sliding[c] != 0.0;
+    // The advanced springs of the chunk's lanes in `keep` back into their records, at once.
+    const auto keep_springs = [&](unsigned keep) {
+      const typename L::Real field[4] = {L::load(r.sx), L::load(r.sy), L::load(r.sz), L::load(r.sliding)};
+      L::store_records4_at(reinterpret_cast<double*>(history), chunk.pair, keep, field);
     };
     // Cross-block pairs: results into the pair buffers.
     const auto buffer_results = [&] {
@@ -742,9 +743,9 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
         pairs_.force_on_i[k] = Vec3(r.fx[c], r.fy[c], r.fz[c]);
         pairs_.torque_on_i[k] = Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
         pairs_.torque_on_j[k] = Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
-        keep_spring(c, k);
         track(c, k);
       }
+      keep_springs((1u << chunk.count) - 1u);
     };
     // A block's own pairs: results straight into both particles, buffered ones into i.
     // The row's force and torque are summed in registers while the chunk stays on one row (the
@@ -753,6 +754,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     const auto add_results = [&] {
       Index row = chunk.i[0];
       Vec3 force_i = p.force[row], torque_i = p.torque[row];
+      unsigned evaluated = 0;  // the lanes whose springs this chunk advanced
       for (int c = 0; c < chunk.count; ++c) {
         const Index k = chunk.pair[c], i = chunk.i[c];
         if (i != row) {
@@ -770,10 +772,11 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
         torque_i += Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
         p.force[j] -= f;
         p.torque[j] += Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
-        keep_spring(c, k);
+        evaluated |= 1u << c;
         track(c, k);
       }
       p.force[row] = force_i, p.torque[row] = torque_i;
+      keep_springs(evaluated);
     };
     const auto run_chunk = [&](const auto& use_results) {
       if (chunk.count == 0) return;
@@ -890,7 +893,7 @@ void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, 
     p.torque[i] += arm * g.normal.cross(cf.tangential_force);
     wall_contacts_.force_on_particle[k] = cf.force_on_i;
     wall_contacts_.normal_force[k] = cf.normal_force;
-    largest.offer(g.overlap / ri, static_cast<Index>(k));
+    largest.offer_overlap(g.overlap, ri, static_cast<Index>(k));
   }
 }
 

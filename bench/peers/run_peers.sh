@@ -44,47 +44,15 @@ LAMMPS_NEWTON="${LAMMPS_NEWTON:-off}"
 QUIET_MAX="${QUIET_MAX:-0.10}"
 QUIET_WAIT="${QUIET_WAIT:-120}"
 NICE="${NICE:-0}"
-# with autogroup scheduling (sched_autogroup_enabled=1) nice values only act
-# inside a session; raise this session's group too so NICE has an effect
-if [ "$NICE" != 0 ] && [ -w "/proc/$$/autogroup" ]; then
-  OLD_AG_NICE="$(awk '{print $NF}' "/proc/$$/autogroup")"
-  if echo "$NICE" > "/proc/$$/autogroup" 2>/dev/null; then
-    trap 'echo "$OLD_AG_NICE" > "/proc/$$/autogroup" 2>/dev/null || true' EXIT
-  fi
-fi
-NCPU="$(nproc --all)"
-HZ="$(getconf CLK_TCK)"
+# install step, scene files, launch and contention check (shared with bench/head_to_head.sh)
+source "$HERE/peer_lib.sh"
+peers_session_nice
 
 # ------------------------------------------------------------------ tools
-need_pkgs=()
-command -v lmp >/dev/null 2>&1 || need_pkgs+=(lammps)
-command -v liggghts >/dev/null 2>&1 || need_pkgs+=(liggghts)
-[ -x /usr/bin/time ] || need_pkgs+=(time)
-if [ ${#need_pkgs[@]} -gt 0 ]; then
-  if [ "$INSTALL" = 1 ] && [ "$(id -u)" = 0 ]; then
-    echo "# installing missing packages: ${need_pkgs[*]}" >&2
-    apt-get update -q >/dev/null && apt-get install -y -q "${need_pkgs[@]}" >/dev/null
-  else
-    echo "missing: ${need_pkgs[*]} (apt-get install -y ${need_pkgs[*]})" >&2
-    exit 1
-  fi
-fi
-HAVE_MPIRUN=0
-command -v mpirun >/dev/null 2>&1 && HAVE_MPIRUN=1
-# Open MPI refuses to run as root without these
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-# keep any OpenMP runtime in the MPI processes single-threaded
-export OMP_NUM_THREADS=1
+peers_tools
 
 # ------------------------------------------------------------------ scene
-if [ "${REGEN:-0}" = 1 ] || [ ! -f "$HERE/scene.csv" ] || [ ! -f "$HERE/scene.json" ]; then
-  echo "# generating scene (seed $SEED, LAMMPS pre-compaction, ~30 s)" >&2
-  "$PY" "$HERE/make_scene.py" --seed "$SEED" >&2
-fi
-if [ "${REGEN:-0}" = 1 ] || [ ! -f "$HERE/params.inc" ] || [ "$HERE/scene.csv" -nt "$HERE/params.inc" ] \
-   || [ ! -f "$HERE/scene.lammps.data" ] || [ ! -f "$HERE/scene.liggghts.data" ]; then
-  "$PY" "$HERE/csv_to_lammps.py" >&2
-fi
+peers_scene
 
 STAMP="$(date -u +%Y%m%dT%H%M%SZ)"
 RUNDIR="$HERE/runs/$STAMP"
@@ -97,51 +65,6 @@ cd "$RUNDIR"   # peers drop log/restart files into the cwd
   echo "# nsteps=$NSTEPS reps=$REPS lammps_newton=$LAMMPS_NEWTON nice=$NICE"
 } | tee "$RUNDIR/header.txt" >&2
 
-# busy jiffies (user+nice+system+irq+softirq+steal) over all cpus
-busy_jiffies() { awk '/^cpu /{print $2+$3+$4+$7+$8+$9}' /proc/stat; }
-now() { date +%s.%N; }
-
-# wait until other processes leave NP cores (nearly) free, at most QUIET_WAIT s:
-# "busy" = share of the run's NP cores that the others would need, i.e.
-# max(0, cores_used_by_others - (NCPU - NP)) / NP
-wait_quiet() {
-  local np=$1 start b0 b1 frac
-  start=$(date +%s)
-  while :; do
-    b0=$(busy_jiffies); sleep 2; b1=$(busy_jiffies)
-    frac=$(awk -v d=$((b1 - b0)) -v hz="$HZ" -v n="$NCPU" -v np="$np" \
-      'BEGIN{o = d/hz/2 - (n - np); if (o < 0) o = 0; printf "%.3f", o/np}')
-    if awk -v f="$frac" -v m="$QUIET_MAX" 'BEGIN{exit !(f <= m)}'; then return 0; fi
-    if [ $(( $(date +%s) - start )) -ge "$QUIET_WAIT" ]; then
-      echo "# WARNING: others still need ${frac} of the run's $np core(s); running anyway" >&2
-      return 0
-    fi
-  done
-}
-
-# run_one CODE NP REP  -> writes log.CODE.npNP.rREP and rss.CODE.npNP.rREP.<rank>
-run_one() {
-  local code=$1 np=$2 rep=$3
-  local tag="$code.np$np.r$rep"
-  local exe infile data extra=()
-  case $code in
-    lammps)   exe=lmp;      infile="$HERE/in.lammps.shear";   data="$HERE/scene.lammps.data"
-              extra=(-var newtonflag "$LAMMPS_NEWTON") ;;
-    liggghts) exe=liggghts; infile="$HERE/in.liggghts.shear"; data="$HERE/scene.liggghts.data" ;;
-  esac
-  local args=(-nocite -log "log.$tag" -screen none -in "$infile"
-              -var datafile "$data" -var paramfile "$HERE/params.inc"
-              -var nsteps "$NSTEPS" "${extra[@]}")
-  if [ "$np" = 1 ]; then
-    nice -n "$NICE" /usr/bin/time -f '%M %U %S' -o "rss.$tag.0" "$exe" "${args[@]}" >"out.$tag" 2>&1
-  else
-    # per-rank max RSS: each rank runs under its own /usr/bin/time
-    nice -n "$NICE" mpirun -np "$np" --bind-to core sh -c \
-      '/usr/bin/time -f "%M %U %S" -o "$0.$OMPI_COMM_WORLD_RANK" "$@"' \
-      "rss.$tag" "$exe" "${args[@]}" >"out.$tag" 2>&1
-  fi
-}
-
 for code in $CODES; do
   for np in $NPROCS; do
     if [ "$np" != 1 ] && [ "$HAVE_MPIRUN" = 0 ]; then
@@ -151,16 +74,13 @@ for code in $CODES; do
       tag="$code.np$np.r$rep"
       wait_quiet "$np"
       b0=$(busy_jiffies); t0=$(now)
-      if ! run_one "$code" "$np" "$rep"; then
+      if ! run_one "$code" "$np" "$tag" "$NSTEPS"; then
         echo "# $code np=$np rep=$rep FAILED, see $RUNDIR/out.$tag" >&2
         continue
       fi
       b1=$(busy_jiffies); t1=$(now)
-      # CPU seconds of all processes, wall seconds, own CPU seconds (all ranks)
-      own=$(cat rss."$tag".* | awk '{s += $2 + $3} END {print s + 0}')
       # share of the run's NP cores taken by other processes (beyond the NCPU-NP idle ones)
-      other=$(awk -v d=$((b1 - b0)) -v hz="$HZ" -v n="$NCPU" -v np="$np" -v t0="$t0" -v t1="$t1" -v own="$own" \
-        'BEGIN{o = (d/hz - own) / (t1 - t0) - (n - np); if (o < 0) o = 0; printf "%.1f", 100*o/np}')
+      other=$(other_cpu_pct "$np" "$b0" "$b1" "$t0" "$t1" "$tag")
       echo "$other" > "other_cpu.$tag"
       lt=$(grep -m1 'Loop time of' "log.$tag" || true)
       echo "# $code np=$np rep=$rep: ${lt%%, finish time*} (others took ${other}% of its cores)" >&2

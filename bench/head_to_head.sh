@@ -27,6 +27,8 @@
 #       ratio_lammps=... liggghts=... ratio_liggghts=... other_cpu_pct=a/b/c [CONTENDED]
 #   head-to-head cores=1 peer=lammps rounds=7 median_ratio=1.85 range=1.71..1.99
 #       gouge_dem_median=1.2e+07 lammps_median=6.6e+06 steps=... contended_rounds=0
+#   (with contended rounds: ... contended_rounds=N uncontended_median_ratio=X CONTENDED, X the
+#   median over the other rounds)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -131,8 +133,8 @@ for cores in $CORES; do
       'BEGIN {k = int(s * r / n / 100 + 0.5) * 100; print (k < 200) ? 200 : k}')
     echo "# cores=$cores pilot $code: $RATE particle-steps/s -> ${steps[$code]} steps per run" >&2
   done
-  declare -A rates=() ratios=()
-  for code in "${codes[@]}"; do rates[$code]=""; ratios[$code]=""; done
+  declare -A rates=() ratios=() quiet_ratios=()
+  for code in "${codes[@]}"; do rates[$code]="" ratios[$code]="" quiet_ratios[$code]=""; done
   contended=0
   for round in $(seq 1 "$ROUNDS"); do
     if [ $((round % 2)) = 1 ]; then order=("${codes[@]}"); else order=(); for ((i = ${#codes[@]} - 1; i >= 0; i--)); do order+=("${codes[i]}"); done; fi
@@ -148,30 +150,40 @@ for cores in $CORES; do
         team=$(sed -n 's/^team: \([0-9]*\) of \([0-9]*\) steps on more than one thread.*/\1\/\2/p' "out.$tag")
       fi
     done
-    line="head-to-head-round cores=$cores round=$round order=$(IFS=,; echo "${order[*]}") gouge_dem=$(printf '%.4g' "${rate[gouge-dem]}")"
-    rates[gouge-dem]+=" ${rate[gouge-dem]}"
-    for p in $PEERS; do
-      ratio=$(awk -v a="${rate[gouge-dem]}" -v b="${rate[$p]}" 'BEGIN {printf "%.4f", a / b}')
-      rates[$p]+=" ${rate[$p]}" ratios[$p]+=" $ratio"
-      line+=" $p=$(printf '%.4g' "${rate[$p]}") ratio_$p=$(printf '%.2f' "$ratio")"
-    done
+    # contended: other processes took more than 10 % of the cores of one of the round's runs
     worst=0 others=""
     for code in "${codes[@]}"; do
       others+="${others:+/}${other[$code]}"
       worst=$(awk -v a="$worst" -v b="${other[$code]}" 'BEGIN {print (b > a) ? b : a}')
     done
+    busy=0; awk -v w="$worst" 'BEGIN {exit !(w > 10)}' && busy=1
+    line="head-to-head-round cores=$cores round=$round order=$(IFS=,; echo "${order[*]}") gouge_dem=$(printf '%.4g' "${rate[gouge-dem]}")"
+    rates[gouge-dem]+=" ${rate[gouge-dem]}"
+    for p in $PEERS; do
+      ratio=$(awk -v a="${rate[gouge-dem]}" -v b="${rate[$p]}" 'BEGIN {printf "%.4f", a / b}')
+      rates[$p]+=" ${rate[$p]}" ratios[$p]+=" $ratio"
+      [ $busy = 1 ] || quiet_ratios[$p]+=" $ratio"
+      line+=" $p=$(printf '%.4g' "${rate[$p]}") ratio_$p=$(printf '%.2f' "$ratio")"
+    done
     line+=" other_cpu_pct=$others"
     [ -z "$team" ] || line+=" gouge_team_steps=$team"
-    if awk -v w="$worst" 'BEGIN {exit !(w > 10)}'; then line+=" CONTENDED"; contended=$((contended + 1)); fi
+    if [ $busy = 1 ]; then line+=" CONTENDED"; contended=$((contended + 1)); fi
     echo "$line" | tee -a rounds.txt
   done
   for p in $PEERS; do
+    # with contended rounds: the median over the others too, then the flag
+    tail=""
+    if [ "$contended" != 0 ]; then
+      # shellcheck disable=SC2086
+      [ -z "${quiet_ratios[$p]}" ] || tail=$(printf ' uncontended_median_ratio=%.2f' "$(median ${quiet_ratios[$p]})")
+      tail+=" CONTENDED"
+    fi
     # shellcheck disable=SC2086
     printf 'head-to-head cores=%d peer=%s rounds=%d median_ratio=%.2f range=%.2f..%.2f gouge_dem_median=%.4g %s_median=%.4g steps=%d/%d contended_rounds=%d%s\n' \
       "$cores" "$p" "$ROUNDS" "$(median ${ratios[$p]})" "$(minimum ${ratios[$p]})" "$(maximum ${ratios[$p]})" \
       "$(median ${rates[gouge-dem]})" "$p" "$(median ${rates[$p]})" "${steps[gouge-dem]}" "${steps[$p]}" \
-      "$contended" "$( [ "$contended" = 0 ] || echo ' CONTENDED')" | tee -a summary.txt
+      "$contended" "$tail" | tee -a summary.txt
   done
-  unset steps rates ratios rate other
+  unset steps rates ratios quiet_ratios rate other
 done
 echo "# head-to-head logs: $RUNDIR" >&2

@@ -1,7 +1,9 @@
 #!/bin/bash
 # make bench: engine throughput (median of 5 runs each) on the quick preset while shearing and
 # on the dense confined shear scene of bench/peers, at 1 and 2 threads, beside LAMMPS and
-# LIGGGHTS on the same particles; prints the ratios and writes runs/bench/results.txt.
+# LIGGGHTS on the same particles (medians of separate blocks of runs: unpaired), then
+# bench/head_to_head.sh (gouge-dem and the peers alternating, the ratio taken within each
+# round: paired); prints the ratios, paired first, and writes runs/bench/results.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=runs/bench && mkdir -p $out
@@ -34,6 +36,9 @@ results=$out/results.txt
   done
   bash bench/engine_throughput.sh
   bash bench/peers/run_peers.sh 2>/dev/null | grep -E "^(lammps|liggghts) "
+  # gouge-dem and the peers alternating under the same machine state: the ratios to read
+  bash bench/head_to_head.sh 2>$out/head_to_head.log | grep -v '^#' ||
+    { echo "head_to_head.sh failed: $(tail -1 $out/head_to_head.log)" >&2; exit 1; }
 } | tee $results
 /usr/bin/python3 - "$results" <<'PY'
 import re, sys
@@ -44,12 +49,18 @@ for line in open(sys.argv[1]):
         name = m.group(1) + (f" orientations={m.group(3)}" if m.group(3) and m.group(3) != "all" else "")
         name += f" sampling={m.group(4)}" if m.group(4) else ""
         rate[(name, int(m.group(2)))] = float(m.group(5))
+paired = re.findall(r"^head-to-head cores=(\d) peer=(\w+) rounds=(\d+) median_ratio=([0-9.]+) range=(\S+)"
+                    r".*?contended_rounds=(\d+)(?: uncontended_median_ratio=([0-9.]+))?", open(sys.argv[1]).read(), re.M)
+for cores, peer, rounds, ratio, span, contended, quiet in paired:
+    busy = f"; {contended} rounds CONTENDED" + (f", the others {quiet}" if quiet else "") if contended != "0" else ""
+    print(f"paired ratio gouge-dem/{peer} cores={cores}: {ratio} (range {span}, median of {rounds} alternating rounds, "
+          f"orientations=bonded, sampled as the peers{busy})")
 for t in (1, 2):
     for ours_name in ("gouge-dem", "gouge-dem orientations=bonded", "gouge-dem orientations=bonded sampling=as-peers"):
         ours = rate.get((ours_name, t))
         for peer in ("lammps", "liggghts"):
             if ours and rate.get((peer, t)):
-                print(f"ratio {ours_name}/{peer} threads={t}: {ours / rate[(peer, t)]:.2f}")
+                print(f"unpaired ratio {ours_name}/{peer} threads={t}: {ours / rate[(peer, t)]:.2f}")
 skip = dict(re.findall(r"quick-frictionless skip_idle_rotations=(\w+) median_particle_steps_per_s=([0-9.e+]+)",
                        open(sys.argv[1]).read()))
 if "true" in skip and "false" in skip:

@@ -375,17 +375,13 @@ void Simulation::cache_pair_damping() {
   if (!lanes || !lane_form.damped || lane_form.hertz || inv_mass_.empty()) return;
   const Particles& p = s_.particles;
   pair_damping_.resize(pairs_.pair_count());
-  const auto n = static_cast<std::int64_t>(p.size());
-  run_shares([&](int member, int team) {  // each member its rows' pairs
-    for (auto i = static_cast<Index>(n * member / team); i < static_cast<Index>(n * (member + 1) / team); ++i)
-      for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-        const Index j = pairs_.partner[k];
-        // step_dashpot(): the same operations in the same order, so the same bits.
-        const double stiffness =
-            lane_form.scale_by_radius ? lane_form.kn * (p.radius[i] + p.radius[j]) * 0.25 : lane_form.kn;
-        pair_damping_[k] = lane_form.factor_beta * std::sqrt(stiffness / (inv_mass_[i] + inv_mass_[j]));
-      }
-  });
+  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
+    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
+      const Index j = pairs_.partner[k];
+      // step_dashpot(): the same operations in the same order, so the same bits.
+      const double stiffness = lane_form.scale_by_radius ? lane_form.kn * (p.radius[i] + p.radius[j]) * 0.25 : lane_form.kn;
+      pair_damping_[k] = lane_form.factor_beta * std::sqrt(stiffness / (inv_mass_[i] + inv_mass_[j]));
+    }
 }
 
 // As many blocks as the team that runs the next step: the results do not depend on the block

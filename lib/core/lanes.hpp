@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <string>
 
 #include "core/error.hpp"
@@ -50,16 +49,6 @@ struct Avx2 {
     field[1] = {_mm256_permute2f128_pd(t1, t3, 0x20)};
     field[2] = {_mm256_permute2f128_pd(t0, t2, 0x31)};
     if (fields == 4) field[3] = {_mm256_permute2f128_pd(t1, t3, 0x31)};
-  }
-  // load_records' inverse for 4-double records: the lanes l with bit l of `keep` set write
-  // their four fields to base + 4 ids[l]; the others write nothing.
-  static void store_records4_at(double* base, Ids ids, unsigned keep, const Real* field) {
-    const __m256d t0 = _mm256_unpacklo_pd(field[0].v, field[1].v), t1 = _mm256_unpackhi_pd(field[0].v, field[1].v);
-    const __m256d t2 = _mm256_unpacklo_pd(field[2].v, field[3].v), t3 = _mm256_unpackhi_pd(field[2].v, field[3].v);
-    const __m256d record[4] = {_mm256_permute2f128_pd(t0, t2, 0x20), _mm256_permute2f128_pd(t1, t3, 0x20),
-                               _mm256_permute2f128_pd(t0, t2, 0x31), _mm256_permute2f128_pd(t1, t3, 0x31)};
-    for (int l = 0; l < 4; ++l)
-      if (keep >> l & 1u) _mm256_storeu_pd(base + 4 * static_cast<std::ptrdiff_t>(ids[l]), record[l]);
   }
   // Lanes whose low byte is non-zero (a flag byte at the start of an 8-byte word, as loaded).
   static Mask low_byte_set(Real word) {
@@ -170,16 +159,6 @@ struct Avx512 {
     _mm512_storeu_pd(p + 16, _mm512_permutex2var_pd(even_back, first, odd_back));
     _mm512_storeu_pd(p + 24, _mm512_permutex2var_pd(even_back, second, odd_back));
   }
-  // load_records' inverse for 4-double records: the lanes l with bit l of `keep` set write
-  // their four fields to base + 4 ids[l] (store_records4's transpose, then one masked
-  // 32-byte store per lane); the others write nothing.
-  static void store_records4_at(double* base, Ids ids, unsigned keep, const Real* field) {
-    alignas(64) double records[32];
-    store_records4(records, field);
-    for (int l = 0; l < 8; ++l)
-      _mm256_mask_storeu_pd(base + 4 * static_cast<std::ptrdiff_t>(ids[l]), static_cast<__mmask8>(keep >> l & 1u ? 0xf : 0),
-                            _mm256_load_pd(records + 4 * l));
-  }
   static Real sqrt(Real a) { return {_mm512_mask_sqrt_pd(a.v, 0xff, a.v)}; }
   static Real select(Mask m, Real a, Real b) { return {_mm512_mask_blend_pd(m, b.v, a.v)}; }
   static bool any(Mask m) { return m != 0; }
@@ -196,15 +175,6 @@ inline __mmask8 operator>=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_p
 inline __mmask8 operator!=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_NEQ_UQ); }
 inline __mmask8 operator<=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ); }
 #endif
-
-// The 8-byte word whose first byte is `byte` and the others zero, as a double's bits: a flag
-// byte at the start of a record's word (x86 is little-endian). Only moved, never computed with.
-inline double word_of_byte(std::uint8_t byte) {
-  const std::uint64_t word = byte;
-  double bits;
-  std::memcpy(&bits, &word, sizeof bits);
-  return bits;
-}
 
 // Lane-wise and / not, spelled the same for both lane types.
 #ifdef __AVX2__

@@ -51,7 +51,7 @@ struct LaneResults {
   alignas(64) double fx[W], fy[W], fz[W];  // force on i
   alignas(64) double tix[W], tiy[W], tiz[W];  // torque on i
   alignas(64) double tjx[W], tjy[W], tjz[W];  // torque on j
-  alignas(64) double sx[W], sy[W], sz[W], sliding[W];  // the advanced spring; sliding: the record's fourth word
+  alignas(64) double sx[W], sy[W], sz[W], sliding[W];  // the advanced spring
   alignas(64) double overlap[W], min_radius[W];  // the overlap fraction's terms (LargestOverlap::offer_overlap)
 };
 
@@ -61,11 +61,8 @@ struct LaneSources {
   const double* history;  // the pair list's ContactHistory records: spring x, y, z, then the sliding byte
   // Only for a damped law: the velocities at the step (StepDashpot) and 1 / m (0: kinematic).
   const double *step_velocity = nullptr, *inverse_mass = nullptr;
-  // Per candidate pair, or null: the dashpot coefficient of a linear law (Simulation::cache_pair_damping).
-  const double* pair_damping = nullptr;
 };
 static_assert(sizeof(ContactHistory) == 4 * sizeof(double), "the lanes gather histories as 4 doubles");
-static_assert(offsetof(ContactHistory, sliding) == 3 * sizeof(double), "the lanes write the sliding byte as a fourth word");
 
 // The parameters of the two shipped laws, flat. Hertz selects HertzNormal + MindlinShear,
 // otherwise LinearNormal + LinearShear; both with TangentialSpring, and with or without the
@@ -134,8 +131,7 @@ template <class L>
   using R = typename L::Real;
   const auto k = [](double v) { return L::broadcast(v); };
   const R inverse_mass_sum = L::gather(src.inverse_mass, b.i, 1, 0) + L::gather(src.inverse_mass, b.j, 1, 0);
-  const R c = src.pair_damping ? L::gather(src.pair_damping, b.pair, 1, 0)
-                               : k(law.factor_beta) * L::sqrt(stiffness / inverse_mass_sum);
+  const R c = k(law.factor_beta) * L::sqrt(stiffness / inverse_mass_sum);
   // g.step_normal_velocity = (u_j - u_i) . n
   R ui[3], uj[3];
   L::load_records(src.step_velocity, b.i, 3, ui, 3);
@@ -356,8 +352,7 @@ template <class L>
   L::store(out.sx, s0);
   L::store(out.sy, s1);
   L::store(out.sz, s2);
-  // The word that starts with the sliding byte, as ContactHistory stores it (1 or 0, then zeros).
-  L::store(out.sliding, L::select(slides, k(lanes::word_of_byte(1)), k(0.0)));
+  L::store(out.sliding, L::select(slides, k(1.0), k(0.0)));
   L::store(out.overlap, overlap);
   L::store(out.min_radius, L::select(rj < ri, rj, ri));  // std::min(ri, rj)
 }

@@ -364,24 +364,7 @@ void Simulation::build_neighbors() {
   wall_point_at_build_.clear();
   for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);
   balance_row_blocks();
-  cache_pair_damping();
   ++diag_.neighbor_builds;
-}
-
-void Simulation::cache_pair_damping() {
-  pair_damping_.clear();
-  LaneLaw lane_form;
-  const bool lanes = kernel_ != SimdPath::scalar && std::visit([&](const auto& law) { return lane_law(law, lane_form); }, law_);
-  if (!lanes || !lane_form.damped || lane_form.hertz || inv_mass_.empty()) return;
-  const Particles& p = s_.particles;
-  pair_damping_.resize(pairs_.pair_count());
-  for (Index i = 0; i < static_cast<Index>(p.size()); ++i)
-    for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) {
-      const Index j = pairs_.partner[k];
-      // step_dashpot(): the same operations in the same order, so the same bits.
-      const double stiffness = lane_form.scale_by_radius ? lane_form.kn * (p.radius[i] + p.radius[j]) * 0.25 : lane_form.kn;
-      pair_damping_[k] = lane_form.factor_beta * std::sqrt(stiffness / (inv_mass_[i] + inv_mass_[j]));
-    }
 }
 
 // As many blocks as the team that runs the next step: the results do not depend on the block
@@ -660,7 +643,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
                         reinterpret_cast<const double*>(p.angular_velocity.data()),
                         reinterpret_cast<const double*>(pairs_.history.data()),
                         releases ? reinterpret_cast<const double*>(step_velocity_.data()) : nullptr,
-                        inv_mass_.data(), pair_damping_.empty() ? nullptr : pair_damping_.data()};
+                        inv_mass_.data()};
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   {
     // Local copies: the pass's stores (bytes among them) could otherwise alias them.
@@ -731,10 +714,9 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       p.force[j] -= pairs_.force_on_i[k];
       p.torque[j] += pairs_.torque_on_j[k];
     };
-    // The advanced springs of the chunk's lanes in `keep` back into their records, at once.
-    const auto keep_springs = [&](unsigned keep) {
-      const typename L::Real field[4] = {L::load(r.sx), L::load(r.sy), L::load(r.sz), L::load(r.sliding)};
-      L::store_records4_at(reinterpret_cast<double*>(history), chunk.pair, keep, field);
+    const auto keep_spring = [&](int c, Index k) {
+      history[k].spring = Vec3(r.sx[c], r.sy[c], r.sz[c]);
+      history[k].sliding = r.sliding[c] != 0.0;
     };
     // Cross-block pairs: results into the pair buffers.
     const auto buffer_results = [&] {
@@ -743,9 +725,9 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
         pairs_.force_on_i[k] = Vec3(r.fx[c], r.fy[c], r.fz[c]);
         pairs_.torque_on_i[k] = Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
         pairs_.torque_on_j[k] = Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
+        keep_spring(c, k);
         track(c, k);
       }
-      keep_springs((1u << chunk.count) - 1u);
     };
     // A block's own pairs: results straight into both particles, buffered ones into i.
     // The row's force and torque are summed in registers while the chunk stays on one row (the
@@ -754,7 +736,6 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     const auto add_results = [&] {
       Index row = chunk.i[0];
       Vec3 force_i = p.force[row], torque_i = p.torque[row];
-      unsigned evaluated = 0;  // the lanes whose springs this chunk advanced
       for (int c = 0; c < chunk.count; ++c) {
         const Index k = chunk.pair[c], i = chunk.i[c];
         if (i != row) {
@@ -772,11 +753,10 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
         torque_i += Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
         p.force[j] -= f;
         p.torque[j] += Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
-        evaluated |= 1u << c;
+        keep_spring(c, k);
         track(c, k);
       }
       p.force[row] = force_i, p.torque[row] = torque_i;
-      keep_springs(evaluated);
     };
     const auto run_chunk = [&](const auto& use_results) {
       if (chunk.count == 0) return;

@@ -255,11 +255,6 @@ class Simulation {
     for (Index i = a; i < b; ++i) position_radius_[i] = {p.position[i][0], p.position[i][1], p.position[i][2], p.radius[i]};
   }
   std::vector<std::uint8_t> released_;  // per candidate pair, this pass: separated, dashpot force stored
-  // Per candidate pair, for a damped linear law in the lanes: the dashpot coefficient, which
-  // depends only on the pair (its masses and radii), computed at each neighbour build as the
-  // lanes compute it (empty otherwise). Spares the lanes a division and a square root.
-  std::vector<double> pair_damping_;
-  void cache_pair_damping();
   // Whether pair k's buffered force (a later-block partner) is to be added in this pass.
   bool buffered(Index k) const { return pairs_.history.touching(k) || (!released_.empty() && released_[k]); }
   void start_from_earlier_blocks(Index a, Index b, bool alone);

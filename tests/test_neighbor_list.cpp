@@ -230,3 +230,25 @@ TEST(NeighborList, UnlistedContactsAreTouchingFromTheStart) {
   EXPECT_EQ(sim.touching_count(), static_cast<std::int64_t>(brute.size()));
   EXPECT_GT(brute.size(), 50u);
 }
+
+// The same for a wall: a sphere pressed into a floor, its state written with valid forces and
+// then its wall contact dropped from the list, must count as touching (and its overlap's
+// energy, 1/2 kn d^2, be in energy()) before the first step.
+TEST(NeighborList, UnlistedWallContactsAreTouchingFromTheStart) {
+  const double kn = 1e5, r = 0.5, d = 0.01;
+  State s;
+  s.box = open_box(Vec3(4, 4, 4));
+  s.walls.push_back(PlaneWall{"floor", Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3::Zero()});
+  s.config = linear_config(kn, 0.3 * kn, 0.5, 1.0);
+  add_sphere(s, 1, r, Vec3(2, r - d, 2));
+  add_sphere(s, 2, r, Vec3(2, 2, 2));  // apart from the floor and the other sphere
+  s = Simulation(std::move(s)).snapshot();
+  ASSERT_EQ(s.wall_contacts.size(), 1u);
+  s.wall_contacts.clear();  // the forces stay, flagged valid
+  ASSERT_TRUE(s.forces_valid);
+  const Simulation sim(std::move(s));
+  int touching = 0;
+  sim.for_each_wall_touching([&](const WallContactView&) { ++touching; });
+  EXPECT_EQ(touching, 1);
+  EXPECT_NEAR(sim.energy().contact_elastic, 0.5 * kn * d * d, 1e-12 * kn * d * d);
+}

@@ -474,6 +474,12 @@ void Simulation::restore_history() {
     wall_contacts_.history.set(k, s_.wall_contacts[it->second].history, true);  // stored contacts touch
     wall_used[it->second] = 1;
   }
+  // As for the pairs: every wall contact that touches is flagged, listed or not.
+  for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
+    const Index i = wall_contacts_.particle[k];
+    const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
+    if ((p.position[i] - w.point).dot(w.normal) < p.radius[i]) wall_contacts_.history.mark_touching(k);
+  }
   for (std::size_t c = 0; c < s_.wall_contacts.size(); ++c)
     if (!wall_used[c])
       throw Error("wall contact history names particle " + std::to_string(s_.wall_contacts[c].particle) +

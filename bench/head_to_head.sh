@@ -39,12 +39,6 @@ RUN_S="${RUN_S:-4}"
 CORES="${CORES:-1 2}"
 PEERS="${PEERS:-lammps liggghts}"
 PILOT_STEPS="${PILOT_STEPS:-1000}"
-SEED="${SEED:-1}"
-INSTALL="${INSTALL:-1}"
-LAMMPS_NEWTON="${LAMMPS_NEWTON:-off}"
-QUIET_MAX="${QUIET_MAX:-0.10}"
-QUIET_WAIT="${QUIET_WAIT:-120}"
-NICE="${NICE:-0}"
 die() { echo "head_to_head.sh: $*" >&2; exit 1; }
 for p in $PEERS; do
   case $p in lammps|liggghts) ;; *) die "unknown peer '$p' (PEERS: lammps, liggghts)" ;; esac

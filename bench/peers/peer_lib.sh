@@ -2,8 +2,14 @@
 # install step, scene files, launch (serial, or mpirun -np N --bind-to core) and the /proc/stat
 # check of how much CPU other processes took during a run.
 #
-# Set before sourcing: HERE (this folder), PY, SEED, INSTALL, LAMMPS_NEWTON, QUIET_MAX,
-# QUIET_WAIT, NICE (the knobs documented in run_peers.sh).
+# Set before sourcing: HERE (this folder) and PY. The knobs documented in run_peers.sh take
+# their defaults here unless set.
+SEED="${SEED:-1}"
+INSTALL="${INSTALL:-1}"
+LAMMPS_NEWTON="${LAMMPS_NEWTON:-off}"
+QUIET_MAX="${QUIET_MAX:-0.10}"
+QUIET_WAIT="${QUIET_WAIT:-120}"
+NICE="${NICE:-0}"
 
 NCPU="$(nproc --all)"
 HZ="$(getconf CLK_TCK)"

@@ -38,12 +38,6 @@ NSTEPS="${NSTEPS:-14000}"
 REPS="${REPS:-5}"
 CODES="${CODES:-lammps liggghts}"
 NPROCS="${NPROCS:-1 2}"
-SEED="${SEED:-1}"
-INSTALL="${INSTALL:-1}"
-LAMMPS_NEWTON="${LAMMPS_NEWTON:-off}"
-QUIET_MAX="${QUIET_MAX:-0.10}"
-QUIET_WAIT="${QUIET_WAIT:-120}"
-NICE="${NICE:-0}"
 # install step, scene files, launch and contention check (shared with bench/head_to_head.sh)
 source "$HERE/peer_lib.sh"
 peers_session_nice

@@ -468,17 +468,18 @@ void Simulation::restore_history() {
   for (std::size_t c = 0; c < s_.wall_contacts.size(); ++c)
     by_key[{s_.wall_contacts[c].wall, s_.wall_contacts[c].particle}] = c;
   std::vector<char> wall_used(s_.wall_contacts.size(), 0);
-  for (std::size_t k = 0; k < wall_contacts_.size() && !by_key.empty(); ++k) {
-    auto it = by_key.find({wall_contacts_.wall[k], p.id[wall_contacts_.particle[k]]});
-    if (it == by_key.end()) continue;
-    wall_contacts_.history.set(k, s_.wall_contacts[it->second].history, true);  // stored contacts touch
-    wall_used[it->second] = 1;
-  }
-  // As for the pairs: every wall contact that touches is flagged, listed or not.
+  // A stored contact takes its history (stored contacts touch); as for the pairs, every other
+  // wall contact that touches is flagged too, with a fresh spring.
   for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
     const Index i = wall_contacts_.particle[k];
-    const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
-    if ((p.position[i] - w.point).dot(w.normal) < p.radius[i]) wall_contacts_.history.mark_touching(k);
+    const auto it = by_key.find({wall_contacts_.wall[k], p.id[i]});
+    if (it != by_key.end()) {
+      wall_contacts_.history.set(k, s_.wall_contacts[it->second].history, true);
+      wall_used[it->second] = 1;
+    } else {
+      const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
+      if ((p.position[i] - w.point).dot(w.normal) < p.radius[i]) wall_contacts_.history.mark_touching(k);
+    }
   }
   for (std::size_t c = 0; c < s_.wall_contacts.size(); ++c)
     if (!wall_used[c])

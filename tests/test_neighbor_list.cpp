@@ -3,6 +3,7 @@
 // every step of a run with many list rebuilds, for polydisperse radii and mixed periodicity.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <string>
@@ -22,6 +23,7 @@ struct NeighborCase {
   Vec3i cells;                    // FCC cubic cells per axis
   std::array<bool, 3> periodic;
   double skin;
+  double inner_skin = SimConfig{}.inner_skin;  // run.inner_skin: the active list's share of the skin
 };
 
 // Spheres on an FCC lattice with nearest-neighbour distance 2 rmax + 0.02 (no initial overlap),
@@ -58,6 +60,7 @@ void run_case(const NeighborCase& c, int steps) {
   // change which pairs touch, but a mistake there would show up as a crash or a guard).
   s.config = linear_config(1e5, 5e4, 0.5, 0.8);
   s.config.neighbor.skin = c.skin;
+  s.config.inner_skin = c.inner_skin;
   s.config.guard.max_overlap = 0.5;
   s.config.time.dt_fraction = 0.2;
   auto specs = fcc_specs(c.cells, a, c.rmin, c.rmax, 2.0, 1.0, 1234, origin);
@@ -111,7 +114,8 @@ void run_case(const NeighborCase& c, int steps) {
   }
   const auto& dims_edges = sim.state().box.edges;
   std::cout << "[neighbor] " << c.name << ": " << sim.state().particles.size() << " spheres, box "
-            << dims_edges.transpose() << ", " << sim.diagnostics().neighbor_builds << " list builds in " << steps
+            << dims_edges.transpose() << ", " << sim.diagnostics().neighbor_builds << " list builds and "
+            << sim.diagnostics().neighbor_refreshes << " refreshes of the active list in " << steps
             << " steps, " << touching_seen << " touching pair-steps (" << distinct.size() << " distinct pairs), "
             << wall_touching_seen << " wall contact-steps, " << crossings << " periodic crossings, "
             << mismatches << " mismatching steps\n";
@@ -119,6 +123,9 @@ void run_case(const NeighborCase& c, int steps) {
   EXPECT_EQ(duplicates, 0);
   EXPECT_EQ(wall_mismatches, 0);
   EXPECT_GT(sim.diagnostics().neighbor_builds, 30) << "the test needs many rebuilds";
+  if (c.inner_skin < 1.0) {
+    EXPECT_GT(sim.diagnostics().neighbor_refreshes, 30) << "the test needs many refreshes";
+  }
   EXPECT_GT(distinct.size(), 50u) << "the test needs many contacts";
   bool any_periodic = c.periodic[0] || c.periodic[1] || c.periodic[2];
   if (any_periodic) {
@@ -138,6 +145,9 @@ TEST(NeighborList, TouchingPairsMatchBruteForce) {
       {"radii 0.1..1.0, periodic x z, walls y", 0.1, 1.0, Vec3i(3, 2, 2), {true, false, true}, 0.1},
       {"radii 0.35..0.5, periodic xyz", 0.35, 0.5, Vec3i(2, 4, 5), {true, true, true}, 0.05},
       {"radii 0.35..0.5, periodic x, walls y z", 0.35, 0.5, Vec3i(5, 3, 3), {true, false, false}, 0.05},
+      // The active list a twentieth of the skin (refreshed every few steps), and one level.
+      {"radii 0.1..1.0, periodic x z, walls y, inner skin 0.05", 0.1, 1.0, Vec3i(3, 2, 2), {true, false, true}, 0.1, 0.05},
+      {"radii 0.35..0.5, periodic xyz, one level", 0.35, 0.5, Vec3i(2, 4, 5), {true, true, true}, 0.05, 1.0},
   };
   for (const auto& c : cases) run_case(c, 3000);
 }
@@ -251,4 +261,66 @@ TEST(NeighborList, UnlistedWallContactsAreTouchingFromTheStart) {
   sim.for_each_wall_touching([&](const WallContactView&) { ++touching; });
   EXPECT_EQ(touching, 1);
   EXPECT_NEAR(sim.energy().contact_elastic, 0.5 * kn * d * d, 1e-12 * kn * d * d);
+}
+
+namespace {
+
+struct RunRecord {
+  State end;
+  std::vector<std::array<double, 6>> contacts;  // ids, spring, sliding of every touching pair
+  std::int64_t refreshes = 0;
+};
+
+RunRecord run_with_inner_skin(const State& start, double inner_skin, int threads, int steps) {
+  State s = start;
+  s.config.inner_skin = inner_skin;
+  s.config.threads = threads;
+  Simulation sim(std::move(s));
+  sim.run(steps);
+  RunRecord r;
+  r.end = sim.snapshot();
+  const auto& p = sim.state().particles;
+  sim.for_each_touching([&](const ContactView& v) {
+    r.contacts.push_back({double(p.id[v.i]), double(p.id[v.j]), v.history.spring[0], v.history.spring[1],
+                          v.history.spring[2], v.history.sliding ? 1.0 : 0.0});
+  });
+  r.refreshes = sim.diagnostics().neighbor_refreshes;
+  return r;
+}
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+}  // namespace
+
+// The active list decides which Verlet pairs the force pass tests every step, never a result:
+// a frictional, damped packing stirred hard enough that contacts form, slide and release
+// (with their dashpot force) runs to the same bits with one level and with inner skins of a
+// quarter and a twentieth of the skin, on one thread and on three.
+TEST(NeighborList, InnerSkinGivesTheSameBits) {
+  State start = jammed_packing(4, 4.0, 11, 4e4, 0.4);  // 256 spheres
+  start.config.contact.restitution = 0.6;
+  const int steps = 1500;
+  const RunRecord reference = run_with_inner_skin(start, 1.0, 1, steps);
+  EXPECT_EQ(reference.refreshes, 0);
+  ASSERT_GT(reference.contacts.size(), 200u);
+  std::size_t sliding = 0;
+  for (const auto& c : reference.contacts) sliding += c[5] != 0.0;
+  EXPECT_GT(sliding, 0u) << "the test needs sliding contacts";
+  for (int threads : {1, 3})
+    for (double inner : {1.0, 0.25, 0.05}) {
+      const RunRecord r = run_with_inner_skin(start, inner, threads, steps);
+      const std::string what = "inner skin " + std::to_string(inner) + ", " + std::to_string(threads) + " threads";
+      const Particles &a = r.end.particles, &b = reference.end.particles;
+      EXPECT_TRUE(same_bits(a.position, b.position)) << what;
+      EXPECT_TRUE(same_bits(a.velocity, b.velocity)) << what;
+      EXPECT_TRUE(same_bits(a.angular_velocity, b.angular_velocity)) << what;
+      EXPECT_TRUE(same_bits(a.force, b.force)) << what;
+      EXPECT_TRUE(same_bits(a.torque, b.torque)) << what;
+      EXPECT_TRUE(r.contacts == reference.contacts) << what;
+      if (inner < 1.0) {
+        EXPECT_GT(r.refreshes, inner < 0.1 ? 100 : 10) << what;
+      }
+    }
 }

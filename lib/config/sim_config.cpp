@@ -72,6 +72,10 @@ void SimConfig::register_keys(ConfigSchema& s) {
   s.add("run.skip_idle_rotations", &skip_idle_rotations,
         "do not advance spin and orientation of spheres nothing can turn (frictionless, unbonded, not spinning)",
         false);
+  s.add("run.inner_skin", &inner_skin,
+        "fraction of neighbor.skin: the force pass tests the Verlet pairs closer than this every step, the others only "
+        "when that list is refreshed, after a sphere may have moved half of it (1 = every pair every step; same results)",
+        Range{0.0, 1.0, true}, false);
   s.add("run.orientations", &orientations,
         "whose orientation is integrated: all, or bonded (only spheres with bonds; the others keep theirs, which "
         "nothing in the physics reads)",

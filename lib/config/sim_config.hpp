@@ -66,6 +66,10 @@ struct SimConfig {
   // with bonds, whose forces read it; the others keep the orientation they came with). For
   // unbonded spheres the orientation is output only: nothing in the physics reads it.
   std::string orientations = "all";
+  // The force pass tests the Verlet pairs whose surfaces are closer than this fraction of the
+  // skin (and those in contact) every step, the others only when that list is refreshed, when
+  // a sphere may have moved half of it (1: every Verlet pair every step). Same results.
+  double inner_skin = 0.25;
 
   // Registers every key ("contact.kn", ...) bound to this object's fields.
   void register_keys(ConfigSchema& schema);

@@ -169,8 +169,10 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   if (std::visit([](const auto& law) { return law.damping.acts_on_release(); }, law_))
     step_velocity_.assign(n, Vec3::Zero());
   if (kernel_ != SimdPath::scalar) position_radius_.resize(n);
-  build_neighbors();
+  // The stored contacts are looked up in every Verlet pair; the inner level then keeps them.
+  build_neighbors(false);
   restore_history();
+  if (inner_skin() < s_.config.neighbor.skin) refresh_neighbors();
   if (!s_.forces_valid) refresh_forces();
   s_.forces_valid = true;
 }
@@ -354,17 +356,30 @@ void Simulation::prepare_kicks() {
   }
 }
 
-void Simulation::build_neighbors() {
+double Simulation::inner_skin() const {
+  const double fraction = s_.config.inner_skin;
+  return fraction < 1.0 ? fraction * s_.config.neighbor.skin : std::numeric_limits<double>::infinity();
+}
+
+void Simulation::build_neighbors(bool inner_level) {
   const Particles& p = s_.particles;
   pairs_.build(
       p, s_.box, s_.config.neighbor.skin,
       [&](Index i, Index j) { return (p.is_kinematic(i) && p.is_kinematic(j)) || s_.bonds.bonded(i, j); },
-      team_.size(), [&](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); });
+      team_.size(), [&](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); },
+      inner_level ? inner_skin() : std::numeric_limits<double>::infinity());
   wall_contacts_.build(s_.walls, p, s_.config.neighbor.skin);
   wall_point_at_build_.clear();
   for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);
   balance_row_blocks();
   ++diag_.neighbor_builds;
+}
+
+void Simulation::refresh_neighbors() {
+  pairs_.refresh(s_.particles, s_.box, inner_skin(), team_.size(),
+                 [&](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); });
+  balance_row_blocks();
+  ++diag_.neighbor_refreshes;
 }
 
 // As many blocks as the team that runs the next step: the results do not depend on the block
@@ -1188,9 +1203,14 @@ void Simulation::step() {
     ++diag_.sorts;
     for (std::size_t k = 0; k < order.size(); ++k) diag_.rows_moved += order[k] != static_cast<Index>(k);
   }
-  const bool rebuild =
-      sorted || !have_reference || std::sqrt(moved2) + max_wall_travel() > 0.5 * s_.config.neighbor.skin;
+  // moved2 is measured from the last refresh of the active list; verlet_drift() bounds the
+  // displacement from the Verlet build up to that refresh (DESIGN: half the skin, either level).
+  const double moved = std::sqrt(moved2);
+  const bool rebuild = sorted || !have_reference ||
+                       pairs_.verlet_drift() + moved + max_wall_travel() > 0.5 * s_.config.neighbor.skin;
+  const bool refresh = !rebuild && pairs_.has_inner_level() && moved > 0.5 * pairs_.inner_skin();
   if (rebuild) build_neighbors();
+  if (refresh) refresh_neighbors();
 
   // Body forces join the contact and bond forces here, in the loop of the second kick (the
   // same additions in the same order as a separate pass, one walk over the particles less).
@@ -1215,7 +1235,7 @@ void Simulation::step() {
   }
   // Not after a rebuild: its serial part would count as the step's, and its new blocks are
   // balanced already.
-  if (timed && !rebuild) {
+  if (timed && !rebuild && !refresh) {
     waited_since_adapt_.resize(waited.size(), 0.0);
     for (std::size_t m = 0; m < waited.size(); ++m) waited_since_adapt_[m] += waited[m];
     busy_since_adapt_ += seconds;

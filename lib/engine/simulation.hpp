@@ -59,6 +59,7 @@ struct ContactLoad {
 struct StepDiagnostics {
   double max_overlap_fraction = 0.0;  // largest overlap / smaller radius of the last step
   std::int64_t neighbor_builds = 0;
+  std::int64_t neighbor_refreshes = 0;  // of the active list from the Verlet list (run.inner_skin)
   // The storage sorts during steps (every neighbor.sort_every; not the one at step 0), the
   // particles they put in other rows (summed) and their wall time (the list builds they force apart).
   std::int64_t sorts = 0, rows_moved = 0;
@@ -133,7 +134,10 @@ class Simulation {
   void choose_time_step();
   void select_rotating();
   void list_orientation_rows();
-  void build_neighbors();
+  // inner_level false: every Verlet pair active (at load, so that stored contacts are found).
+  void build_neighbors(bool inner_level = true);
+  void refresh_neighbors();
+  double inner_skin() const;  // the active list's skin (infinite: one level)
   void restore_history();
   void prepare_kicks();
   // Contact, wall and bond forces in one team pass over the row blocks; then finish(a, b) on

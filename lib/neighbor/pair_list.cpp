@@ -1,14 +1,34 @@
 #include "neighbor/pair_list.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <stdexcept>
 
 #include "core/resize_with_room.hpp"
 
 namespace gouge {
 
+namespace {
+
+Index first_row_of(Index n, int member, int team) {
+  return static_cast<Index>(static_cast<std::int64_t>(n) * member / team);
+}
+
+}  // namespace
+
+// Runs pass(member, team) for every member: at once on the team if there is one, else in turn.
+PairList::Shares PairList::shares(int team, const TeamRun& on_team) {
+  return [team, on_team](const std::function<void(int, int)>& pass) {
+    if (team > 1 && on_team)
+      on_team(pass);
+    else
+      for (int member = 0; member < team; ++member) pass(member, team);
+  };
+}
+
 void PairList::build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads,
-                     const TeamRun& on_team) {
+                     const TeamRun& on_team, double inner_skin) {
   const Index n = static_cast<Index>(p.size());
   std::vector<Index> members;
   members.reserve(n);
@@ -19,34 +39,26 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
     rmax = std::max(rmax, p.radius[i]);
   }
   grid_.bin(box, p.position, members, 2.0 * rmax + skin);
+  skin_ = skin;
+  inner_skin_ = inner_skin;
 
   // The rows are independent: each member of the team lists the partners of a contiguous
   // share of the rows, and the shares are joined in row order, so the list is the same for
-  // any team. The new arrays are kept from build to build (swapped with the current ones):
-  // fresh ones cost a page fault per 4 kB written, 4 of the 11 ms of a dense build on one thread.
+  // any team. The arrays are kept from build to build: fresh ones cost a page fault per 4 kB
+  // written, 4 of the 11 ms of a dense build on one thread.
   const int team = std::max(1, threads);
-  const auto each_member = [&](const std::function<void(int, int)>& pass) {
-    if (team > 1 && on_team)
-      on_team(pass);
-    else
-      for (int member = 0; member < team; ++member) pass(member, team);
-  };
-  const auto first_row = [&](int member) {
-    return static_cast<Index>(static_cast<std::int64_t>(n) * member / team);
-  };
-  std::vector<Index>& new_start = spare_start_;
-  std::vector<Index>& new_partner = spare_partner_;
-  new_start.resize(n + 1);
-  new_start[0] = 0;
+  const Shares each_member = shares(team, on_team);
+  verlet_start_.resize(n + 1);
+  verlet_start_[0] = 0;
   share_.resize(team);
   each_member([&](int member, int) {
     std::vector<Index>& out = share_[member];
     out.clear();
     std::vector<Index> near;
-    const Index a = first_row(member), b = first_row(member + 1);
+    const Index a = first_row_of(n, member, team), b = first_row_of(n, member + 1, team);
     Index member_k = static_cast<Index>(std::lower_bound(members.begin(), members.end(), a) - members.begin());
     for (Index i = a; i < b; ++i) {
-      new_start[i + 1] = static_cast<Index>(out.size());  // end of row i within the share, for now
+      verlet_start_[i + 1] = static_cast<Index>(out.size());  // end of row i within the share, for now
       if (member_k >= static_cast<Index>(members.size()) || members[member_k] != i) continue;
       ++member_k;
       near.clear();
@@ -61,7 +73,69 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
       });
       std::sort(near.begin(), near.end());
       out.insert(out.end(), near.begin(), near.end());
-      new_start[i + 1] = static_cast<Index>(out.size());
+      verlet_start_[i + 1] = static_cast<Index>(out.size());
+    }
+  });
+  std::vector<Index> offset(team + 1, 0);
+  for (int member = 0; member < team; ++member)
+    offset[member + 1] = offset[member] + static_cast<Index>(share_[member].size());
+  resize_with_room(verlet_partner_, static_cast<std::size_t>(offset[team]));
+  each_member([&](int member, int) {
+    const Index a = first_row_of(n, member, team), b = first_row_of(n, member + 1, team);
+    for (Index i = a; i < b; ++i) verlet_start_[i + 1] += offset[member];
+    std::copy(share_[member].begin(), share_[member].end(), verlet_partner_.begin() + offset[member]);
+  });
+  verlet_drift_ = 0.0;
+  position_at_verlet_build_ = p.position;
+  activate(p, box, team, each_member);
+}
+
+void PairList::refresh(const Particles& p, const Box& box, double inner_skin, int threads, const TeamRun& on_team) {
+  if (verlet_start_.size() != p.size() + 1 || position_at_verlet_build_.size() != p.size())
+    throw std::logic_error("PairList::refresh without a Verlet list of these particles");
+  double drift2 = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    drift2 = std::max(drift2, box.min_image(p.position[i] - position_at_verlet_build_[i]).squaredNorm());
+  verlet_drift_ = std::sqrt(drift2);
+  inner_skin_ = inner_skin;
+  const int team = std::max(1, threads);
+  activate(p, box, team, shares(team, on_team));
+}
+
+void PairList::activate(const Particles& p, const Box& box, int team, const Shares& each_member) {
+  const Index n = static_cast<Index>(p.size());
+  const bool every_pair = !has_inner_level();
+  const bool carry = start.size() == static_cast<std::size_t>(n) + 1;
+  std::vector<Index>& new_start = spare_start_;
+  std::vector<Index>& new_partner = spare_partner_;
+  new_start.resize(n + 1);
+  new_start[0] = 0;
+  share_.resize(team);
+  // A Verlet pair is active if its surfaces are closer than the inner skin or it carries a
+  // history (touching, or a spring kept from a checkpoint): none is dropped that a single
+  // level would have kept with a state of its own.
+  each_member([&](int member, int) {
+    std::vector<Index>& out = share_[member];
+    out.clear();
+    const Index a = first_row_of(n, member, team), b = first_row_of(n, member + 1, team);
+    for (Index i = a; i < b; ++i) {
+      const Index first = verlet_start_[i], end = verlet_start_[i + 1];
+      if (every_pair) {
+        out.insert(out.end(), verlet_partner_.begin() + first, verlet_partner_.begin() + end);
+      } else {
+        Index old = carry ? start[i] : 0;
+        const Index old_end = carry ? start[i + 1] : 0;
+        const Vec3& xi = p.position[i];
+        const double ri = p.radius[i];
+        for (Index q = first; q < end; ++q) {
+          const Index j = verlet_partner_[q];
+          while (old < old_end && partner[old] < j) ++old;
+          const bool kept = old < old_end && partner[old] == j && history.carries(old);
+          const double cut = ri + p.radius[j] + inner_skin_;
+          if (kept || box.min_image(p.position[j] - xi).squaredNorm() < cut * cut) out.push_back(j);
+        }
+      }
+      new_start[i + 1] = static_cast<Index>(out.size());  // end of row i within the share, for now
     }
   });
   std::vector<Index> offset(team + 1, 0);
@@ -71,13 +145,12 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   resize_with_room(new_partner, m);
   history.begin_rebuild(m);
   resize_with_room(spare_row_, m);
-  const bool carry = start.size() == static_cast<std::size_t>(n) + 1;
   // Each member joins its share at its offset and carries the history of its rows' pairs
   // that are in both lists (rows are sorted: a merge per row); every other pair starts afresh.
   // The touching flag travels with the history: a carried contact that separates must still
   // be reset.
   each_member([&](int member, int) {
-    const Index a = first_row(member), b = first_row(member + 1);
+    const Index a = first_row_of(n, member, team), b = first_row_of(n, member + 1, team);
     for (Index i = a; i < b; ++i) new_start[i + 1] += offset[member];
     std::copy(share_[member].begin(), share_[member].end(), new_partner.begin() + offset[member]);
     // The share's first row starts at its offset: new_start[a] is the previous member's to
@@ -123,6 +196,8 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
 void PairList::renumber(const std::vector<Index>& new_of_old) {
   const Index n = static_cast<Index>(new_of_old.size());
   if (start.size() != static_cast<std::size_t>(n) + 1) return;  // never built
+  verlet_start_.clear();  // in the old numbering: build() must follow
+  position_at_verlet_build_.clear();
   struct Kept {
     Index i, j;
     HistoryStore<ContactHistory>::Move move;

@@ -1,8 +1,13 @@
-// Verlet list of candidate contact pairs (i < j) with the law's per-contact history in a store
-// keyed by pair (contact/history_store.hpp); rebuilt only when some particle moved more than
-// half the skin.
+// Candidate contact pairs (i < j) on two levels: the Verlet list (surfaces closer than the
+// skin, from the cell grid; rebuilt only when some particle may have moved half the skin since)
+// and the active list drawn from it (closer than the inner skin, or carrying a history),
+// which the force pass walks every step, with the law's per-contact history in a store keyed
+// by active pair (contact/history_store.hpp). The active list is refreshed from the Verlet
+// list when some particle may have moved half the inner skin: a pair left out cannot touch
+// before then, so the touching pairs, and their order, are those of the Verlet list.
 #pragma once
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "contact/contact_law.hpp"
@@ -23,8 +28,19 @@ class PairList {
   using ExcludeFn = std::function<bool(Index, Index)>;
   using TeamRun = std::function<void(const std::function<void(int member, int team)>& pass)>;
 
+  // inner_skin >= skin (the default): every Verlet pair is active, and refresh() is not needed.
   void build(const Particles& p, const Box& box, double skin, const ExcludeFn& excluded, int threads = 1,
-             const TeamRun& on_team = {});
+             const TeamRun& on_team = {}, double inner_skin = std::numeric_limits<double>::infinity());
+  // The active list again from the Verlet list, at the current positions (history carried),
+  // with this inner skin from now on. Only after build() (not after renumber()).
+  void refresh(const Particles& p, const Box& box, double inner_skin, int threads = 1, const TeamRun& on_team = {});
+  // Whether the active list is a part of the Verlet list (refresh() has work to do).
+  bool has_inner_level() const { return inner_skin_ < skin_; }
+  double inner_skin() const { return inner_skin_; }
+  // How far a particle was, at most, at the last refresh() from where it was at build() (0
+  // after a build): the caller rebuilds when this plus the largest displacement since that
+  // refresh (plus wall travel) exceeds half the skin.
+  double verlet_drift() const { return verlet_drift_; }
 
   // After the particles were re-sorted (old row i now at new_of_old[i]): the pairs that carry a
   // history (touching, or with a spring or sliding flag), under their new rows with i < j and
@@ -32,15 +48,17 @@ class PairList {
   // the next build() may follow: the other arrays are left for it to make.
   void renumber(const std::vector<Index>& new_of_old);
 
-  // Positions at the last build: the caller rebuilds when the largest displacement since
-  // (plus wall travel) exceeds half the skin, the only way a pair can come into contact unseen.
+  // Positions at the last build or refresh of the active list: the caller refreshes it when the
+  // largest displacement since exceeds half the inner skin, and rebuilds everything as
+  // verlet_drift() says, the only ways a pair can come into contact unseen.
   const std::vector<Vec3>& reference_positions() const { return position_at_build_; }
 
-  std::size_t pair_count() const { return partner.size(); }
+  std::size_t pair_count() const { return partner.size(); }  // active pairs
+  std::size_t verlet_pair_count() const { return verlet_partner_.size(); }
   Index first(Index i) const { return start[i]; }
   Index last(Index i) const { return start[i + 1]; }
 
-  // Per-pair data, index-aligned: CSR rows by i, partners ascending within a row.
+  // Per active pair, index-aligned: CSR rows by i, partners ascending within a row.
   std::vector<Index> start, partner;
   // The row of each pair (start[row[k]] <= k < start[row[k] + 1]), for passes that walk the
   // pairs without walking the rows.
@@ -56,6 +74,16 @@ class PairList {
 
 
  private:
+  using Shares = std::function<void(const std::function<void(int member, int team)>& pass)>;
+  static Shares shares(int team, const TeamRun& on_team);
+  // The active list from the Verlet list: the pairs closer than the inner skin, or carrying a
+  // history in the current active list (which is carried), in Verlet order.
+  void activate(const Particles& p, const Box& box, int team, const Shares& each_member);
+
+  double skin_ = 0.0, inner_skin_ = std::numeric_limits<double>::infinity();
+  double verlet_drift_ = 0.0;
+  std::vector<Index> verlet_start_, verlet_partner_;  // CSR, as start and partner
+  std::vector<Vec3> position_at_verlet_build_;
   std::vector<Vec3> position_at_build_;
   // The next build's arrays (the last build's, swapped out) and the shares of its rows.
   std::vector<Index> spare_start_, spare_partner_;

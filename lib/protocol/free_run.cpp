@@ -169,9 +169,10 @@ void FreeRun::print_report(const FreeRunResult& result, double seconds) const {
   const std::int64_t n = sim.state().step - first_step_of_process_;
   const StepDiagnostics& d = sim.diagnostics();
   std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (dt %g, %lld neighbour builds, "
-              "%lld sorts of %.3g ms)\n",
+              "%lld refreshes, %lld sorts of %.3g ms)\n",
               static_cast<long long>(n), sim.state().particles.size(), seconds,
               n * double(sim.state().particles.size()) / seconds, sim.dt(), static_cast<long long>(d.neighbor_builds),
+              static_cast<long long>(d.neighbor_refreshes),
               static_cast<long long>(d.sorts), d.sorts ? 1e3 * d.sort_seconds / static_cast<double>(d.sorts) : 0.0);
   print_team_report(d, n);
   if (series_.rows() > 0) {

@@ -24,6 +24,7 @@ struct NeighborCase {
   std::array<bool, 3> periodic;
   double skin;
   double inner_skin = SimConfig{}.inner_skin;  // run.inner_skin: the active list's share of the skin
+  long inner_min_steps = 0;  // run.inner_min_steps: 0 keeps the inner level however often it is refreshed
 };
 
 // Spheres on an FCC lattice with nearest-neighbour distance 2 rmax + 0.02 (no initial overlap),
@@ -61,6 +62,7 @@ void run_case(const NeighborCase& c, int steps) {
   s.config = linear_config(1e5, 5e4, 0.5, 0.8);
   s.config.neighbor.skin = c.skin;
   s.config.inner_skin = c.inner_skin;
+  s.config.inner_min_steps = c.inner_min_steps;
   s.config.guard.max_overlap = 0.5;
   s.config.time.dt_fraction = 0.2;
   auto specs = fcc_specs(c.cells, a, c.rmin, c.rmax, 2.0, 1.0, 1234, origin);
@@ -123,8 +125,13 @@ void run_case(const NeighborCase& c, int steps) {
   EXPECT_EQ(duplicates, 0);
   EXPECT_EQ(wall_mismatches, 0);
   EXPECT_GT(sim.diagnostics().neighbor_builds, 30) << "the test needs many rebuilds";
-  if (c.inner_skin < 1.0) {
-    EXPECT_GT(sim.diagnostics().neighbor_refreshes, 30) << "the test needs many refreshes";
+  const StepDiagnostics& d = sim.diagnostics();
+  if (c.inner_skin < 1.0 && c.inner_min_steps == 0) {
+    EXPECT_GT(d.neighbor_refreshes, 30) << "the test needs many refreshes";
+  }
+  if (c.inner_min_steps > 0) {
+    // Verlet lists that live a few steps: refreshes would come more often than they pay.
+    EXPECT_LT(d.neighbor_refreshes, d.neighbor_builds / 4) << "a fast scene should drop the inner level";
   }
   EXPECT_GT(distinct.size(), 50u) << "the test needs many contacts";
   bool any_periodic = c.periodic[0] || c.periodic[1] || c.periodic[2];
@@ -148,6 +155,8 @@ TEST(NeighborList, TouchingPairsMatchBruteForce) {
       // The active list a twentieth of the skin (refreshed every few steps), and one level.
       {"radii 0.1..1.0, periodic x z, walls y, inner skin 0.05", 0.1, 1.0, Vec3i(3, 2, 2), {true, false, true}, 0.1, 0.05},
       {"radii 0.35..0.5, periodic xyz, one level", 0.35, 0.5, Vec3i(2, 4, 5), {true, true, true}, 0.05, 1.0},
+      {"radii 0.1..1.0, periodic xyz, inner level judged", 0.1, 1.0, Vec3i(2, 3, 4), {true, true, true}, 0.05, 0.25,
+       SimConfig{}.inner_min_steps},
   };
   for (const auto& c : cases) run_case(c, 3000);
 }
@@ -274,6 +283,7 @@ struct RunRecord {
 RunRecord run_with_inner_skin(const State& start, double inner_skin, int threads, int steps) {
   State s = start;
   s.config.inner_skin = inner_skin;
+  s.config.inner_min_steps = 0;  // the level kept however often it is refreshed
   s.config.threads = threads;
   Simulation sim(std::move(s));
   sim.run(steps);

@@ -76,6 +76,9 @@ void SimConfig::register_keys(ConfigSchema& s) {
         "fraction of neighbor.skin: the force pass tests the Verlet pairs closer than this every step, the others only "
         "when that list is refreshed, after a sphere may have moved half of it (1 = every pair every step; same results)",
         Range{0.0, 1.0, true}, false);
+  s.add("run.inner_min_steps", &inner_min_steps,
+        "use run.inner_skin only while its refreshes come at least this many steps apart (0 = always; same results)",
+        Range{0, 1e9}, false);
   s.add("run.orientations", &orientations,
         "whose orientation is integrated: all, or bonded (only spheres with bonds; the others keep theirs, which "
         "nothing in the physics reads)",

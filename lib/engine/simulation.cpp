@@ -172,7 +172,10 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   // The stored contacts are looked up in every Verlet pair; the inner level then keeps them.
   build_neighbors(false);
   restore_history();
-  if (inner_skin() < s_.config.neighbor.skin) refresh_neighbors();
+  if (inner_skin() < s_.config.neighbor.skin) {
+    refresh_neighbors(inner_skin());
+    refreshes_since_build_ = 0;  // not one of the list's own
+  }
   if (!s_.forces_valid) refresh_forces();
   s_.forces_valid = true;
 }
@@ -362,24 +365,42 @@ double Simulation::inner_skin() const {
 }
 
 void Simulation::build_neighbors(bool inner_level) {
+  const auto started = Clock::now();
   const Particles& p = s_.particles;
+  // The inner level only where its refreshes come far enough apart to pay (a refresh costs
+  // about a step, docs/performance.md), judged on the last Verlet list's life: the mean
+  // spacing of its refreshes, or without an inner level its life times the fraction (the
+  // displacements grow about linearly between collisions). The first list has the level.
+  bool inner = inner_level;
+  if (inner && verlet_built_at_ >= 0) {
+    const auto life = static_cast<double>(s_.step - verlet_built_at_);
+    const double spacing = pairs_.has_inner_level() ? life / static_cast<double>(refreshes_since_build_ + 1)
+                                                    : life * s_.config.inner_skin;
+    inner = spacing >= static_cast<double>(s_.config.inner_min_steps);
+  }
   pairs_.build(
       p, s_.box, s_.config.neighbor.skin,
       [&](Index i, Index j) { return (p.is_kinematic(i) && p.is_kinematic(j)) || s_.bonds.bonded(i, j); },
       team_.size(), [&](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); },
-      inner_level ? inner_skin() : std::numeric_limits<double>::infinity());
+      inner ? inner_skin() : std::numeric_limits<double>::infinity());
   wall_contacts_.build(s_.walls, p, s_.config.neighbor.skin);
   wall_point_at_build_.clear();
   for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);
   balance_row_blocks();
+  verlet_built_at_ = s_.step;
+  refreshes_since_build_ = 0;
   ++diag_.neighbor_builds;
+  diag_.build_seconds += seconds_since(started);
 }
 
-void Simulation::refresh_neighbors() {
-  pairs_.refresh(s_.particles, s_.box, inner_skin(), team_.size(),
+void Simulation::refresh_neighbors(double inner) {
+  const auto started = Clock::now();
+  pairs_.refresh(s_.particles, s_.box, inner, team_.size(),
                  [&](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); });
   balance_row_blocks();
+  ++refreshes_since_build_;
   ++diag_.neighbor_refreshes;
+  diag_.refresh_seconds += seconds_since(started);
 }
 
 // As many blocks as the team that runs the next step: the results do not depend on the block
@@ -1210,7 +1231,7 @@ void Simulation::step() {
                        pairs_.verlet_drift() + moved + max_wall_travel() > 0.5 * s_.config.neighbor.skin;
   const bool refresh = !rebuild && pairs_.has_inner_level() && moved > 0.5 * pairs_.inner_skin();
   if (rebuild) build_neighbors();
-  if (refresh) refresh_neighbors();
+  if (refresh) refresh_neighbors(inner_skin());
 
   // Body forces join the contact and bond forces here, in the loop of the second kick (the
   // same additions in the same order as a separate pass, one walk over the particles less).

@@ -60,6 +60,7 @@ struct StepDiagnostics {
   double max_overlap_fraction = 0.0;  // largest overlap / smaller radius of the last step
   std::int64_t neighbor_builds = 0;
   std::int64_t neighbor_refreshes = 0;  // of the active list from the Verlet list (run.inner_skin)
+  double build_seconds = 0.0, refresh_seconds = 0.0;  // their wall time
   // The storage sorts during steps (every neighbor.sort_every; not the one at step 0), the
   // particles they put in other rows (summed) and their wall time (the list builds they force apart).
   std::int64_t sorts = 0, rows_moved = 0;
@@ -136,7 +137,7 @@ class Simulation {
   void list_orientation_rows();
   // inner_level false: every Verlet pair active (at load, so that stored contacts are found).
   void build_neighbors(bool inner_level = true);
-  void refresh_neighbors();
+  void refresh_neighbors(double inner_skin);
   double inner_skin() const;  // the active list's skin (infinite: one level)
   void restore_history();
   void prepare_kicks();
@@ -271,6 +272,8 @@ class Simulation {
   SimdPath kernel_ = SimdPath::scalar;
   int threads_ = 1;  // run.threads: the largest team
   OwnedTeam workers_;  // the threads of that team
+  std::int64_t verlet_built_at_ = -1;  // step of the last Verlet build
+  std::int64_t refreshes_since_build_ = 0;
   TeamChooser team_;  // how many threads run the next step (the result is the same for any)
   double dt_ = 0.0, critical_dt_ = 0.0;
   double max_overlap_ = 0.0;

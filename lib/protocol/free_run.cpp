@@ -168,12 +168,14 @@ void FreeRun::print_report(const FreeRunResult& result, double seconds) const {
   const Simulation& sim = *sim_;
   const std::int64_t n = sim.state().step - first_step_of_process_;
   const StepDiagnostics& d = sim.diagnostics();
-  std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (dt %g, %lld neighbour builds, "
-              "%lld refreshes, %lld sorts of %.3g ms)\n",
+  const auto mean_ms = [](double s, std::int64_t count) { return count ? 1e3 * s / static_cast<double>(count) : 0.0; };
+  std::printf("integrated %lld steps of %zu particles in %.3f s: %.4g particle-steps/s (dt %g, %lld neighbour builds "
+              "of %.3g ms, %lld refreshes of %.3g ms, %lld sorts of %.3g ms)\n",
               static_cast<long long>(n), sim.state().particles.size(), seconds,
               n * double(sim.state().particles.size()) / seconds, sim.dt(), static_cast<long long>(d.neighbor_builds),
-              static_cast<long long>(d.neighbor_refreshes),
-              static_cast<long long>(d.sorts), d.sorts ? 1e3 * d.sort_seconds / static_cast<double>(d.sorts) : 0.0);
+              mean_ms(d.build_seconds, d.neighbor_builds), static_cast<long long>(d.neighbor_refreshes),
+              mean_ms(d.refresh_seconds, d.neighbor_refreshes),
+              static_cast<long long>(d.sorts), mean_ms(d.sort_seconds, d.sorts));
   print_team_report(d, n);
   if (series_.rows() > 0) {
     const auto& e = series_.column("total_energy");

@@ -77,7 +77,8 @@ void SimConfig::register_keys(ConfigSchema& s) {
         "when that list is refreshed, after a sphere may have moved half of it (1 = every pair every step; same results)",
         Range{0.0, 1.0, true}, false);
   s.add("run.inner_min_steps", &inner_min_steps,
-        "use run.inner_skin only while its refreshes come at least this many steps apart (0 = always; same results)",
+        "build a Verlet list with the inner level of run.inner_skin only if the last list's refreshes came at least "
+        "this many steps apart on average (a refresh costs about a step; 0 = always; same results)",
         Range{0, 1e9}, false);
   s.add("run.orientations", &orientations,
         "whose orientation is integrated: all, or bonded (only spheres with bonds; the others keep theirs, which "

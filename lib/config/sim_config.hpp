@@ -70,8 +70,9 @@ struct SimConfig {
   // skin (and those in contact) every step, the others only when that list is refreshed, when
   // a sphere may have moved half of it (1: every Verlet pair every step). Same results.
   double inner_skin = 0.25;
-  // The inner level is used while its refreshes come at least this many steps apart: a
-  // refresh costs about one step, and the shorter list saves 5 to 7 % of a step.
+  // A Verlet list gets the inner level only if the last one's refreshes came at least this
+  // many steps apart on average: a refresh costs about one step, the shorter list saves 5 to
+  // 7 % of a step.
   long inner_min_steps = 20;
 
   // Registers every key ("contact.kn", ...) bound to this object's fields.

@@ -938,6 +938,7 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish, Clock::t
   member_done_.resize(team_.size());
   // Pairs that separated in this pass but still carry a dashpot force (evaluate_pair).
   if (!step_velocity_.empty()) released_.assign(pairs_.partner.size(), 0);
+  if (row_block_.size() > 2) pairs_.transpose();  // start_from_earlier_blocks reads the partners' pairs
   std::visit(
       [&](const auto& law) {
         LaneLaw lane_form;

@@ -69,7 +69,10 @@ class PairList {
   // Results of the last force pass for pairs across a thread-block edge only (the others are
   // added straight into the particles).
   std::vector<Vec3> force_on_i, torque_on_i, torque_on_j;
-  // Transposed rows: for particle j, the pairs (ascending) in which it is the partner.
+  // Transposed rows: for particle j, the pairs (ascending) in which it is the partner. Made by
+  // transpose(), which does nothing until the next build, refresh or renumber: one row block
+  // never reads them, and they cost a tenth of a refresh.
+  void transpose();
   std::vector<Index> reverse_start, reverse_pair;
 
 
@@ -82,6 +85,7 @@ class PairList {
 
   double skin_ = 0.0, inner_skin_ = std::numeric_limits<double>::infinity();
   double verlet_drift_ = 0.0;
+  bool transposed_ = false;
   std::vector<Index> verlet_start_, verlet_partner_;  // CSR, as start and partner
   std::vector<Vec3> position_at_verlet_build_;
   std::vector<Vec3> position_at_build_;

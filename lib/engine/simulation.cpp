@@ -641,7 +641,8 @@ void Simulation::start_from_earlier_blocks(Index a, Index b, bool alone) {
   const Index first_own_pair = pairs_.first(a);
   for (Index i = a; i < b; ++i) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-    for (Index q = pairs_.reverse_start[i]; q < pairs_.reverse_start[i + 1] && !alone; ++q) {
+    // Alone, the transposed rows may not be made (PairList::transpose): not read at all.
+    for (Index q = alone ? 0 : pairs_.reverse_start[i], end = alone ? 0 : pairs_.reverse_start[i + 1]; q < end; ++q) {
       const Index k = pairs_.reverse_pair[q];
       if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
       if (!buffered(k)) continue;

@@ -71,7 +71,7 @@ class PairList {
   std::vector<Vec3> force_on_i, torque_on_i, torque_on_j;
   // Transposed rows: for particle j, the pairs (ascending) in which it is the partner. Made by
   // transpose(), which does nothing until the next build, refresh or renumber: one row block
-  // never reads them, and they cost a tenth of a refresh.
+  // never reads them, and they were a sixth of a refresh (0.68 to 0.70 ms, 0.57 to 0.60 without).
   void transpose();
   std::vector<Index> reverse_start, reverse_pair;
 

@@ -359,6 +359,10 @@ void Simulation::prepare_kicks() {
   }
 }
 
+PairList::TeamRun Simulation::list_team() {
+  return [this](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); };
+}
+
 double Simulation::inner_skin() const {
   const double fraction = s_.config.inner_skin;
   return fraction < 1.0 ? fraction * s_.config.neighbor.skin : std::numeric_limits<double>::infinity();
@@ -381,8 +385,7 @@ void Simulation::build_neighbors(bool inner_level) {
   pairs_.build(
       p, s_.box, s_.config.neighbor.skin,
       [&](Index i, Index j) { return (p.is_kinematic(i) && p.is_kinematic(j)) || s_.bonds.bonded(i, j); },
-      team_.size(), [&](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); },
-      inner ? inner_skin() : std::numeric_limits<double>::infinity());
+      team_.size(), list_team(), inner ? inner_skin() : std::numeric_limits<double>::infinity());
   wall_contacts_.build(s_.walls, p, s_.config.neighbor.skin);
   wall_point_at_build_.clear();
   for (const auto& w : s_.walls) wall_point_at_build_.push_back(w.point);
@@ -395,8 +398,7 @@ void Simulation::build_neighbors(bool inner_level) {
 
 void Simulation::refresh_neighbors(double inner) {
   const auto started = Clock::now();
-  pairs_.refresh(s_.particles, s_.box, inner, team_.size(),
-                 [&](const std::function<void(int, int)>& pass) { run_team(*workers_, team_.size(), pass); });
+  pairs_.refresh(s_.particles, s_.box, inner, team_.size(), list_team());
   balance_row_blocks();
   ++refreshes_since_build_;
   ++diag_.neighbor_refreshes;
@@ -642,13 +644,14 @@ void Simulation::start_from_earlier_blocks(Index a, Index b, bool alone) {
   for (Index i = a; i < b; ++i) {
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
     // Alone, the transposed rows may not be made (PairList::transpose): not read at all.
-    for (Index q = alone ? 0 : pairs_.reverse_start[i], end = alone ? 0 : pairs_.reverse_start[i + 1]; q < end; ++q) {
-      const Index k = pairs_.reverse_pair[q];
-      if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
-      if (!buffered(k)) continue;
-      f -= pairs_.force_on_i[k];
-      tq += pairs_.torque_on_j[k];
-    }
+    if (!alone)
+      for (Index q = pairs_.reverse_start[i]; q < pairs_.reverse_start[i + 1]; ++q) {
+        const Index k = pairs_.reverse_pair[q];
+        if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
+        if (!buffered(k)) continue;
+        f -= pairs_.force_on_i[k];
+        tq += pairs_.torque_on_j[k];
+      }
     p.force[i] = f;
     p.torque[i] = tq;
   }

@@ -139,6 +139,7 @@ class Simulation {
   void build_neighbors(bool inner_level = true);
   void refresh_neighbors(double inner_skin);
   double inner_skin() const;  // the active list's skin (infinite: one level)
+  PairList::TeamRun list_team();  // the list's passes on the team of the next step
   void restore_history();
   void prepare_kicks();
   // Contact, wall and bond forces in one team pass over the row blocks; then finish(a, b) on

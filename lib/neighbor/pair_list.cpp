@@ -17,8 +17,7 @@ Index first_row_of(Index n, int member, int team) {
 
 }  // namespace
 
-// Runs pass(member, team) for every member: at once on the team if there is one, else in turn.
-PairList::Shares PairList::shares(int team, const TeamRun& on_team) {
+PairList::TeamRun PairList::shares(int team, const TeamRun& on_team) {
   return [team, on_team](const std::function<void(int, int)>& pass) {
     if (team > 1 && on_team)
       on_team(pass);
@@ -47,7 +46,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
   // any team. The arrays are kept from build to build: fresh ones cost a page fault per 4 kB
   // written, 4 of the 11 ms of a dense build on one thread.
   const int team = std::max(1, threads);
-  const Shares each_member = shares(team, on_team);
+  const TeamRun each_member = shares(team, on_team);
   verlet_start_.resize(n + 1);
   verlet_start_[0] = 0;
   share_.resize(team);
@@ -102,7 +101,7 @@ void PairList::refresh(const Particles& p, const Box& box, double inner_skin, in
   activate(p, box, team, shares(team, on_team));
 }
 
-void PairList::activate(const Particles& p, const Box& box, int team, const Shares& each_member) {
+void PairList::activate(const Particles& p, const Box& box, int team, const TeamRun& each_member) {
   const Index n = static_cast<Index>(p.size());
   const bool every_pair = !has_inner_level();
   const bool carry = start.size() == static_cast<std::size_t>(n) + 1;

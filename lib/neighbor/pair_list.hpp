@@ -54,7 +54,6 @@ class PairList {
   const std::vector<Vec3>& reference_positions() const { return position_at_build_; }
 
   std::size_t pair_count() const { return partner.size(); }  // active pairs
-  std::size_t verlet_pair_count() const { return verlet_partner_.size(); }
   Index first(Index i) const { return start[i]; }
   Index last(Index i) const { return start[i + 1]; }
 
@@ -77,11 +76,11 @@ class PairList {
 
 
  private:
-  using Shares = std::function<void(const std::function<void(int member, int team)>& pass)>;
-  static Shares shares(int team, const TeamRun& on_team);
+  // A TeamRun that calls pass(member, team) for every member: at once on the team, else in turn.
+  static TeamRun shares(int team, const TeamRun& on_team);
   // The active list from the Verlet list: the pairs closer than the inner skin, or carrying a
   // history in the current active list (which is carried), in Verlet order.
-  void activate(const Particles& p, const Box& box, int team, const Shares& each_member);
+  void activate(const Particles& p, const Box& box, int team, const TeamRun& each_member);
 
   double skin_ = 0.0, inner_skin_ = std::numeric_limits<double>::infinity();
   double verlet_drift_ = 0.0;

@@ -59,6 +59,7 @@ struct Avx2 {
   static Real sqrt(Real a) { return {_mm256_sqrt_pd(a.v)}; }
   static Real select(Mask m, Real a, Real b) { return {_mm256_blendv_pd(b.v, a.v, m.m)}; }
   static bool any(Mask m) { return _mm256_movemask_pd(m.m) != 0; }
+  static Mask every() { return {_mm256_castsi256_pd(_mm256_set1_epi64x(-1))}; }
   static unsigned bits(Mask m) { return static_cast<unsigned>(_mm256_movemask_pd(m.m)); }
 };
 inline Avx2::Real operator+(Avx2::Real a, Avx2::Real b) { return {_mm256_add_pd(a.v, b.v)}; }
@@ -140,7 +141,29 @@ struct Avx512 {
     put(p + 8, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), 0x49, _mm512_setr_epi64(2, 0, 0, 3, 0, 0, 4, 0));
     put(p + 16, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), 0x92, _mm512_setr_epi64(0, 5, 0, 0, 6, 0, 0, 7));
   }
-  // Eight consecutive 4-double records (32 doubles at p) from their four fields' lanes.
+  // Eight consecutive 4-double records (32 doubles at p) as their four fields' lanes, and back.
+  static void load_records4(const double* p, Real* field) {
+    const __m512d zero = _mm512_setzero_pd();
+    const auto lo = [&](__m512d a, __m512d b) { return _mm512_mask_unpacklo_pd(zero, 0xff, a, b); };
+    const auto hi = [&](__m512d a, __m512d b) { return _mm512_mask_unpackhi_pd(zero, 0xff, a, b); };
+    // a: records 0, 1; b: 2, 3; c: 4, 5; d: 6, 7 (x y z w each).
+    const __m512d a = _mm512_loadu_pd(p), b = _mm512_loadu_pd(p + 8), c = _mm512_loadu_pd(p + 16),
+                  d = _mm512_loadu_pd(p + 24);
+    // Records 0, 2, 4, 6 and 1, 3, 5, 7, each as its 256-bit halves: xy | zw.
+    const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), odd = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    const __m512d ab_even = _mm512_permutex2var_pd(a, even, b);  // x0 y0 x2 y2 z0 w0 z2 w2
+    const __m512d ab_odd = _mm512_permutex2var_pd(a, odd, b);    // x1 y1 x3 y3 z1 w1 z3 w3
+    const __m512d cd_even = _mm512_permutex2var_pd(c, even, d);
+    const __m512d cd_odd = _mm512_permutex2var_pd(c, odd, d);
+    // x0 x1 x2 x3 | ...: unpack the even and odd records, then join the two halves of the box.
+    const __m512d xz_ab = lo(ab_even, ab_odd), yw_ab = hi(ab_even, ab_odd);  // x0 x1 x2 x3 z0 z1 z2 z3; y.. w..
+    const __m512d xz_cd = lo(cd_even, cd_odd), yw_cd = hi(cd_even, cd_odd);
+    const __m512i front = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), back = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+    field[0] = {_mm512_permutex2var_pd(xz_ab, front, xz_cd)};
+    field[1] = {_mm512_permutex2var_pd(yw_ab, front, yw_cd)};
+    field[2] = {_mm512_permutex2var_pd(xz_ab, back, xz_cd)};
+    field[3] = {_mm512_permutex2var_pd(yw_ab, back, yw_cd)};
+  }
   static void store_records4(double* p, const Real* field) {
     // The masked forms with an explicit source, as in gather() (GCC 12's plain ones warn).
     const __m512d zero = _mm512_setzero_pd();
@@ -162,6 +185,7 @@ struct Avx512 {
   static Real sqrt(Real a) { return {_mm512_mask_sqrt_pd(a.v, 0xff, a.v)}; }
   static Real select(Mask m, Real a, Real b) { return {_mm512_mask_blend_pd(m, b.v, a.v)}; }
   static bool any(Mask m) { return m != 0; }
+  static Mask every() { return 0xff; }
   static unsigned bits(Mask m) { return m; }
 };
 inline Avx512::Real operator+(Avx512::Real a, Avx512::Real b) { return {_mm512_add_pd(a.v, b.v)}; }

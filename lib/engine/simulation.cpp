@@ -44,10 +44,41 @@ void rotate_orientation(Quat& q, const Vec3& w, double dt) {
   q.normalize();
 }
 
-// rotate_orientation() for the spheres rows[0..count), W at a time, operation by operation in
-// the order Eigen evaluates it (its SSE quaternion product, Geometry/arch/Geometry_SIMD.h, and
-// normalize() as q / sqrt((x^2 + z^2) + (y^2 + w^2)), its packet sum), so that every lane gives
-// rotate_orientation()'s bits (tests/test_contact_kernel.cpp compares them). The tail that
+// rotate_orientation() for W spheres with spins (w0, w1, w2) and orientations q (x, y, z, w
+// lanes), operation by operation in the order Eigen evaluates it (its SSE quaternion product,
+// Geometry/arch/Geometry_SIMD.h, and normalize() as q / sqrt((x^2 + z^2) + (y^2 + w^2)), its
+// packet sum), so that every lane gives rotate_orientation()'s bits (tests/test_contact_kernel.cpp
+// compares them). q is turned in the lanes of `active` that spin; returns those lanes.
+template <class L>
+[[gnu::always_inline]] inline typename L::Mask turn_lanes(typename L::Real w0, typename L::Real w1,
+                                                          typename L::Real w2, typename L::Real* q,
+                                                          typename L::Mask active, double dt) {
+  using R = typename L::Real;
+  const auto k = [](double v) { return L::broadcast(v); };
+  const R rate = L::sqrt((w0 * w0 + w1 * w1) + w2 * w2);
+  const auto turning = lanes::both(active, rate != k(0.0));
+  if (!L::any(turning)) return turning;
+  const R a = k(0.5) * rate * k(dt);
+  R sn, cs;
+  lanes::sin_cos<L>(a, turning, sn, cs);
+  const R f = sn / rate;
+  const R ax = f * w0, ay = f * w1, az = f * w2, aw = cs;
+  const R bx = q[0], by = q[1], bz = q[2], bw = q[3];
+  R x = (aw * bx + ay * bz) - (az * by - ax * bw);
+  R y = (aw * by + ay * bw) + (az * bx - ax * bz);
+  R z = (aw * bz - ay * bx) + (az * bw + ax * by);
+  R u = (aw * bw - ay * by) - (az * bz + ax * bx);
+  const R norm2 = (x * x + z * z) + (y * y + u * u);
+  const auto positive = norm2 > k(0.0);
+  const R norm = L::sqrt(norm2);
+  q[0] = L::select(turning, L::select(positive, x / norm, x), bx);
+  q[1] = L::select(turning, L::select(positive, y / norm, y), by);
+  q[2] = L::select(turning, L::select(positive, z / norm, z), bz);
+  q[3] = L::select(turning, L::select(positive, u / norm, u), bw);
+  return turning;
+}
+
+// turn_lanes() for the spheres rows[0..count), W at a time, gathered by row. The tail that
 // does not fill a group goes through rotate_orientation() itself.
 template <class L>
 void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows, std::size_t count, double dt) {
@@ -56,38 +87,15 @@ void rotate_orientations(Quat* orientation, const Vec3* spin, const Index* rows,
   static_assert(sizeof(Quat) == 4 * sizeof(double), "the lanes gather Quat arrays as doubles");
   const double* w = reinterpret_cast<const double*>(spin);
   double* q = reinterpret_cast<double*>(orientation);
-  const auto k = [](double v) { return L::broadcast(v); };
   const std::size_t groups = count / W;
   const auto turn = [&](std::size_t g) __attribute__((always_inline)) {
     const Index* ids = rows + g * W;
     const R w0 = L::gather(w, ids, 3, 0), w1 = L::gather(w, ids, 3, 1), w2 = L::gather(w, ids, 3, 2);
-    const R rate = L::sqrt((w0 * w0 + w1 * w1) + w2 * w2);
-    const auto turning = rate != k(0.0);
-    if (!L::any(turning)) return;
-    const R a = k(0.5) * rate * k(dt);
-    R sn, cs;
-    lanes::sin_cos<L>(a, turning, sn, cs);
-    const R f = sn / rate;
-    const R ax = f * w0, ay = f * w1, az = f * w2, aw = cs;
-    const R bx = L::gather(q, ids, 4, 0), by = L::gather(q, ids, 4, 1), bz = L::gather(q, ids, 4, 2),
-            bw = L::gather(q, ids, 4, 3);
-    R x = (aw * bx + ay * bz) - (az * by - ax * bw);
-    R y = (aw * by + ay * bw) + (az * bx - ax * bz);
-    R z = (aw * bz - ay * bx) + (az * bw + ax * by);
-    R u = (aw * bw - ay * by) - (az * bz + ax * bx);
-    const R norm2 = (x * x + z * z) + (y * y + u * u);
-    const auto positive = norm2 > k(0.0);
-    const R norm = L::sqrt(norm2);
-    x = L::select(positive, x / norm, x);
-    y = L::select(positive, y / norm, y);
-    z = L::select(positive, z / norm, z);
-    u = L::select(positive, u / norm, u);
+    R quat[4] = {L::gather(q, ids, 4, 0), L::gather(q, ids, 4, 1), L::gather(q, ids, 4, 2), L::gather(q, ids, 4, 3)};
+    const unsigned m = L::bits(turn_lanes<L>(w0, w1, w2, quat, L::every(), dt));
+    if (!m) return;
     alignas(64) double out[4][W];
-    L::store(out[0], x);
-    L::store(out[1], y);
-    L::store(out[2], z);
-    L::store(out[3], u);
-    const unsigned m = L::bits(turning);
+    for (int c = 0; c < 4; ++c) L::store(out[c], quat[c]);
     for (int l = 0; l < W; ++l)
       if (m >> l & 1u)
         for (int c = 0; c < 4; ++c) q[4 * ids[l] + c] = out[c][l];
@@ -1102,6 +1110,14 @@ void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double&
     L::store_xyz(flat(p.velocity) + 3 * i, v);
     L::store_xyz(flat(p.angular_velocity) + 3 * i, w);
     L::store_xyz(flat(p.position) + 3 * i, x);
+    // The orientations turn with the new spins while they are in registers (rotate_orientations
+    // would gather them again; a record's lanes that do not turn are stored back unchanged).
+    if (const __mmask8 turns = L::bytes_have(&advance_orientation_[i], 1)) {
+      double* q = reinterpret_cast<double*>(&p.orientation[i]);
+      R quat[4];
+      L::load_records4(q, quat);
+      if (turn_lanes<L>(w[0], w[1], w[2], quat, turns, dt_)) L::store_records4(q, quat);
+    }
     for (int c = 0; c < 3; ++c) {
       for (unsigned m = up[c]; m; m &= m - 1) ++p.image[i + __builtin_ctz(m)][c];
       for (unsigned m = down[c]; m; m &= m - 1) --p.image[i + __builtin_ctz(m)][c];
@@ -1139,7 +1155,7 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   for (int blk = member; blk < blocks; blk += team) {
     const Index a = row_block_[blk], b = row_block_[blk + 1];
-    Index tail = a;  // the rows from here on take the scalar drift
+    Index tail = a;  // the rows from here on take the scalar drift (and rotate_orientations)
 #ifdef GOUGE_VECTOR_FILTER
     if (kernel_ == SimdPath::avx512 && keep_records) {
       drift_rows_lanes(a, (b - a) / 8, escaped, moved2);
@@ -1159,10 +1175,11 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
       if (!s_.box.contains(p.position[i])) escaped = std::max(escaped, i);
       if (have_reference) moved2 = std::max(moved2, s_.box.min_image(p.position[i] - reference[i]).squaredNorm());
     }
-    // Each orientation depends only on its own sphere's new spin, so the lanes may turn them
-    // after the loop, in groups of the block's rows (every lane gives the scalar bits).
+    // Each orientation depends only on its own sphere's new spin, so the lanes may turn those
+    // the drift's lanes did not after the loop, in groups of the block's rows (every lane gives
+    // the scalar bits).
     const Index* rows = orientation_rows_.data();
-    const std::size_t first = std::lower_bound(rows, rows + orientation_rows_.size(), a) - rows;
+    const std::size_t first = std::lower_bound(rows, rows + orientation_rows_.size(), tail) - rows;
     const std::size_t end = std::lower_bound(rows, rows + orientation_rows_.size(), b) - rows;
 #ifdef __AVX512F__
     if (kernel_ == SimdPath::avx512)

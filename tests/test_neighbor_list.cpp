@@ -337,3 +337,64 @@ TEST(NeighborList, InnerSkinGivesTheSameBits) {
       }
     }
 }
+
+// The Verlet list itself against an O(N^2) search: for each row i, the later rows j whose
+// surfaces are closer than the skin (minimum image on periodic axes), ascending, without the
+// excluded pairs and the spheres left out of the grid (bond-only). Random positions and radii
+// 0.1..1.0, on grids of 2, 3 and many cells per periodic axis (the scan takes the three x cells
+// of a line as one run except where it wraps) and in a closed box.
+TEST(NeighborList, VerletListMatchesBruteForce) {
+  struct Shape {
+    std::string name;
+    Vec3 edges;
+    std::array<bool, 3> periodic;
+  };
+  const double skin = 0.1;  // cell edge 2 rmax + skin = 2.1
+  const Shape shapes[] = {
+      {"periodic xyz, 2 x 3 x 7 cells", Vec3(4.5, 6.5, 15.0), {true, true, true}},
+      {"closed, 4 x 5 x 6 cells", Vec3(8.6, 10.6, 12.7), {false, false, false}},
+      {"periodic x z, closed y, 9 x 1 x 3 cells", Vec3(19.0, 2.0, 6.4), {true, false, true}},
+  };
+  const auto excluded = [](Index i, Index j) { return (i + j) % 5 == 0; };
+  for (const Shape& shape : shapes) {
+    State s;
+    s.box.edges = shape.edges;
+    s.box.periodic = shape.periodic;
+    std::mt19937 rng(99);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const int n = static_cast<int>(1.2 * shape.edges.prod());
+    for (int k = 0; k < n; ++k) {
+      const Vec3 x(unit(rng) * shape.edges[0], unit(rng) * shape.edges[1], unit(rng) * shape.edges[2]);
+      const Index i = add_sphere(s, k + 1, 0.1 + 0.9 * unit(rng), x);
+      if (k % 11 == 4) s.particles.flags[i] |= kBondOnly;
+    }
+    PairList list;
+    list.build(s.particles, s.box, skin, excluded, 1);
+    const Particles& p = s.particles;
+    std::size_t pairs = 0, wrong_rows = 0, across_edges = 0;
+    for (Index i = 0; i < n; ++i) {
+      std::vector<Index> expected;
+      if (!(p.flags[i] & kBondOnly))
+        for (Index j = i + 1; j < n; ++j) {
+          if ((p.flags[j] & kBondOnly) || excluded(i, j)) continue;
+          const Vec3 d = p.position[j] - p.position[i];
+          const double cut = p.radius[i] + p.radius[j] + skin;
+          if (brute_min_image(s.box, d).squaredNorm() >= cut * cut) continue;
+          expected.push_back(j);
+          across_edges += brute_min_image(s.box, d) != d;
+        }
+      const std::vector<Index> listed(list.partner.begin() + list.first(i), list.partner.begin() + list.last(i));
+      if (listed != expected && ++wrong_rows <= 3)
+        ADD_FAILURE() << shape.name << ": row " << i << " lists " << listed.size() << " partners, brute force "
+                      << expected.size();
+      pairs += expected.size();
+    }
+    std::cout << "[neighbor] Verlet list, " << shape.name << ": " << n << " spheres, " << pairs << " pairs ("
+              << across_edges << " across a periodic edge)\n";
+    EXPECT_EQ(wrong_rows, 0u) << shape.name;
+    EXPECT_GT(pairs, static_cast<std::size_t>(n)) << "the test needs many pairs";
+    if (shape.periodic[0]) {
+      EXPECT_GT(across_edges, 20u) << "the test needs pairs across periodic edges";
+    }
+  }
+}

@@ -5,7 +5,7 @@
 
 namespace gouge {
 
-void CellGrid::bin(const Box& box, const std::vector<Vec3>& position,
+void CellGrid::bin(const Box& box, const std::vector<Vec3>& position, const std::vector<double>& radius,
                    const std::vector<Index>& members, double min_cell_edge) {
   for (int a = 0; a < 3; ++a) {
     periodic_[a] = box.periodic[a];
@@ -28,9 +28,15 @@ void CellGrid::bin(const Box& box, const std::vector<Vec3>& position,
     ++cell_start_[cell[k] + 1];
   }
   for (int c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_members_.resize(members.size());
+  for (auto* column : {&binned_.x, &binned_.y, &binned_.z, &binned_.radius}) column->resize(members.size());
+  binned_.row.resize(members.size());
   std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t k = 0; k < members.size(); ++k) cell_members_[fill[cell[k]]++] = members[k];
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const Index i = members[k], s = fill[cell[k]]++;
+    binned_.x[s] = position[i][0], binned_.y[s] = position[i][1], binned_.z[s] = position[i][2];
+    binned_.radius[s] = radius[i];
+    binned_.row[s] = i;
+  }
 }
 
 int CellGrid::cell_of(const Vec3& x) const {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "core/lanes.hpp"
 #include "core/resize_with_room.hpp"
 
 namespace gouge {
@@ -13,6 +14,47 @@ namespace {
 
 Index first_row_of(Index n, int member, int team) {
   return static_cast<Index>(static_cast<std::int64_t>(n) * member / team);
+}
+
+// The binned spheres s in [first, end) that are partners of row i in the Verlet list (a later
+// row whose surface is closer than the skin), written to out in bin order; returns how many.
+// Every candidate is written to the next free slot, which advances only if it is kept: no
+// branch on the test (about one candidate in ten is kept, a coin toss to the predictor).
+// The lanes keep exactly the scalar loop's candidates (Box::min_image as selects, |d|^2 as
+// (d0^2 + d1^2) + d2^2, the cut as (r_i + r_j) + skin), eight at a time; out has room for
+// end - first + 8 rows.
+Index near_in_run(const BinnedSpheres& g, Index first, Index end, const Box& box, Index i, const Vec3& xi, double ri,
+                  double skin, Index* out) {
+  Index kept = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  using L = lanes::Avx512;
+  using R = L::Real;
+  const R x0 = L::broadcast(xi[0]), x1 = L::broadcast(xi[1]), x2 = L::broadcast(xi[2]);
+  const R radius_i = L::broadcast(ri), skin_lanes = L::broadcast(skin);
+  const __m256i row_i = _mm256_set1_epi32(i);
+  for (Index s = first; s < end; s += 8) {
+    const __mmask8 valid = static_cast<__mmask8>(end - s >= 8 ? 0xff : (1u << (end - s)) - 1u);
+    const auto column = [&](const std::vector<double>& c) { return R{_mm512_maskz_loadu_pd(valid, c.data() + s)}; };
+    R d[3] = {column(g.x) - x0, column(g.y) - x1, column(g.z) - x2};
+    for (int a = 0; a < 3; ++a)
+      if (box.periodic[a]) d[a] = lanes::min_image<L>(d[a], box.edges[a]);
+    const R d2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+    const R cut = (radius_i + column(g.radius)) + skin_lanes;
+    const __m256i rows = _mm256_maskz_loadu_epi32(valid, g.row.data() + s);
+    const __mmask8 keep = valid & _mm256_cmpgt_epi32_mask(rows, row_i) & static_cast<__mmask8>(~(d2 >= cut * cut));
+    // The register form of compress and a plain store: the memory form is microcoded on AMD.
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + kept), _mm256_maskz_compress_epi32(keep, rows));
+    kept += __builtin_popcount(keep);
+  }
+#else
+  for (Index s = first; s < end; ++s) {
+    const double cut = ri + g.radius[s] + skin;
+    const double d2 = box.min_image(Vec3(g.x[s], g.y[s], g.z[s]) - xi).squaredNorm();
+    out[kept] = g.row[s];
+    kept += (g.row[s] > i) & !(d2 >= cut * cut);
+  }
+#endif
+  return kept;
 }
 
 }  // namespace
@@ -37,7 +79,7 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
     members.push_back(i);
     rmax = std::max(rmax, p.radius[i]);
   }
-  grid_.bin(box, p.position, members, 2.0 * rmax + skin);
+  grid_.bin(box, p.position, p.radius, members, 2.0 * rmax + skin);
   skin_ = skin;
   inner_skin_ = inner_skin;
 
@@ -60,18 +102,17 @@ void PairList::build(const Particles& p, const Box& box, double skin, const Excl
       verlet_start_[i + 1] = static_cast<Index>(out.size());  // end of row i within the share, for now
       if (member_k >= static_cast<Index>(members.size()) || members[member_k] != i) continue;
       ++member_k;
-      near.clear();
       const Vec3& xi = p.position[i];
-      const double ri = p.radius[i];
-      grid_.for_each_near(grid_.cell_of(xi), [&](Index j) {
-        if (j <= i) return;
-        const double cut = ri + p.radius[j] + skin;
-        if (box.min_image(p.position[j] - xi).squaredNorm() >= cut * cut) return;
-        if (excluded && excluded(i, j)) return;
-        near.push_back(j);
+      Index kept = 0;
+      grid_.for_each_near_run(grid_.cell_of(xi), [&](Index first, Index end) {
+        // Room for the whole run, and for the lanes' last full-width store.
+        const std::size_t room = static_cast<std::size_t>(kept + end - first) + 8;
+        if (near.size() < room) near.resize(2 * room);
+        kept += near_in_run(grid_.binned(), first, end, box, i, xi, p.radius[i], skin, near.data() + kept);
       });
-      std::sort(near.begin(), near.end());
-      out.insert(out.end(), near.begin(), near.end());
+      std::sort(near.begin(), near.begin() + kept);
+      for (Index q = 0; q < kept; ++q)
+        if (!excluded || !excluded(i, near[q])) out.push_back(near[q]);
       verlet_start_[i + 1] = static_cast<Index>(out.size());
     }
   });

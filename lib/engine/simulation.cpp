@@ -647,6 +647,7 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
 // partner, by ascending pair, from the buffers written before the barrier (alone: one block,
 // there are none).
 void Simulation::start_from_earlier_blocks(Index a, Index b, bool alone) {
+  if (alone && forces_zeroed_) return;  // the drift has set them to zero (drift_blocks)
   Particles& p = s_.particles;
   const Index first_own_pair = pairs_.first(a);
   for (Index i = a; i < b; ++i) {
@@ -948,8 +949,14 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish, Clock::t
   LargestOverlap pair_overlap, wall_overlap;
   std::vector<LargestOverlap> pairs_by_member(team_.size()), walls_by_member(team_.size());
   member_done_.resize(team_.size());
-  // Pairs that separated in this pass but still carry a dashpot force (evaluate_pair).
-  if (!step_velocity_.empty()) released_.assign(pairs_.partner.size(), 0);
+  // Pairs that separated in this pass but still carry a dashpot force (evaluate_pair). Read
+  // only for pairs across a block edge: on one block the flags of earlier passes may stay.
+  if (!step_velocity_.empty()) {
+    if (row_block_.size() > 2)
+      released_.assign(pairs_.partner.size(), 0);
+    else
+      released_.resize(pairs_.partner.size());
+  }
   if (row_block_.size() > 2) pairs_.transpose();  // start_from_earlier_blocks reads the partners' pairs
   std::visit(
       [&](const auto& law) {
@@ -983,6 +990,7 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish, Clock::t
         run_team(*workers_, team_.size(), pass);
       },
       law_);
+  forces_zeroed_ = false;
   // The order of the merges does not matter: ties go to the smaller index.
   for (std::size_t m = 0; m < pairs_by_member.size(); ++m) {
     pair_overlap.merge(pairs_by_member[m]);
@@ -1018,6 +1026,7 @@ void Simulation::refresh_forces() {
   if (!position_radius_.empty()) copy_position_radius(0, static_cast<Index>(s_.particles.size()));
   const bool gravity = s_.config.gravity.squaredNorm() > 0.0;
   const bool body_forces = gravity || s_.config.damping.viscous > 0.0;
+  forces_zeroed_ = false;  // whatever an interrupted step left: no drift has run since
   compute_forces(0.0, [&](Index a, Index b) {
     if (body_forces)
       for (Index i = a; i < b; ++i) add_body_forces(i, gravity);
@@ -1084,6 +1093,9 @@ void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double&
     L::load_xyz(flat(p.angular_velocity) + 3 * i, w);
     L::load_xyz(flat(p.torque) + 3 * i, t);
     L::load_xyz(flat(p.position) + 3 * i, x);
+    const R zero[3] = {k(0.0), k(0.0), k(0.0)};
+    L::store_xyz(flat(p.force) + 3 * i, zero);
+    L::store_xyz(flat(p.torque) + 3 * i, zero);
     __mmask8 up[3] = {0, 0, 0}, down[3] = {0, 0, 0}, outside = 0;  // up: crossed the upper edge
     for (int c = 0; c < 3; ++c) {
       v[c] = L::select(moving, v[c] + kick * f[c], v[c]);
@@ -1168,6 +1180,7 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
         if (advance_spin_[i]) p.angular_velocity[i] += spin_kick_[i] * p.torque[i];
       }
       if (predict_velocity) step_velocity_[i] = p.velocity[i] + velocity_kick_[i] * p.force[i];
+      p.force[i] = p.torque[i] = Vec3::Zero();
       p.position[i] += dt * p.velocity[i];
       if (!lane_rotations && advance_orientation_[i]) rotate_orientation(p.orientation[i], p.angular_velocity[i], dt);
       s_.box.wrap(p.position[i], p.image[i]);
@@ -1209,11 +1222,12 @@ void Simulation::step() {
     // half of the drift slower than the whole drift on one thread.
     Index my_escaped = -1;
     double my_moved2 = 0.0;
-    drift_blocks(member, team, my_escaped, my_moved2);
+    drift_blocks(member, team, my_escaped, my_moved2);  // forces and torques zeroed
     escaped_by_member[member] = my_escaped;
     moved2_by_member[member] = my_moved2;
     if (team > 1) member_done_[member] = seconds_since(started);
   });
+  forces_zeroed_ = true;
   std::vector<double> waited(team_.size(), 0.0);
   const bool timed = team_.size() > 1;
   const auto note_waits = [&] {

@@ -264,6 +264,9 @@ class Simulation {
   // Whether pair k's buffered force (a later-block partner) is to be added in this pass.
   bool buffered(Index k) const { return pairs_.history.touching(k) || (!released_.empty() && released_[k]); }
   void start_from_earlier_blocks(Index a, Index b, bool alone);
+  // Set by the step's drift, which zeroes every force and torque it kicks with (start_from_
+  // earlier_blocks then has nothing to do on one block); cleared by the force pass.
+  bool forces_zeroed_ = false;
   std::vector<Vec3> wall_point_at_build_;
   std::vector<Index> row_block_;  // thread t owns rows [row_block_[t], row_block_[t+1])
   std::vector<double> block_share_;  // of the pairs, per block (sums to 1)

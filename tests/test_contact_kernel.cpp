@@ -6,6 +6,7 @@
 // tests/cli/test_determinism.sh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 #include <set>
@@ -90,6 +91,13 @@ std::size_t differences(const State& a, const State& b) {
          !same_bits(p.angular_velocity[i], q.angular_velocity[i]) || !same_bits(p.force[i], q.force[i]) ||
          !same_bits(p.torque[i], q.torque[i]) || !same_bits(p.orientation[i], q.orientation[i]) ||
          p.image[i] != q.image[i];
+  if (a.walls.size() != b.walls.size() || a.wall_contacts.size() != b.wall_contacts.size()) return n + 1000000;
+  for (std::size_t w = 0; w < a.walls.size(); ++w) n += !same_bits(a.walls[w].force, b.walls[w].force);
+  for (std::size_t c = 0; c < a.wall_contacts.size(); ++c) {
+    const WallContactRecord &x = a.wall_contacts[c], &y = b.wall_contacts[c];
+    n += x.wall != y.wall || x.particle != y.particle || !same_bits(x.history.spring, y.history.spring) ||
+         x.history.sliding != y.history.sliding;
+  }
   if (a.contacts.size() != b.contacts.size()) return n + 1000000;
   for (std::size_t c = 0; c < a.contacts.size(); ++c) {
     const ContactRecord &x = a.contacts[c], &y = b.contacts[c];
@@ -108,12 +116,44 @@ bool available(const std::string& kernel) {
   }
 }
 
-void expect_all_paths_identical(const std::string& model, bool scaled, double spin, const Dampings& d = {}) {
+// The packing between two plane walls across y (periodic x and z): the lowest and highest
+// layers press on them, and the top wall slides along x and moves in, so that wall contacts
+// load, slide and end.
+State walled(State s) {
+  Particles& p = s.particles;
+  double low = 1e300, high = -1e300;
+  for (auto& x : p.position) {
+    x[1] += 1.0;
+    low = std::min(low, x[1]);
+    high = std::max(high, x[1]);
+  }
+  s.box.edges[1] += 2.0;
+  s.box.periodic[1] = false;
+  s.walls.push_back(PlaneWall{"bottom", Vec3(0.0, low - 0.42, 0.0), Vec3::UnitY(), Vec3::Zero()});
+  s.walls.push_back(PlaneWall{"top", Vec3(0.0, high + 0.42, 0.0), -Vec3::UnitY(), Vec3(3.0, -0.4, 0.0)});
+  return s;
+}
+
+std::size_t sliding_wall_contacts(const State& s) {
+  std::size_t n = 0;
+  for (const auto& c : s.wall_contacts) n += c.history.sliding;
+  return n;
+}
+
+void expect_all_paths_identical(const std::string& model, bool scaled, double spin, const Dampings& d = {},
+                                bool walls = false) {
   const int steps = 200;
-  const Outcome reference = run(packing(model, scaled, spin, d), "scalar", 1, steps);
+  const auto start = [&] { return walls ? walled(packing(model, scaled, spin, d)) : packing(model, scaled, spin, d); };
+  const Outcome reference = run(start(), "scalar", 1, steps);
   std::cout << "[kernel] " << model << (scaled ? " scaled" : "") << " spin " << spin << ": "
             << reference.end.contacts.size() << " contacts, " << reference.sliding << " sliding after " << steps
             << " steps, " << reference.ended << " ended\n";
+  if (walls) {
+    std::cout << "[kernel] walls: " << reference.end.wall_contacts.size() << " wall contacts, "
+              << sliding_wall_contacts(reference.end) << " sliding\n";
+    EXPECT_GT(reference.end.wall_contacts.size(), 10u) << "the layers must touch the walls";
+    EXPECT_GT(sliding_wall_contacts(reference.end), 5u) << "wall contacts must slide";
+  }
   EXPECT_GT(reference.sliding, 50u) << "friction must be active";
   EXPECT_GT(reference.ended, 20u) << "contacts must end (the dashpot's release step)";
   for (const std::string kernel : {"scalar", "avx2", "avx512"}) {
@@ -123,7 +163,7 @@ void expect_all_paths_identical(const std::string& model, bool scaled, double sp
     }
     for (long threads : {1L, 2L, 3L}) {
       if (kernel == "scalar" && threads == 1) continue;
-      const Outcome other = run(packing(model, scaled, spin, d), kernel, threads, steps);
+      const Outcome other = run(start(), kernel, threads, steps);
       EXPECT_EQ(differences(reference.end, other.end), 0u)
           << kernel << " on " << threads << " threads differs from the scalar reference";
       EXPECT_EQ(std::memcmp(reference.largest_overlap.data(), other.largest_overlap.data(), sizeof(double) * steps), 0)
@@ -145,6 +185,13 @@ TEST(ContactKernel, VelocityDashpotAllPathsBitIdentical) {
   expect_all_paths_identical("linear", false, 1.0, Dampings{0.5});
   expect_all_paths_identical("linear", true, 1.0, Dampings{0.3});
   expect_all_paths_identical("hertz", false, 1.0, Dampings{0.7});
+}
+// Plane walls: the wall contacts' law in lanes (wall_lanes) against the scalar wall_block, for
+// each shipped law, with and without the dashpot (whose release step is scalar on every path).
+TEST(ContactKernel, WallContactsAllPathsBitIdentical) {
+  expect_all_paths_identical("linear", false, 1.0, Dampings{}, true);
+  expect_all_paths_identical("linear", true, 1.0, Dampings{0.5}, true);
+  expect_all_paths_identical("hertz", false, 1.0, Dampings{0.7}, true);
 }
 TEST(ContactKernel, OverlapDashpotAndTangentialDampingAllPathsBitIdentical) {
   expect_all_paths_identical("linear", false, 1.0, Dampings{0.5, "overlap", 0.3});

@@ -52,6 +52,7 @@ struct LaneResults {
   alignas(64) double tix[W], tiy[W], tiz[W];  // torque on i
   alignas(64) double tjx[W], tjy[W], tjz[W];  // torque on j
   alignas(64) double sx[W], sy[W], sz[W], sliding[W];  // the advanced spring
+  alignas(64) double normal_force[W];                  // ContactForce::normal_force
   alignas(64) double overlap[W], min_radius[W];  // the overlap fraction's terms (LargestOverlap::offer_overlap)
 };
 
@@ -120,23 +121,17 @@ bool lane_law(const Law&, LaneLaw&) {
   return false;
 }
 
-// StepDashpot::force() of RestitutionDamping for W touching pairs: the dashpot force
-// (positive: repulsive) from the centred velocity at the step, with the touch step's share.
+// StepDashpot::force() of RestitutionDamping for W touching contacts: the dashpot force
+// (positive: repulsive) from the centred velocity at the step (its normal part step_vn), with
+// the touch step's share.
 template <class L>
-[[gnu::always_inline]] inline typename L::Real step_dashpot(const LaneLaw& law, const ContactChunk<L::width>& b,
-                                                           const LaneSources& src, double dt, typename L::Real n0,
-                                                           typename L::Real n1, typename L::Real n2,
-                                                           typename L::Real overlap, typename L::Real vn,
-                                                           typename L::Real stiffness) {
+[[gnu::always_inline]] inline typename L::Real step_dashpot(const LaneLaw& law, double dt, typename L::Real overlap,
+                                                           typename L::Real vn, typename L::Real stiffness,
+                                                           typename L::Real inverse_mass_sum,
+                                                           typename L::Real step_vn) {
   using R = typename L::Real;
   const auto k = [](double v) { return L::broadcast(v); };
-  const R inverse_mass_sum = L::gather(src.inverse_mass, b.i, 1, 0) + L::gather(src.inverse_mass, b.j, 1, 0);
   const R c = k(law.factor_beta) * L::sqrt(stiffness / inverse_mass_sum);
-  // g.step_normal_velocity = (u_j - u_i) . n
-  R ui[3], uj[3];
-  L::load_records(src.step_velocity, b.i, 3, ui, 3);
-  L::load_records(src.step_velocity, b.j, 3, uj, 3);
-  const R step_vn = ((uj[0] - ui[0]) * n0 + (uj[1] - ui[1]) * n1) + (uj[2] - ui[2]) * n2;
   if (dt == 0.0) return k(-1.0) * c * vn;  // no step: the instantaneous -c d' (RestitutionDamping::force)
   const R before = overlap + vn * k(dt);
   const R rise = overlap - L::select(before < k(0.0), k(0.0), before);  // d - std::max(before, 0)
@@ -233,60 +228,49 @@ struct FilterSources {
 }
 #endif
 
-// The law for the W pairs of chunk b.
+// What the law reads of W touching contacts, from a pair's geometry or a wall's (ContactGeometry).
 template <class L>
-[[gnu::always_inline]] inline void contact_lanes(const LaneLaw& law, const ContactChunk<L::width>& b,
-                                                 const LaneSources& src, double spring_dt,
-                                                 LaneResults<L::width>& out) {
+struct LaneGeometry {
+  using R = typename L::Real;
+  R n0, n1, n2, overlap, arm_i, arm_j;
+  R vn, vt0, vt1, vt2, twist;
+  R radius_sum;        // r_i + r_j: the linear law's stiffness scaled by radius (a wall: 2 r_i)
+  R effective_radius;  // r_i r_j / (r_i + r_j): Hertz (a wall: r_i)
+  R inverse_mass_sum, step_vn;  // only for a damped law (StepDashpot)
+  R min_radius;        // the overlap fraction's denominator (LargestOverlap::offer_overlap)
+};
+
+// ContactLaw::evaluate() for W contacts of geometry g, whose histories are the 4-double records
+// history[ids[l]] (advanced springs and sliding flags into out, not stored back).
+template <class L>
+[[gnu::always_inline]] inline void law_lanes(const LaneLaw& law, const LaneGeometry<L>& g, const double* history_records,
+                                             const std::int32_t* ids, double spring_dt, LaneResults<L::width>& out) {
   using R = typename L::Real;
   const auto k = [](double v) { return L::broadcast(v); };
   const auto dot = [](R a0, R a1, R a2, R b0, R b1, R b2) { return (a0 * b0 + a1 * b1) + a2 * b2; };
-
-  const R d0 = L::load(b.dx), d1 = L::load(b.dy), d2 = L::load(b.dz);
-  const R ri = L::load(b.ri), rj = L::load(b.rj);
-  R vi[3], vj[3], wi[3], wj[3];
-  L::load_records(src.velocity, b.i, 3, vi, 3);
-  L::load_records(src.velocity, b.j, 3, vj, 3);
-  L::load_records(src.spin, b.i, 3, wi, 3);
-  L::load_records(src.spin, b.j, 3, wj, 3);
-  const R vi0 = vi[0], vi1 = vi[1], vi2 = vi[2], vj0 = vj[0], vj1 = vj[1], vj2 = vj[2];
-  const R wi0 = wi[0], wi1 = wi[1], wi2 = wi[2], wj0 = wj[0], wj1 = wj[1], wj2 = wj[2];
-
-  // pair_contact()
-  const R dist = L::sqrt(L::load(b.dist2));
-  const R rs = ri + rj;
-  const R inv_dist = k(1.0) / dist;
-  const R n0 = d0 * inv_dist, n1 = d1 * inv_dist, n2 = d2 * inv_dist;
-  const R overlap = rs - dist;
-  const R arm_i = ri - k(0.5) * overlap, arm_j = rj - k(0.5) * overlap;
-  // vrel = (v_j - a_j w_j x n) - (v_i + a_i w_i x n)
-  const R vr0 = (vj0 - arm_j * (wj1 * n2 - wj2 * n1)) - (vi0 + arm_i * (wi1 * n2 - wi2 * n1));
-  const R vr1 = (vj1 - arm_j * (wj2 * n0 - wj0 * n2)) - (vi1 + arm_i * (wi2 * n0 - wi0 * n2));
-  const R vr2 = (vj2 - arm_j * (wj0 * n1 - wj1 * n0)) - (vi2 + arm_i * (wi0 * n1 - wi1 * n0));
-  const R vn = dot(vr0, vr1, vr2, n0, n1, n2);
-  const R vt0 = vr0 - vn * n0, vt1 = vr1 - vn * n1, vt2 = vr2 - vn * n2;
-  const R twist = k(0.5) * dot(wi0 + wj0, wi1 + wj1, wi2 + wj2, n0, n1, n2) * k(spring_dt);
+  const R n0 = g.n0, n1 = g.n1, n2 = g.n2, overlap = g.overlap;
 
   // Normal part (ContactLaw::evaluate)
   R force, kt, normal_stiffness;
   if (law.hertz) {
-    const R root = L::sqrt(ri * rj / rs * overlap);
+    const R root = L::sqrt(g.effective_radius * overlap);
     force = k(law.four_thirds_e) * root * overlap;
     kt = k(law.eight_g) * root;
     normal_stiffness = k(law.two_e) * root;
   } else {
-    const R stiffness = law.scale_by_radius ? k(law.kn) * rs * k(0.25) : k(law.kn);
+    const R stiffness = law.scale_by_radius ? k(law.kn) * g.radius_sum * k(0.25) : k(law.kn);
     force = stiffness * overlap;
-    kt = law.scale_by_radius ? k(law.kt) * rs * k(0.25) : k(law.kt);
+    kt = law.scale_by_radius ? k(law.kt) * g.radius_sum * k(0.25) : k(law.kt);
     normal_stiffness = stiffness;
   }
   R fn = force;
-  if (law.damped) fn = fn + step_dashpot<L>(law, b, src, spring_dt, n0, n1, n2, overlap, vn, normal_stiffness);
+  if (law.damped)
+    fn = fn + step_dashpot<L>(law, spring_dt, overlap, g.vn, normal_stiffness, g.inverse_mass_sum, g.step_vn);
   const R fn_cap = L::select(fn < k(0.0), k(0.0), fn);  // std::max(fn, 0.0)
 
   // TangentialSpring::evaluate: keep the spring in the tangent plane, restore its length, turn it.
   R history[4];  // spring x, y, z and the word that starts with the sliding byte
-  L::load_records(src.history, b.pair, 4, history, 4);
+  L::load_records(history_records, ids, 4, history, 4);
   R s0 = history[0], s1 = history[1], s2 = history[2];
   const R len2 = dot(s0, s1, s2, s0, s1, s2);
   const auto loaded = len2 > k(0.0);
@@ -307,8 +291,8 @@ template <class L>
     p1 = p1 * scale;
     p2 = p2 * scale;
     R sn, cs;
-    lanes::sin_cos<L>(twist, loaded, sn, cs);
-    const auto turns = lanes::both(loaded, twist != k(0.0));
+    lanes::sin_cos<L>(g.twist, loaded, sn, cs);
+    const auto turns = lanes::both(loaded, g.twist != k(0.0));
     const R q0 = p0 * cs + (n1 * p2 - n2 * p1) * sn;
     const R q1 = p1 * cs + (n2 * p0 - n0 * p2) * sn;
     const R q2 = p2 * cs + (n0 * p1 - n1 * p0) * sn;
@@ -316,9 +300,9 @@ template <class L>
     s1 = L::select(loaded, L::select(turns, q1, p1), s1);
     s2 = L::select(loaded, L::select(turns, q2, p2), s2);
   }
-  s0 = s0 + vt0 * k(spring_dt);
-  s1 = s1 + vt1 * k(spring_dt);
-  s2 = s2 + vt2 * k(spring_dt);
+  s0 = s0 + g.vt0 * k(spring_dt);
+  s1 = s1 + g.vt1 * k(spring_dt);
+  s2 = s2 + g.vt2 * k(spring_dt);
 
   // Coulomb cap
   R f0 = kt * s0, f1 = kt * s1, f2 = kt * s2;
@@ -343,18 +327,127 @@ template <class L>
   L::store(out.fy, f1 - fn * n1);
   L::store(out.fz, f2 - fn * n2);
   const R a0 = n1 * f2 - n2 * f1, a1 = n2 * f0 - n0 * f2, a2x = n0 * f1 - n1 * f0;
-  L::store(out.tix, arm_i * a0);
-  L::store(out.tiy, arm_i * a1);
-  L::store(out.tiz, arm_i * a2x);
-  L::store(out.tjx, arm_j * a0);
-  L::store(out.tjy, arm_j * a1);
-  L::store(out.tjz, arm_j * a2x);
+  L::store(out.tix, g.arm_i * a0);
+  L::store(out.tiy, g.arm_i * a1);
+  L::store(out.tiz, g.arm_i * a2x);
+  L::store(out.tjx, g.arm_j * a0);
+  L::store(out.tjy, g.arm_j * a1);
+  L::store(out.tjz, g.arm_j * a2x);
   L::store(out.sx, s0);
   L::store(out.sy, s1);
   L::store(out.sz, s2);
   L::store(out.sliding, L::select(slides, k(1.0), k(0.0)));
+  L::store(out.normal_force, fn);
   L::store(out.overlap, overlap);
-  L::store(out.min_radius, L::select(rj < ri, rj, ri));  // std::min(ri, rj)
+  L::store(out.min_radius, g.min_radius);
+}
+
+// The law for the W pairs of chunk b: pair_contact()'s geometry, then law_lanes().
+template <class L>
+[[gnu::always_inline]] inline void contact_lanes(const LaneLaw& law, const ContactChunk<L::width>& b,
+                                                 const LaneSources& src, double spring_dt,
+                                                 LaneResults<L::width>& out) {
+  using R = typename L::Real;
+  const auto k = [](double v) { return L::broadcast(v); };
+  const auto dot = [](R a0, R a1, R a2, R b0, R b1, R b2) { return (a0 * b0 + a1 * b1) + a2 * b2; };
+
+  const R d0 = L::load(b.dx), d1 = L::load(b.dy), d2 = L::load(b.dz);
+  const R ri = L::load(b.ri), rj = L::load(b.rj);
+  R vi[3], vj[3], wi[3], wj[3];
+  L::load_records(src.velocity, b.i, 3, vi, 3);
+  L::load_records(src.velocity, b.j, 3, vj, 3);
+  L::load_records(src.spin, b.i, 3, wi, 3);
+  L::load_records(src.spin, b.j, 3, wj, 3);
+  const R vi0 = vi[0], vi1 = vi[1], vi2 = vi[2], vj0 = vj[0], vj1 = vj[1], vj2 = vj[2];
+  const R wi0 = wi[0], wi1 = wi[1], wi2 = wi[2], wj0 = wj[0], wj1 = wj[1], wj2 = wj[2];
+
+  // pair_contact()
+  LaneGeometry<L> g;
+  const R dist = L::sqrt(L::load(b.dist2));
+  const R rs = ri + rj;
+  const R inv_dist = k(1.0) / dist;
+  const R n0 = d0 * inv_dist, n1 = d1 * inv_dist, n2 = d2 * inv_dist;
+  g.n0 = n0, g.n1 = n1, g.n2 = n2;
+  g.overlap = rs - dist;
+  g.arm_i = ri - k(0.5) * g.overlap, g.arm_j = rj - k(0.5) * g.overlap;
+  // vrel = (v_j - a_j w_j x n) - (v_i + a_i w_i x n)
+  const R vr0 = (vj0 - g.arm_j * (wj1 * n2 - wj2 * n1)) - (vi0 + g.arm_i * (wi1 * n2 - wi2 * n1));
+  const R vr1 = (vj1 - g.arm_j * (wj2 * n0 - wj0 * n2)) - (vi1 + g.arm_i * (wi2 * n0 - wi0 * n2));
+  const R vr2 = (vj2 - g.arm_j * (wj0 * n1 - wj1 * n0)) - (vi2 + g.arm_i * (wi0 * n1 - wi1 * n0));
+  g.vn = dot(vr0, vr1, vr2, n0, n1, n2);
+  g.vt0 = vr0 - g.vn * n0, g.vt1 = vr1 - g.vn * n1, g.vt2 = vr2 - g.vn * n2;
+  g.twist = k(0.5) * dot(wi0 + wj0, wi1 + wj1, wi2 + wj2, n0, n1, n2) * k(spring_dt);
+  g.radius_sum = rs;
+  g.effective_radius = law.hertz ? ri * rj / rs : k(0.0);
+  g.inverse_mass_sum = g.step_vn = k(0.0);  // read only by a damped law
+  if (law.damped) {
+    g.inverse_mass_sum = L::gather(src.inverse_mass, b.i, 1, 0) + L::gather(src.inverse_mass, b.j, 1, 0);
+    // g.step_normal_velocity = (u_j - u_i) . n
+    R ui[3], uj[3];
+    L::load_records(src.step_velocity, b.i, 3, ui, 3);
+    L::load_records(src.step_velocity, b.j, 3, uj, 3);
+    g.step_vn = ((uj[0] - ui[0]) * n0 + (uj[1] - ui[1]) * n1) + (uj[2] - ui[2]) * n2;
+  }
+  g.min_radius = L::select(rj < ri, rj, ri);  // std::min(ri, rj)
+  law_lanes<L>(law, g, src.history, b.pair, spring_dt, out);
+}
+
+// Up to W touching wall contacts in contact order: the contact, its sphere and radius, the
+// gap from the sphere's centre to the plane, and the wall's inward normal and velocity.
+template <int W>
+struct WallChunk {
+  alignas(64) std::int32_t contact[W], i[W];
+  alignas(64) double radius[W], gap[W], nx[W], ny[W], nz[W], ux[W], uy[W], uz[W];  // u: the wall's velocity
+  int count = 0;
+  // Fills the slots from count on with copies of the last contact (results unused).
+  void pad() {
+    for (int c = count; c < W; ++c) {
+      const int l = count - 1;
+      contact[c] = contact[l], i[c] = i[l], radius[c] = radius[l], gap[c] = gap[l];
+      nx[c] = nx[l], ny[c] = ny[l], nz[c] = nz[l], ux[c] = ux[l], uy[c] = uy[l], uz[c] = uz[l];
+    }
+  }
+};
+
+// The law for the W wall contacts of chunk b, with wall_block()'s geometry (the contact normal
+// -n_wall, the contact point on the plane, the wall moving and not turning), whose histories
+// are the 4-double records history[contact].
+template <class L>
+[[gnu::always_inline]] inline void wall_lanes(const LaneLaw& law, const WallChunk<L::width>& b, const LaneSources& src,
+                                              double spring_dt, LaneResults<L::width>& out) {
+  using R = typename L::Real;
+  const auto k = [](double v) { return L::broadcast(v); };
+  const auto dot = [](R a0, R a1, R a2, R b0, R b1, R b2) { return (a0 * b0 + a1 * b1) + a2 * b2; };
+  R v[3], w[3];
+  L::load_records(src.velocity, b.i, 3, v, 3);
+  L::load_records(src.spin, b.i, 3, w, 3);
+  const R ri = L::load(b.radius), gap = L::load(b.gap);
+  const R zero = k(0.0), minus_zero = k(-0.0);
+  LaneGeometry<L> g;
+  // -n_wall as the scalar negation, signed zeros included: -0 - x is -x for every x.
+  const R n0 = minus_zero - L::load(b.nx), n1 = minus_zero - L::load(b.ny), n2 = minus_zero - L::load(b.nz);
+  const R u0 = L::load(b.ux), u1 = L::load(b.uy), u2 = L::load(b.uz);
+  g.n0 = n0, g.n1 = n1, g.n2 = n2;
+  g.overlap = ri - gap;
+  g.arm_i = gap, g.arm_j = gap;  // arm_j unused: the wall takes no torque
+  // vrel = u_wall - (v + gap w x n)
+  const R vr0 = u0 - (v[0] + gap * (w[1] * n2 - w[2] * n1));
+  const R vr1 = u1 - (v[1] + gap * (w[2] * n0 - w[0] * n2));
+  const R vr2 = u2 - (v[2] + gap * (w[0] * n1 - w[1] * n0));
+  g.vn = dot(vr0, vr1, vr2, n0, n1, n2);
+  g.vt0 = vr0 - g.vn * n0, g.vt1 = vr1 - g.vn * n1, g.vt2 = vr2 - g.vn * n2;
+  g.twist = zero;
+  g.radius_sum = ri + ri;
+  g.effective_radius = ri;
+  g.inverse_mass_sum = g.step_vn = zero;  // read only by a damped law
+  if (law.damped) {
+    g.inverse_mass_sum = L::gather(src.inverse_mass, b.i, 1, 0);
+    R s[3];
+    L::load_records(src.step_velocity, b.i, 3, s, 3);
+    g.step_vn = dot(u0 - s[0], u1 - s[1], u2 - s[2], n0, n1, n2);
+  }
+  g.min_radius = ri;
+  law_lanes<L>(law, g, src.history, b.contact, spring_dt, out);
 }
 
 }  // namespace gouge

@@ -823,7 +823,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     };
     // A chunk of W pairs or more (the vector filter appends up to W at once): the first W
     // through the lanes, the rest kept for the next.
-    const auto run_full_chunk = [&] {
+    [[maybe_unused]] const auto run_full_chunk = [&] {
       const int filled = chunk.count;
       chunk.count = W;
       contact_lanes<L>(lane_form, chunk, src, spring_dt, r);
@@ -887,50 +887,122 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
   }
 }
 
-template <class Law>
-void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest) {
+// wall_block() with the law in lanes: the touching contacts of the block's rows go through
+// wall_lanes() W at a time, and their results are added in contact order, as wall_block()
+// adds them (a contact that has just ended, whose dashpot share is scalar, first runs the
+// contacts before it).
+template <class L, class Law>
+void Simulation::wall_block_lanes(const Law& law, const LaneLaw& lane_form, double spring_dt, Index a, Index b,
+                                  LargestOverlap& largest) {
+  constexpr int W = L::width;
   Particles& p = s_.particles;
+  const LaneSources src{reinterpret_cast<const double*>(p.velocity.data()),
+                        reinterpret_cast<const double*>(p.angular_velocity.data()),
+                        reinterpret_cast<const double*>(wall_contacts_.history.data()),
+                        step_velocity_.empty() ? nullptr : reinterpret_cast<const double*>(step_velocity_.data()),
+                        inv_mass_.data()};
+  WallChunk<W> chunk;
+  LaneResults<W> r;
+  const auto run_chunk = [&] {
+    if (chunk.count == 0) return;
+    chunk.pad();
+    wall_lanes<L>(lane_form, chunk, src, spring_dt, r);
+    for (int c = 0; c < chunk.count; ++c) {
+      const Index k = chunk.contact[c], i = chunk.i[c];
+      const Vec3 f(r.fx[c], r.fy[c], r.fz[c]);
+      p.force[i] += f;
+      p.torque[i] += Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
+      wall_contacts_.force_on_particle[k] = f;
+      wall_contacts_.normal_force[k] = r.normal_force[c];
+      ContactHistory& h = wall_contacts_.history[k];
+      h.spring = Vec3(r.sx[c], r.sy[c], r.sz[c]);
+      h.sliding = r.sliding[c] != 0.0;
+      largest.offer_overlap(r.overlap[c], r.min_radius[c], k);
+    }
+    chunk.count = 0;
+  };
+  for_each_wall_contact_of(a, b, [&](std::size_t k, Index i, const PlaneWall& w, double ri, double gap) {
+    if (gap >= ri) {  // apart: as wall_block(), in its place in the order when it adds a force
+      const bool releases = wall_contacts_.history.touching(k) && !step_velocity_.empty();
+      if (releases) run_chunk();
+      wall_contact_apart(law, spring_dt, k, gap, releases);
+      return;
+    }
+    wall_contacts_.history.mark_touching(k);
+    const int c = chunk.count++;
+    chunk.contact[c] = static_cast<std::int32_t>(k), chunk.i[c] = i, chunk.radius[c] = ri, chunk.gap[c] = gap;
+    chunk.nx[c] = w.normal[0], chunk.ny[c] = w.normal[1], chunk.nz[c] = w.normal[2];
+    chunk.ux[c] = w.velocity[0], chunk.uy[c] = w.velocity[1], chunk.uz[c] = w.velocity[2];
+    if (chunk.count == W) run_chunk();
+  });
+  run_chunk();
+}
+
+// The geometry of wall contact k, whose sphere's centre is `gap` from the plane: the contact
+// point lies on the plane, the wall moves and does not turn.
+ContactGeometry Simulation::wall_geometry(std::size_t k, double gap, double spring_dt) const {
+  const Particles& p = s_.particles;
+  const Index i = wall_contacts_.particle[k];
+  const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
+  const double ri = p.radius[i];
+  ContactGeometry g;
+  g.normal = -w.normal;
+  g.overlap = ri - gap;
+  const double arm = gap;
+  const Vec3 vrel = w.velocity - (p.velocity[i] + arm * p.angular_velocity[i].cross(g.normal));
+  g.normal_velocity = vrel.dot(g.normal);
+  g.step_normal_velocity =
+      step_velocity_.empty() ? g.normal_velocity : (w.velocity - step_velocity_[i]).dot(g.normal);
+  g.tangential_velocity = vrel - g.normal_velocity * g.normal;
+  g.radius_i = g.radius_j = ri;
+  g.effective_radius = ri;
+  g.inverse_mass_sum = inv_mass_[i];
+  g.twist_angle = 0.0;
+  g.dt = spring_dt;
+  return g;
+}
+
+// Wall contact k with its sphere apart from the plane: it forgets its history; one that has
+// just separated (`releases`) still applies the dashpot's share of this step (StepDashpot).
+template <class Law>
+void Simulation::wall_contact_apart(const Law& law, double spring_dt, std::size_t k, double gap, bool releases) {
+  wall_contacts_.history.forget(k);
+  wall_contacts_.normal_force[k] = 0.0;
+  wall_contacts_.force_on_particle[k] = Vec3::Zero();
+  if (!releases) return;
+  const ContactGeometry g = wall_geometry(k, gap, spring_dt);
+  wall_contacts_.force_on_particle[k] = -law.release_force(g) * g.normal;
+  s_.particles.force[wall_contacts_.particle[k]] += wall_contacts_.force_on_particle[k];
+}
+
+template <class Visit>
+void Simulation::for_each_wall_contact_of(Index a, Index b, const Visit& visit) {
+  const Particles& p = s_.particles;
   for (std::size_t k = 0; k < wall_contacts_.size(); ++k) {
     const Index i = wall_contacts_.particle[k];
     if (i < a || i >= b) continue;
     const PlaneWall& w = s_.walls[wall_contacts_.wall[k]];
-    const double ri = p.radius[i];
-    const double gap = (p.position[i] - w.point).dot(w.normal);
-    // Just separated: the step still applies the dashpot's share of it (StepDashpot).
-    const bool apart = gap >= ri, releases = apart && wall_contacts_.history.touching(k) && !step_velocity_.empty();
-    if (apart) {
-      wall_contacts_.history.forget(k);
-      wall_contacts_.normal_force[k] = 0.0;
-      wall_contacts_.force_on_particle[k] = Vec3::Zero();
-      if (!releases) continue;
+    visit(k, i, w, p.radius[i], (p.position[i] - w.point).dot(w.normal));
+  }
+}
+
+template <class Law>
+void Simulation::wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest) {
+  Particles& p = s_.particles;
+  for_each_wall_contact_of(a, b, [&](std::size_t k, Index i, const PlaneWall&, double ri, double gap) {
+    if (gap >= ri) {
+      wall_contact_apart(law, spring_dt, k, gap, wall_contacts_.history.touching(k) && !step_velocity_.empty());
+      return;
     }
-    ContactGeometry g;
-    g.normal = -w.normal;
-    g.overlap = ri - gap;
-    const double arm = gap;  // the contact point lies on the wall plane
-    const Vec3 vrel = w.velocity - (p.velocity[i] + arm * p.angular_velocity[i].cross(g.normal));
-    g.normal_velocity = vrel.dot(g.normal);
-    g.step_normal_velocity =
-        step_velocity_.empty() ? g.normal_velocity : (w.velocity - step_velocity_[i]).dot(g.normal);
-    g.tangential_velocity = vrel - g.normal_velocity * g.normal;
-    g.radius_i = g.radius_j = ri;
-    g.effective_radius = ri;
-    g.inverse_mass_sum = inv_mass_[i];
-    g.twist_angle = 0.0;  // the wall does not turn
-    g.dt = spring_dt;
-    if (releases) {
-      wall_contacts_.force_on_particle[k] = -law.release_force(g) * g.normal;
-      p.force[i] += wall_contacts_.force_on_particle[k];
-      continue;
-    }
+    const ContactGeometry g = wall_geometry(k, gap, spring_dt);
     wall_contacts_.history.mark_touching(k);
     const ContactForce cf = law.evaluate(g, wall_contacts_.history[k]);
     p.force[i] += cf.force_on_i;
-    p.torque[i] += arm * g.normal.cross(cf.tangential_force);
+    p.torque[i] += gap * g.normal.cross(cf.tangential_force);  // the arm: the point lies on the plane
     wall_contacts_.force_on_particle[k] = cf.force_on_i;
     wall_contacts_.normal_force[k] = cf.normal_force;
     largest.offer_overlap(g.overlap, ri, static_cast<Index>(k));
-  }
+  });
 }
 
 // One team run for every force: the members first compute their share of the bond
@@ -967,7 +1039,15 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish, Clock::t
           LargestOverlap pairs_seen, walls_seen;
           if (buffered_bonds) s_.bonds.compute_loads(p, s_.box, member, team, kernel_);
           const auto block_done = [&](Index a, Index b) {
-            wall_block(law, spring_dt, a, b, walls_seen);
+#ifdef __AVX512F__
+            if (use_lanes && kernel_ == SimdPath::avx512)
+              wall_block_lanes<lanes::Avx512>(law, lane_form, spring_dt, a, b, walls_seen);
+#endif
+#ifdef __AVX2__
+            if (use_lanes && kernel_ == SimdPath::avx2)
+              wall_block_lanes<lanes::Avx2>(law, lane_form, spring_dt, a, b, walls_seen);
+#endif
+            if (!use_lanes) wall_block(law, spring_dt, a, b, walls_seen);
             if (buffered_bonds)
               s_.bonds.add_loads(p, a, b);
             else

@@ -211,6 +211,16 @@ class Simulation {
   void note_largest_overlap(double fraction, Index pair);
   // The wall contacts of the spheres in rows [a, b), in contact order: forces into the
   // spheres, each contact's force on its sphere kept for the walls' sums.
+  // Calls visit(k, i, wall, radius, gap) for the wall contacts k of the rows [a, b) in contact
+  // order, gap being the distance from sphere i's centre to the plane.
+  template <class Visit>
+  void for_each_wall_contact_of(Index a, Index b, const Visit& visit);
+  template <class Lanes, class Law>
+  void wall_block_lanes(const Law& law, const LaneLaw& lane_form, double spring_dt, Index a, Index b,
+                        LargestOverlap& largest);
+  ContactGeometry wall_geometry(std::size_t k, double gap, double spring_dt) const;
+  template <class Law>
+  void wall_contact_apart(const Law& law, double spring_dt, std::size_t k, double gap, bool releases);
   template <class Law>
   void wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest);
   // Splits the rows into team_.size() contiguous blocks with block_share_ of the pairs each.

@@ -33,6 +33,19 @@ void run_team(Team& team, int members, const Pass& pass) {
     pass(0, 1);
 }
 
+// in_lanes(L{}) with the lane type of `path` where the law runs in lanes, else scalar().
+template <class InLanes, class Scalar>
+void by_path(SimdPath path, bool use_lanes, const InLanes& in_lanes, const Scalar& scalar) {
+  if (!use_lanes) return scalar();
+#ifdef __AVX512F__
+  if (path == SimdPath::avx512) return in_lanes(lanes::Avx512{});
+#endif
+#ifdef __AVX2__
+  if (path == SimdPath::avx2) return in_lanes(lanes::Avx2{});
+#endif
+  (void)path;
+}
+
 // Rotates q by the spin w over dt: q <- exp(w dt / 2) q (w in the lab frame).
 void rotate_orientation(Quat& q, const Vec3& w, double dt) {
   const double rate = w.norm();
@@ -181,7 +194,7 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
   build_neighbors(false);
   restore_history();
   if (inner_skin() < s_.config.neighbor.skin) {
-    refresh_neighbors(inner_skin());
+    refresh_neighbors();
     refreshes_since_build_ = 0;  // not one of the list's own
   }
   if (!s_.forces_valid) refresh_forces();
@@ -404,9 +417,9 @@ void Simulation::build_neighbors(bool inner_level) {
   diag_.build_seconds += seconds_since(started);
 }
 
-void Simulation::refresh_neighbors(double inner) {
+void Simulation::refresh_neighbors() {
   const auto started = Clock::now();
-  pairs_.refresh(s_.particles, s_.box, inner, team_.size(), list_team());
+  pairs_.refresh(s_.particles, s_.box, inner_skin(), team_.size(), list_team());
   balance_row_blocks();
   ++refreshes_since_build_;
   ++diag_.neighbor_refreshes;
@@ -676,6 +689,13 @@ void Simulation::note_largest_overlap(double fraction, Index pair) {
   }
 }
 
+LaneSources Simulation::lane_sources(const ContactHistory* history) const {
+  const Particles& p = s_.particles;
+  return {reinterpret_cast<const double*>(p.velocity.data()), reinterpret_cast<const double*>(p.angular_velocity.data()),
+          reinterpret_cast<const double*>(history),
+          step_velocity_.empty() ? nullptr : reinterpret_cast<const double*>(step_velocity_.data()), inv_mass_.data()};
+}
+
 // pair_pass() with the law in lanes: the filter walks the candidates exactly as pair_pass does
 // and collects the touching pairs (no branch on touching: each candidate is written to the
 // next free slot, which advances only if it touches) into a chunk of W; a full chunk goes
@@ -695,11 +715,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
   Particles& p = s_.particles;
   // A damped law keeps the velocities at the step (lane_form.damped implies them).
   const bool releases = !step_velocity_.empty();
-  const LaneSources src{reinterpret_cast<const double*>(p.velocity.data()),
-                        reinterpret_cast<const double*>(p.angular_velocity.data()),
-                        reinterpret_cast<const double*>(pairs_.history.data()),
-                        releases ? reinterpret_cast<const double*>(step_velocity_.data()) : nullptr,
-                        inv_mass_.data()};
+  const LaneSources src = lane_sources(pairs_.history.data());
   const int blocks = static_cast<int>(row_block_.size()) - 1;
   {
     // Local copies: the pass's stores (bytes among them) could otherwise alias them.
@@ -896,11 +912,7 @@ void Simulation::wall_block_lanes(const Law& law, const LaneLaw& lane_form, doub
                                   LargestOverlap& largest) {
   constexpr int W = L::width;
   Particles& p = s_.particles;
-  const LaneSources src{reinterpret_cast<const double*>(p.velocity.data()),
-                        reinterpret_cast<const double*>(p.angular_velocity.data()),
-                        reinterpret_cast<const double*>(wall_contacts_.history.data()),
-                        step_velocity_.empty() ? nullptr : reinterpret_cast<const double*>(step_velocity_.data()),
-                        inv_mass_.data()};
+  const LaneSources src = lane_sources(wall_contacts_.history.data());
   WallChunk<W> chunk;
   LaneResults<W> r;
   const auto run_chunk = [&] {
@@ -1039,30 +1051,22 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish, Clock::t
           LargestOverlap pairs_seen, walls_seen;
           if (buffered_bonds) s_.bonds.compute_loads(p, s_.box, member, team, kernel_);
           const auto block_done = [&](Index a, Index b) {
-#ifdef __AVX512F__
-            if (use_lanes && kernel_ == SimdPath::avx512)
-              wall_block_lanes<lanes::Avx512>(law, lane_form, spring_dt, a, b, walls_seen);
-#endif
-#ifdef __AVX2__
-            if (use_lanes && kernel_ == SimdPath::avx2)
-              wall_block_lanes<lanes::Avx2>(law, lane_form, spring_dt, a, b, walls_seen);
-#endif
-            if (!use_lanes) wall_block(law, spring_dt, a, b, walls_seen);
+            by_path(
+                kernel_, use_lanes,
+                [&](auto lane) { wall_block_lanes<decltype(lane)>(law, lane_form, spring_dt, a, b, walls_seen); },
+                [&] { wall_block(law, spring_dt, a, b, walls_seen); });
             if (buffered_bonds)
               s_.bonds.add_loads(p, a, b);
             else
               s_.bonds.accumulate(p, s_.box, kernel_);
             finish(a, b);
           };
-#ifdef __AVX512F__
-          if (use_lanes && kernel_ == SimdPath::avx512)
-            pair_pass_lanes<lanes::Avx512>(law, lane_form, spring_dt, member, team, pairs_seen, block_done);
-#endif
-#ifdef __AVX2__
-          if (use_lanes && kernel_ == SimdPath::avx2)
-            pair_pass_lanes<lanes::Avx2>(law, lane_form, spring_dt, member, team, pairs_seen, block_done);
-#endif
-          if (!use_lanes) pair_pass(law, spring_dt, member, team, pairs_seen, block_done);
+          by_path(
+              kernel_, use_lanes,
+              [&](auto lane) {
+                pair_pass_lanes<decltype(lane)>(law, lane_form, spring_dt, member, team, pairs_seen, block_done);
+              },
+              [&] { pair_pass(law, spring_dt, member, team, pairs_seen, block_done); });
           pairs_by_member[member] = pairs_seen;
           walls_by_member[member] = walls_seen;
           if (team > 1) member_done_[member] = seconds_since(started);
@@ -1347,7 +1351,7 @@ void Simulation::step() {
                        pairs_.verlet_drift() + moved + max_wall_travel() > 0.5 * s_.config.neighbor.skin;
   const bool refresh = !rebuild && pairs_.has_inner_level() && moved > 0.5 * pairs_.inner_skin();
   if (rebuild) build_neighbors();
-  if (refresh) refresh_neighbors(inner_skin());
+  if (refresh) refresh_neighbors();
 
   // Body forces join the contact and bond forces here, in the loop of the second kick (the
   // same additions in the same order as a separate pass, one walk over the particles less).

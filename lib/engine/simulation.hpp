@@ -19,6 +19,7 @@
 namespace gouge {
 
 struct LaneLaw;  // engine/contact_kernel.hpp
+struct LaneSources;
 
 struct EnergyBudget {
   double kinetic_translational = 0, kinetic_rotational = 0;
@@ -137,7 +138,7 @@ class Simulation {
   void list_orientation_rows();
   // inner_level false: every Verlet pair active (at load, so that stored contacts are found).
   void build_neighbors(bool inner_level = true);
-  void refresh_neighbors(double inner_skin);
+  void refresh_neighbors();  // the active list again, with inner_skin()
   double inner_skin() const;  // the active list's skin (infinite: one level)
   PairList::TeamRun list_team();  // the list's passes on the team of the next step
   void restore_history();
@@ -209,8 +210,6 @@ class Simulation {
                        const BlockDone& block_done);
   // Records the largest overlap fraction of a pair pass and the pair that has it.
   void note_largest_overlap(double fraction, Index pair);
-  // The wall contacts of the spheres in rows [a, b), in contact order: forces into the
-  // spheres, each contact's force on its sphere kept for the walls' sums.
   // Calls visit(k, i, wall, radius, gap) for the wall contacts k of the rows [a, b) in contact
   // order, gap being the distance from sphere i's centre to the plane.
   template <class Visit>
@@ -221,8 +220,12 @@ class Simulation {
   ContactGeometry wall_geometry(std::size_t k, double gap, double spring_dt) const;
   template <class Law>
   void wall_contact_apart(const Law& law, double spring_dt, std::size_t k, double gap, bool releases);
+  // The wall contacts of the spheres in rows [a, b), in contact order: forces into the
+  // spheres, each contact's force on its sphere kept for the walls' sums.
   template <class Law>
   void wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest);
+  // Where the lanes gather the particles' data, with these contact histories.
+  LaneSources lane_sources(const ContactHistory* history) const;
   // Splits the rows into team_.size() contiguous blocks with block_share_ of the pairs each.
   void balance_row_blocks();
   // Moves pairs towards the members that waited for the others in the last steps (waited:

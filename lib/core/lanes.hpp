@@ -200,7 +200,10 @@ inline __mmask8 operator!=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_p
 inline __mmask8 operator<=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ); }
 #endif
 
-// Lane-wise and / not, spelled the same for both lane types.
+// Lane-wise and / not, spelled the same for both lane types. The bool pair lets the lane
+// templates (qualified calls, looked up where they are defined) parse on a build with no lanes.
+inline bool both(bool a, bool b) { return a && b; }
+inline bool negate(bool a) { return !a; }
 #ifdef __AVX2__
 inline Avx2::Mask both(Avx2::Mask a, Avx2::Mask b) { return {_mm256_and_pd(a.m, b.m)}; }
 inline Avx2::Mask negate(Avx2::Mask a) { return {_mm256_xor_pd(a.m, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))}; }

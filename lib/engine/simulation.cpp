@@ -43,7 +43,8 @@ void by_path(SimdPath path, bool use_lanes, const InLanes& in_lanes, const Scala
 #ifdef __AVX2__
   if (path == SimdPath::avx2) return in_lanes(lanes::Avx2{});
 #endif
-  (void)path;
+  (void)path, (void)in_lanes;
+  scalar();  // a path this build has no lanes for
 }
 
 // Rotates q by the spin w over dt: q <- exp(w dt / 2) q (w in the lab frame).
@@ -1278,14 +1279,13 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
     const Index* rows = orientation_rows_.data();
     const std::size_t first = std::lower_bound(rows, rows + orientation_rows_.size(), tail) - rows;
     const std::size_t end = std::lower_bound(rows, rows + orientation_rows_.size(), b) - rows;
-#ifdef __AVX512F__
-    if (kernel_ == SimdPath::avx512)
-      rotate_orientations<lanes::Avx512>(p.orientation.data(), p.angular_velocity.data(), rows + first, end - first, dt);
-#endif
-#ifdef __AVX2__
-    if (kernel_ == SimdPath::avx2)
-      rotate_orientations<lanes::Avx2>(p.orientation.data(), p.angular_velocity.data(), rows + first, end - first, dt);
-#endif
+    by_path(
+        kernel_, lane_rotations,
+        [&](auto lane) {
+          rotate_orientations<decltype(lane)>(p.orientation.data(), p.angular_velocity.data(), rows + first,
+                                              end - first, dt);
+        },
+        [] {});
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string>
 
 #include "core/error.hpp"
@@ -39,7 +40,7 @@ struct Avx2 {
   // The records base + ids[l] * stride (stride 3 or 4 doubles) as 3 or 4 lanes of fields: one
   // load per lane and a 4 x 4 transpose, where gathers would load every field on its own. The
   // masked load reads 3 doubles of a 3-double record (nothing past an array's end).
-  static void load_records(const double* base, Ids ids, int stride, Real* field, int fields) {
+  [[gnu::always_inline]] static void load_records(const double* base, Ids ids, int stride, Real* field, int fields) {
     const __m256i mask = fields == 4 ? _mm256_set1_epi64x(-1) : _mm256_set_epi64x(0, -1, -1, -1);
     const auto row = [&](int l) { return _mm256_maskload_pd(base + static_cast<std::ptrdiff_t>(stride) * ids[l], mask); };
     const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
@@ -49,6 +50,55 @@ struct Avx2 {
     field[1] = {_mm256_permute2f128_pd(t1, t3, 0x20)};
     field[2] = {_mm256_permute2f128_pd(t0, t2, 0x31)};
     if (fields == 4) field[3] = {_mm256_permute2f128_pd(t1, t3, 0x31)};
+  }
+  // Lanes whose byte at p[l] has one of `bits` set.
+  static Mask bytes_have(const std::uint8_t* p, std::uint8_t bits) {
+    std::int32_t four;
+    std::memcpy(&four, p, sizeof four);
+    const __m256i b = _mm256_and_si256(_mm256_cvtepu8_epi64(_mm_cvtsi32_si128(four)), _mm256_set1_epi64x(bits));
+    return {_mm256_castsi256_pd(_mm256_xor_si256(_mm256_cmpeq_epi64(b, _mm256_setzero_si256()), _mm256_set1_epi64x(-1)))};
+  }
+  // Four consecutive 3-vectors (12 doubles at p) as their x, y and z lanes, and back. With the
+  // 128-bit halves a = [x0 y0 | z0 x1], b = [y1 z1 | x2 y2], c = [z2 x3 | y3 z3]:
+  // x = [a0 a3 | b2 c1], y = [a1 b0 | b3 c2], z = [a2 b1 | c0 c3].
+  static void load_xyz(const double* p, Real* xyz) {
+    const __m256d a = _mm256_loadu_pd(p), b = _mm256_loadu_pd(p + 4), c = _mm256_loadu_pd(p + 8);
+    const __m256d ab = _mm256_permute2f128_pd(a, b, 0x21), bc = _mm256_permute2f128_pd(b, c, 0x21);
+    const __m256d a_b = _mm256_blend_pd(a, b, 0xc);      // a0 a1 | b2 b3
+    const __m256d ab_bc = _mm256_blend_pd(ab, bc, 0xc);  // a2 a3 | c0 c1
+    const __m256d b_c = _mm256_blend_pd(b, c, 0xc);      // b0 b1 | c2 c3
+    xyz[0] = {_mm256_shuffle_pd(a_b, ab_bc, 0xa)};
+    xyz[1] = {_mm256_shuffle_pd(a_b, b_c, 0x5)};
+    xyz[2] = {_mm256_shuffle_pd(ab_bc, b_c, 0xa)};
+  }
+  static void store_xyz(double* p, const Real* xyz) {
+    const __m256d x = xyz[0].v, y = xyz[1].v, z = xyz[2].v;
+    const __m256d a_b = _mm256_unpacklo_pd(x, y);        // x0 y0 | x2 y2
+    const __m256d b_c = _mm256_unpackhi_pd(y, z);        // y1 z1 | y3 z3
+    const __m256d ab_bc = _mm256_shuffle_pd(z, x, 0xa);  // z0 x1 | z2 x3
+    _mm256_storeu_pd(p, _mm256_permute2f128_pd(a_b, ab_bc, 0x20));
+    _mm256_storeu_pd(p + 4, _mm256_permute2f128_pd(b_c, a_b, 0x30));
+    _mm256_storeu_pd(p + 8, _mm256_permute2f128_pd(ab_bc, b_c, 0x31));
+  }
+  // Four consecutive 4-double records (16 doubles at p) as their four fields' lanes, and back
+  // (a 4 x 4 transpose either way).
+  static void transpose4(const __m256d* in, Real* out) {
+    const __m256d t0 = _mm256_unpacklo_pd(in[0], in[1]), t1 = _mm256_unpackhi_pd(in[0], in[1]);
+    const __m256d t2 = _mm256_unpacklo_pd(in[2], in[3]), t3 = _mm256_unpackhi_pd(in[2], in[3]);
+    out[0] = {_mm256_permute2f128_pd(t0, t2, 0x20)};
+    out[1] = {_mm256_permute2f128_pd(t1, t3, 0x20)};
+    out[2] = {_mm256_permute2f128_pd(t0, t2, 0x31)};
+    out[3] = {_mm256_permute2f128_pd(t1, t3, 0x31)};
+  }
+  static void load_records4(const double* p, Real* field) {
+    const __m256d rows[4] = {_mm256_loadu_pd(p), _mm256_loadu_pd(p + 4), _mm256_loadu_pd(p + 8), _mm256_loadu_pd(p + 12)};
+    transpose4(rows, field);
+  }
+  static void store_records4(double* p, const Real* field) {
+    const __m256d fields[4] = {field[0].v, field[1].v, field[2].v, field[3].v};
+    Real rows[4];
+    transpose4(fields, rows);
+    for (int r = 0; r < 4; ++r) _mm256_storeu_pd(p + 4 * r, rows[r].v);
   }
   // Lanes whose low byte is non-zero (a flag byte at the start of an 8-byte word, as loaded).
   static Mask low_byte_set(Real word) {
@@ -60,7 +110,12 @@ struct Avx2 {
   static Real select(Mask m, Real a, Real b) { return {_mm256_blendv_pd(b.v, a.v, m.m)}; }
   static bool any(Mask m) { return _mm256_movemask_pd(m.m) != 0; }
   static Mask every() { return {_mm256_castsi256_pd(_mm256_set1_epi64x(-1))}; }
+  static Mask none() { return {_mm256_setzero_pd()}; }
   static unsigned bits(Mask m) { return static_cast<unsigned>(_mm256_movemask_pd(m.m)); }
+  static Mask from_bits(unsigned m) {  // lane l set where bit l of m is
+    const __m256i lane_bit = _mm256_and_si256(_mm256_set1_epi64x(m), _mm256_setr_epi64x(1, 2, 4, 8));
+    return {_mm256_castsi256_pd(_mm256_cmpgt_epi64(lane_bit, _mm256_setzero_si256()))};
+  }
 };
 inline Avx2::Real operator+(Avx2::Real a, Avx2::Real b) { return {_mm256_add_pd(a.v, b.v)}; }
 inline Avx2::Real operator-(Avx2::Real a, Avx2::Real b) { return {_mm256_sub_pd(a.v, b.v)}; }
@@ -70,6 +125,7 @@ inline Avx2::Mask operator<(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(
 inline Avx2::Mask operator>(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GT_OQ)}; }
 inline Avx2::Mask operator>=(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)}; }
 inline Avx2::Mask operator!=(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
+inline Avx2::Mask operator<=(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)}; }
 #endif
 
 #ifdef __AVX512F__
@@ -186,6 +242,7 @@ struct Avx512 {
   static Real select(Mask m, Real a, Real b) { return {_mm512_mask_blend_pd(m, b.v, a.v)}; }
   static bool any(Mask m) { return m != 0; }
   static Mask every() { return 0xff; }
+  static Mask none() { return 0; }
   static unsigned bits(Mask m) { return m; }
 };
 inline Avx512::Real operator+(Avx512::Real a, Avx512::Real b) { return {_mm512_add_pd(a.v, b.v)}; }
@@ -200,16 +257,19 @@ inline __mmask8 operator!=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_p
 inline __mmask8 operator<=(Avx512::Real a, Avx512::Real b) { return _mm512_cmp_pd_mask(a.v, b.v, _CMP_LE_OQ); }
 #endif
 
-// Lane-wise and / not, spelled the same for both lane types. The bool pair lets the lane
+// Lane-wise and / or / not, spelled the same for both lane types. The bool forms let the lane
 // templates (qualified calls, looked up where they are defined) parse on a build with no lanes.
 inline bool both(bool a, bool b) { return a && b; }
+inline bool either(bool a, bool b) { return a || b; }
 inline bool negate(bool a) { return !a; }
 #ifdef __AVX2__
 inline Avx2::Mask both(Avx2::Mask a, Avx2::Mask b) { return {_mm256_and_pd(a.m, b.m)}; }
+inline Avx2::Mask either(Avx2::Mask a, Avx2::Mask b) { return {_mm256_or_pd(a.m, b.m)}; }
 inline Avx2::Mask negate(Avx2::Mask a) { return {_mm256_xor_pd(a.m, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))}; }
 #endif
 #ifdef __AVX512F__
 inline __mmask8 both(__mmask8 a, __mmask8 b) { return a & b; }
+inline __mmask8 either(__mmask8 a, __mmask8 b) { return a | b; }
 inline __mmask8 negate(__mmask8 a) { return static_cast<__mmask8>(~a); }
 #endif
 

@@ -5,6 +5,7 @@
 // Every lane therefore gives the scalar reference's bits; tests/test_contact_kernel.cpp checks
 // that on frictional packings with sliding contacts.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -145,7 +146,7 @@ template <class L>
   return L::select(began, touch, deep);
 }
 
-#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#ifdef __AVX2__
 #define GOUGE_VECTOR_FILTER 1
 // What the lane pass's filter reads and writes, flat.
 struct FilterSources {
@@ -157,17 +158,124 @@ struct FilterSources {
   bool periodic[3];
 };
 
-// The filter for the candidate pairs k0 .. k0 + count - 1 (count <= 8, ascending, of one
-// block whose rows end before row_end), eight at a time, with the scalar filter's arithmetic
-// (Box::min_image as selects, |d|^2 as (d0^2 + d1^2) + d2^2, the test |d|^2 < (r_i + r_j)^2).
+// filter_candidates(L, f, k0, count, row_end, chunk): the filter for the candidate pairs
+// k0 .. k0 + count - 1 (count <= W, ascending, of one block whose rows end before row_end), W
+// at a time, with the scalar filter's arithmetic (Box::min_image as selects, |d|^2 as
+// (d0^2 + d1^2) + d2^2, the test |d|^2 < (r_i + r_j)^2).
 // A pair whose partner lies at row_end or beyond was evaluated in the cross-block phase: it
 // is kept as buffered if it touches or has just released. The kept pairs are appended to the
 // chunk in pair order and the touching flags of the block's own pairs updated. Returns false,
 // and changes nothing, when one of the block's own pairs has just separated: its spring is
 // to be forgotten and perhaps a release force added in its place, which the caller's scalar
 // filter does pair by pair.
-[[gnu::always_inline]] inline bool filter_candidates(const FilterSources& f, std::int32_t k0, int count, std::int32_t row_end,
-                              ContactChunk<8>& chunk) {
+
+// AVX2 has no compress: for each 4-bit keep mask, the kept lanes in order as indices for
+// _mm256_permutevar8x32 (of doubles: two 32-bit halves per lane; of 32-bit ids: one).
+struct CompressTables {
+  alignas(32) std::int32_t doubles[16][8];
+  alignas(32) std::int32_t ids[16][8];
+  constexpr CompressTables() : doubles{}, ids{} {
+    for (int m = 0; m < 16; ++m)
+      for (int l = 0, n = 0; l < 4; ++l)
+        if (m >> l & 1) {
+          doubles[m][2 * n] = 2 * l, doubles[m][2 * n + 1] = 2 * l + 1, ids[m][n] = l;
+          ++n;
+        }
+  }
+};
+inline constexpr CompressTables kCompress4{};
+
+// The filter's geometry of W candidates (rows i_ids, partners j_ids): both records, the branch
+// vector d (min image), |d|^2 and r_i + r_j.
+template <class L>
+[[gnu::always_inline]] inline void filter_geometry(const FilterSources& f, const std::int32_t* i_ids,
+                                                   const std::int32_t* j_ids, typename L::Real* xi,
+                                                   typename L::Real* xj, typename L::Real* d, typename L::Real& dist2,
+                                                   typename L::Real& rs) {
+  L::load_records(f.position_radius, j_ids, 4, xj, 4);
+  L::load_records(f.position_radius, i_ids, 4, xi, 4);
+  for (int a = 0; a < 3; ++a) {
+    d[a] = xj[a] - xi[a];
+    if (f.periodic[a]) d[a] = lanes::min_image<L>(d[a], f.edge[a]);
+  }
+  dist2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+  rs = xi[3] + xj[3];
+}
+
+// Appends the kept candidates' fields to the chunk through put (W doubles) and put_ids (W ids),
+// which compress them; a buffered slot's lanes are computed and dropped, so it gets a harmless
+// geometry (as in the scalar filter).
+template <class L, class Put, class PutIds, class IdLanes, int W>
+[[gnu::always_inline]] inline void append_kept(ContactChunk<W>& chunk, const Put& put, const PutIds& put_ids,
+                                               typename L::Mask buffered, IdLanes i, IdLanes j, IdLanes pair,
+                                               IdLanes buffered_ids, const typename L::Real* d, typename L::Real dist2,
+                                               typename L::Real ri, typename L::Real rj) {
+  const auto one = L::broadcast(1.0), zero = L::broadcast(0.0);
+  put_ids(chunk.i, i);
+  put_ids(chunk.j, j);
+  put_ids(chunk.pair, pair);
+  put_ids(chunk.buffered, buffered_ids);
+  put(chunk.dx, L::select(buffered, one, d[0]));
+  put(chunk.dy, L::select(buffered, zero, d[1]));
+  put(chunk.dz, L::select(buffered, zero, d[2]));
+  put(chunk.dist2, L::select(buffered, one, dist2));
+  put(chunk.ri, ri);
+  put(chunk.rj, rj);
+}
+
+[[gnu::always_inline]] inline bool filter_candidates(lanes::Avx2, const FilterSources& f, std::int32_t k0, int count,
+                                                     std::int32_t row_end, ContactChunk<4>& chunk) {
+  using L = lanes::Avx2;
+  using R = L::Real;
+  // Ids beyond count repeat the last one, so that every lane loads a valid record.
+  const std::int32_t *j_ids = f.partner + k0, *i_ids = f.row + k0;
+  alignas(16) std::int32_t j_last[4], i_last[4];
+  if (count < 4) {
+    for (int l = 0; l < 4; ++l) j_last[l] = j_ids[std::min(l, count - 1)], i_last[l] = i_ids[std::min(l, count - 1)];
+    j_ids = j_last, i_ids = i_last;
+  }
+  const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(j_ids));
+  const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(i_ids));
+  R xj[4], xi[4], d[3], dist2, rs;
+  filter_geometry<L>(f, i_ids, j_ids, xi, xj, d, dist2, rs);
+  const unsigned valid = (1u << count) - 1u;
+  const unsigned own =
+      valid & static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmplt_epi32(j, _mm_set1_epi32(row_end)))));
+  const unsigned beyond = valid & ~own;
+  const unsigned touch = own & L::bits(dist2 < rs * rs);
+  unsigned touched = 0;
+  for (int l = 0; l < count; ++l) touched |= static_cast<unsigned>(f.touching[k0 + l] != 0) << l;
+  if (own & touched & ~touch) return false;
+  for (int l = 0; l < count; ++l)
+    if (own >> l & 1u) f.touching[k0 + l] = static_cast<std::uint8_t>(touch >> l & 1u);
+  unsigned released = 0;
+  if (f.released)
+    for (int l = 0; l < count; ++l) released |= static_cast<unsigned>(f.released[k0 + l] != 0) << l;
+  const unsigned keep = touch | (beyond & (touched | released));
+  if (!keep) return true;
+  const int c = chunk.count;
+  const __m256i pick_doubles = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress4.doubles[keep]));
+  const __m256i pick_ids = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress4.ids[keep]));
+  const auto put_ids = [&](std::int32_t* out, __m128i v) {
+    const __m256i kept = _mm256_permutevar8x32_epi32(_mm256_castsi128_si256(v), pick_ids);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c), _mm256_castsi256_si128(kept));
+  };
+  const auto put = [&](double* out, R v) {
+    _mm256_storeu_pd(out + c, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v.v), pick_doubles)));
+  };
+  const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+  const __m128i buffered_ids = _mm_and_si128(_mm_srlv_epi32(_mm_set1_epi32(static_cast<int>(beyond)), lane), _mm_set1_epi32(1));
+  append_kept<L>(chunk, put, put_ids, L::from_bits(beyond), i, j, _mm_add_epi32(_mm_set1_epi32(k0), lane), buffered_ids,
+                 d, dist2, xi[3], xj[3]);
+  chunk.count = c + __builtin_popcount(keep);
+  return true;
+}
+#endif
+
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#define GOUGE_AVX512_LANES 1
+[[gnu::always_inline]] inline bool filter_candidates(lanes::Avx512, const FilterSources& f, std::int32_t k0, int count,
+                                                     std::int32_t row_end, ContactChunk<8>& chunk) {
   const __mmask8 valid = static_cast<__mmask8>(count >= 8 ? 0xff : (1u << count) - 1u);
   // Ids beyond count repeat the last one, so that every lane loads a valid record.
   alignas(32) std::int32_t j_ids[8], i_ids[8];
@@ -179,16 +287,8 @@ struct FilterSources {
   _mm256_store_si256(reinterpret_cast<__m256i*>(i_ids), i);
   using L = lanes::Avx512;
   using R = L::Real;
-  R xj[4], xi[4];
-  L::load_records(f.position_radius, j_ids, 4, xj, 4);
-  L::load_records(f.position_radius, i_ids, 4, xi, 4);
-  R d[3];
-  for (int a = 0; a < 3; ++a) {
-    d[a] = xj[a] - xi[a];
-    if (f.periodic[a]) d[a] = lanes::min_image<L>(d[a], f.edge[a]);
-  }
-  const R dist2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
-  const R rs = xi[3] + xj[3];
+  R xj[4], xi[4], d[3], dist2, rs;
+  filter_geometry<L>(f, i_ids, j_ids, xi, xj, d, dist2, rs);
   const __mmask8 own = valid & _mm256_cmplt_epi32_mask(j, _mm256_set1_epi32(row_end));
   const __mmask8 beyond = valid & static_cast<__mmask8>(~own);
   const __mmask8 touch = own & (dist2 < rs * rs);
@@ -204,25 +304,14 @@ struct FilterSources {
   const __mmask8 keep = touch | (beyond & (touched | released));
   if (!keep) return true;
   const int c = chunk.count;
-  // A buffered slot's lanes are computed and dropped: a harmless geometry (as the scalar filter).
-  const R one = L::broadcast(1.0), zero = L::broadcast(0.0);
-  const R dx = L::select(beyond, one, d[0]), dy = L::select(beyond, zero, d[1]);
-  const R dz = L::select(beyond, zero, d[2]), d2 = L::select(beyond, one, dist2);
   // The register form of compress and a plain store: the memory form is microcoded on AMD.
   const auto put_ids = [&](std::int32_t* out, __m256i v) {
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + c), _mm256_maskz_compress_epi32(keep, v));
   };
   const auto put = [&](double* out, R v) { _mm512_storeu_pd(out + c, _mm512_maskz_compress_pd(keep, v.v)); };
-  put_ids(chunk.i, i);
-  put_ids(chunk.j, j);
-  put_ids(chunk.pair, _mm256_add_epi32(_mm256_set1_epi32(k0), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
-  put_ids(chunk.buffered, _mm256_maskz_set1_epi32(beyond, 1));
-  put(chunk.dx, dx);
-  put(chunk.dy, dy);
-  put(chunk.dz, dz);
-  put(chunk.dist2, d2);
-  put(chunk.ri, xi[3]);
-  put(chunk.rj, xj[3]);
+  append_kept<L>(chunk, put, put_ids, beyond, i, j,
+                 _mm256_add_epi32(_mm256_set1_epi32(k0), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)),
+                 _mm256_maskz_set1_epi32(beyond, 1), d, dist2, xi[3], xj[3]);
   chunk.count = c + __builtin_popcount(keep);
   return true;
 }

@@ -875,9 +875,9 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       const Index a = row_block_[blk], b = row_block_[blk + 1];
       start_from_earlier_blocks(a, b, alone);
 #ifdef GOUGE_VECTOR_FILTER
-      if constexpr (W == 8) {
-        // The block's candidates eight at a time, in pair order; a group in which a contact
-        // has just separated goes through the scalar filter pair by pair.
+      {
+        // The block's candidates W at a time, in pair order; a group in which a contact has
+        // just separated goes through the scalar filter pair by pair.
         const Index* row = pairs_.row.data();
         const Index end = pairs_.first(b);
         const Index prefetch_end = std::min<Index>(end, static_cast<Index>(pairs_.pair_count()));
@@ -885,7 +885,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
           const int count = static_cast<int>(std::min<Index>(W, end - k0));
           for (Index k = k0 + kPrefetchPairs; k < std::min(k0 + kPrefetchPairs + W, prefetch_end); ++k)
             prefetch_partner(partner[k]);
-          if (!filter_candidates(filter, k0, count, b, chunk))
+          if (!filter_candidates(L{}, filter, k0, count, b, chunk))
             for (Index k = k0; k < k0 + count; ++k) offer_one(row[k], k, b);
           if (chunk.count >= W) run_full_chunk();
         }
@@ -1152,13 +1152,15 @@ void Simulation::check_overlap() const {
                         format_double(s_.config.guard.max_overlap));
 }
 
-#ifdef GOUGE_VECTOR_FILTER
-// The drift of drift_blocks() for the rows [a, a + 8 * groups), eight at a time, with its
+#ifdef __AVX2__
+// The drift of drift_blocks() for the rows [a, a + W * groups), W at a time, with its
 // arithmetic (kicks, step velocity, drift, Box::wrap and the displacement since the build as
 // selects); the rare row that crosses a periodic edge counts its image in scalar code.
+template <class L>
 void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double& moved2) {
-  using L = lanes::Avx512;
-  using R = L::Real;
+  using R = typename L::Real;
+  using Mask = typename L::Mask;
+  constexpr int W = L::width;
   Particles& p = s_.particles;
   const Box& box = s_.box;
   const auto k = [](double v) { return L::broadcast(v); };
@@ -1168,9 +1170,9 @@ void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double&
   const bool predict_velocity = !step_velocity_.empty();
   R farthest = k(moved2);
   for (Index g = 0; g < groups; ++g) {
-    const Index i = a + 8 * g;
-    const __mmask8 moving = lanes::negate(L::bytes_have(&p.flags[i], kKinematic));
-    const __mmask8 spinning = moving & L::bytes_have(&advance_spin_[i], 1);
+    const Index i = a + W * g;
+    const Mask moving = lanes::negate(L::bytes_have(&p.flags[i], kKinematic));
+    const Mask spinning = lanes::both(moving, L::bytes_have(&advance_spin_[i], 1));
     const R kick = L::load(&velocity_kick_[i]), spin_kick = L::load(&spin_kick_[i]);
     R v[3], f[3], w[3], t[3], x[3];
     L::load_xyz(flat(p.velocity) + 3 * i, v);
@@ -1181,7 +1183,8 @@ void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double&
     const R zero[3] = {k(0.0), k(0.0), k(0.0)};
     L::store_xyz(flat(p.force) + 3 * i, zero);
     L::store_xyz(flat(p.torque) + 3 * i, zero);
-    __mmask8 up[3] = {0, 0, 0}, down[3] = {0, 0, 0}, outside = 0;  // up: crossed the upper edge
+    Mask up[3] = {L::none(), L::none(), L::none()}, down[3] = {L::none(), L::none(), L::none()};  // up: crossed the upper edge
+    Mask outside = L::none();
     for (int c = 0; c < 3; ++c) {
       v[c] = L::select(moving, v[c] + kick * f[c], v[c]);
       w[c] = L::select(spinning, w[c] + spin_kick * t[c], w[c]);
@@ -1196,12 +1199,12 @@ void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double&
       const R edge = k(box.edges[c]);
       if (box.periodic[c]) {
         up[c] = x[c] >= edge;
-        down[c] = lanes::negate(up[c]) & (x[c] < k(0.0));
+        down[c] = lanes::both(lanes::negate(up[c]), x[c] < k(0.0));
         x[c] = L::select(up[c], x[c] - edge, L::select(down[c], x[c] + edge, x[c]));
         const R largest = k(std::numeric_limits<double>::max());
-        outside |= lanes::negate(lanes::both(x[c] <= largest, k(-std::numeric_limits<double>::max()) <= x[c]));
+        outside = lanes::either(outside, lanes::negate(lanes::both(x[c] <= largest, k(-std::numeric_limits<double>::max()) <= x[c])));
       } else {
-        outside |= lanes::negate(lanes::both(x[c] >= k(0.0), x[c] <= edge));
+        outside = lanes::either(outside, lanes::negate(lanes::both(x[c] >= k(0.0), x[c] <= edge)));
       }
     }
     L::store_xyz(flat(p.velocity) + 3 * i, v);
@@ -1209,21 +1212,21 @@ void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double&
     L::store_xyz(flat(p.position) + 3 * i, x);
     // The orientations turn with the new spins while they are in registers (rotate_orientations
     // would gather them again; a record's lanes that do not turn are stored back unchanged).
-    if (const __mmask8 turns = L::bytes_have(&advance_orientation_[i], 1)) {
+    if (const Mask turns = L::bytes_have(&advance_orientation_[i], 1); L::any(turns)) {
       double* q = reinterpret_cast<double*>(&p.orientation[i]);
       R quat[4];
       L::load_records4(q, quat);
-      if (turn_lanes<L>(w[0], w[1], w[2], quat, turns, dt_)) L::store_records4(q, quat);
+      if (L::any(turn_lanes<L>(w[0], w[1], w[2], quat, turns, dt_))) L::store_records4(q, quat);
     }
     for (int c = 0; c < 3; ++c) {
-      for (unsigned m = up[c]; m; m &= m - 1) ++p.image[i + __builtin_ctz(m)][c];
-      for (unsigned m = down[c]; m; m &= m - 1) --p.image[i + __builtin_ctz(m)][c];
+      for (unsigned m = L::bits(up[c]); m; m &= m - 1) ++p.image[i + __builtin_ctz(m)][c];
+      for (unsigned m = L::bits(down[c]); m; m &= m - 1) --p.image[i + __builtin_ctz(m)][c];
     }
     if (!position_radius_.empty()) {
       const R record[4] = {x[0], x[1], x[2], L::load(&p.radius[i])};
       L::store_records4(reinterpret_cast<double*>(&position_radius_[i]), record);
     }
-    if (outside) escaped = std::max(escaped, i + 31 - __builtin_clz(outside));
+    if (L::any(outside)) escaped = std::max(escaped, i + 31 - __builtin_clz(L::bits(outside)));
     if (have_reference) {
       R ref[3], d[3];
       L::load_xyz(reinterpret_cast<const double*>(reference.data()) + 3 * i, ref);
@@ -1235,7 +1238,7 @@ void Simulation::drift_rows_lanes(Index a, Index groups, Index& escaped, double&
       farthest = L::select(farthest < d2, d2, farthest);  // std::max(farthest, d2)
     }
   }
-  alignas(64) double lanes_of[8];
+  alignas(64) double lanes_of[W];
   L::store(lanes_of, farthest);
   for (double d2 : lanes_of) moved2 = std::max(moved2, d2);
 }
@@ -1253,11 +1256,15 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
   for (int blk = member; blk < blocks; blk += team) {
     const Index a = row_block_[blk], b = row_block_[blk + 1];
     Index tail = a;  // the rows from here on take the scalar drift (and rotate_orientations)
-#ifdef GOUGE_VECTOR_FILTER
-    if (kernel_ == SimdPath::avx512 && keep_records) {
-      drift_rows_lanes(a, (b - a) / 8, escaped, moved2);
-      tail = a + (b - a) / 8 * 8;
-    }
+#ifdef __AVX2__
+    by_path(
+        kernel_, keep_records,
+        [&](auto lane) {
+          constexpr Index W = decltype(lane)::width;
+          drift_rows_lanes<decltype(lane)>(a, (b - a) / W, escaped, moved2);
+          tail = a + (b - a) / W * W;
+        },
+        [] {});
 #endif
     for (Index i = tail; i < b; ++i) {
       if (!p.is_kinematic(i)) {

@@ -154,6 +154,7 @@ class Simulation {
   // The first half of a step on the rows of the blocks this team member runs: kick, drift,
   // wrap and orientations. Returns the largest escaped row (or -1) and squared displacement.
   void drift_blocks(int member, int team, Index& escaped, double& moved2);
+  template <class L>
   void drift_rows_lanes(Index a, Index groups, Index& escaped, double& moved2);
   void add_body_forces(Index i, bool gravity);
   struct PairContribution {

@@ -31,18 +31,23 @@ struct Avx2 {
   static Real load(const double* p) { return {_mm256_loadu_pd(p)}; }
   static void store(double* p, Real a) { _mm256_storeu_pd(p, a.v); }
   static Real broadcast(double v) { return {_mm256_set1_pd(v)}; }
+  // Four scalar loads joined: AVX2's gather instruction is slower on AMD's cores.
   static Real gather(const double* base, Ids ids, int stride, int field) {
-    const __m128i i = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ids));
-    const __m128i at = _mm_add_epi32(_mm_mullo_epi32(i, _mm_set1_epi32(stride)), _mm_set1_epi32(field));
-    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-    return {_mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, at, all, 8)};  // explicit source: see Avx512
+    const auto at = [&](int l) { return base + static_cast<std::ptrdiff_t>(stride) * ids[l] + field; };
+    const __m128d low = _mm_loadh_pd(_mm_load_sd(at(0)), at(1)), high = _mm_loadh_pd(_mm_load_sd(at(2)), at(3));
+    return {_mm256_insertf128_pd(_mm256_castpd128_pd256(low), high, 1)};
   }
   // The records base + ids[l] * stride (stride 3 or 4 doubles) as 3 or 4 lanes of fields: one
-  // load per lane and a 4 x 4 transpose, where gathers would load every field on its own. The
-  // masked load reads 3 doubles of a 3-double record (nothing past an array's end).
+  // load per lane and a 4 x 4 transpose, where gathers would load every field on its own;
+  // nothing past a 3-double record is read (nothing past an array's end).
   [[gnu::always_inline]] static void load_records(const double* base, Ids ids, int stride, Real* field, int fields) {
-    const __m256i mask = fields == 4 ? _mm256_set1_epi64x(-1) : _mm256_set_epi64x(0, -1, -1, -1);
-    const auto row = [&](int l) { return _mm256_maskload_pd(base + static_cast<std::ptrdiff_t>(stride) * ids[l], mask); };
+    // A 4-double record in one load; a 3-double one as two (x y, then z): faster on Zen 2 than
+    // a masked load (1.04x to 1.08x a dense step).
+    const auto row = [&](int l) {
+      const double* r = base + static_cast<std::ptrdiff_t>(stride) * ids[l];
+      if (fields == 4) return _mm256_loadu_pd(r);
+      return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(r)), _mm_load_sd(r + 2), 1);
+    };
     const __m256d r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
     const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // x0 x1 z0 z1, y0 y1 w0 w1
     const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);

@@ -219,10 +219,6 @@ TEST(NeighborList, ThreadedBuildGivesTheSameList) {
       many.build(s.particles, s.box, 0.1, excluded, threads, at_once ? on_team : PairList::TeamRun{});
       EXPECT_EQ(many.start, one.start) << what;
       EXPECT_EQ(many.partner, one.partner) << what;
-      many.transpose();
-      one.transpose();
-      EXPECT_EQ(many.reverse_start, one.reverse_start) << what;
-      EXPECT_EQ(many.reverse_pair, one.reverse_pair) << what;
       mark(many);
       many.build(moved.particles, moved.box, 0.1, excluded, threads, at_once ? on_team : PairList::TeamRun{});
       EXPECT_EQ(many.partner, one_again.partner) << what;

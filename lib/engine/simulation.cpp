@@ -459,6 +459,9 @@ void Simulation::list_cross_block_pairs() {
     for (Index k = pairs_.first(row_block_[blk]); k < pairs_.first(b); ++k)
       if (pairs_.partner[k] >= b) cross_pairs_.push_back(k);
   }
+  incoming_ = cross_pairs_;
+  const Index* partner = pairs_.partner.data();
+  std::stable_sort(incoming_.begin(), incoming_.end(), [&](Index k, Index q) { return partner[k] < partner[q]; });
 }
 
 // The blocks' boundaries do not change a bit of the result, so they may follow the members'
@@ -658,25 +661,22 @@ void Simulation::pair_pass(const Law& law, double spring_dt, int member, int tea
 }
 
 // The first additions of a block's rows [a, b): the pairs of earlier blocks where they are the
-// partner, by ascending pair, from the buffers written before the barrier (alone: one block,
-// there are none).
+// partner, row by row and by ascending pair, from the buffers written before the barrier
+// (alone: one block, there are none). Onto zero: the drift has zeroed the forces (drift_blocks);
+// otherwise they are zeroed here.
 void Simulation::start_from_earlier_blocks(Index a, Index b, bool alone) {
-  if (alone && forces_zeroed_) return;  // the drift has set them to zero (drift_blocks)
   Particles& p = s_.particles;
-  const Index first_own_pair = pairs_.first(a);
-  for (Index i = a; i < b; ++i) {
-    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-    // Alone, the transposed rows may not be made (PairList::transpose): not read at all.
-    if (!alone)
-      for (Index q = pairs_.reverse_start[i]; q < pairs_.reverse_start[i + 1]; ++q) {
-        const Index k = pairs_.reverse_pair[q];
-        if (k >= first_own_pair) break;  // ascending: the rest are this block's own pairs
-        if (!buffered(k)) continue;
-        f -= pairs_.force_on_i[k];
-        tq += pairs_.torque_on_j[k];
-      }
-    p.force[i] = f;
-    p.torque[i] = tq;
+  if (!forces_zeroed_)
+    for (Index i = a; i < b; ++i) p.force[i] = p.torque[i] = Vec3::Zero();
+  if (alone) return;
+  const Index* partner = pairs_.partner.data();
+  const auto first = std::lower_bound(incoming_.begin(), incoming_.end(), a,
+                                      [&](Index k, Index row) { return partner[k] < row; });
+  for (auto q = first; q != incoming_.end() && partner[*q] < b; ++q) {
+    const Index k = *q, i = partner[k];
+    if (!buffered(k)) continue;
+    p.force[i] -= pairs_.force_on_i[k];
+    p.torque[i] += pairs_.torque_on_j[k];
   }
 }
 
@@ -1042,7 +1042,6 @@ void Simulation::compute_forces(double spring_dt, const Finish& finish, Clock::t
     else
       released_.resize(pairs_.partner.size());
   }
-  if (row_block_.size() > 2) pairs_.transpose();  // start_from_earlier_blocks reads the partners' pairs
   std::visit(
       [&](const auto& law) {
         LaneLaw lane_form;

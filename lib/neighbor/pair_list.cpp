@@ -222,28 +222,13 @@ void PairList::activate(const Particles& p, const Box& box, int team, const Team
   resize_with_room(torque_on_i, m);
   resize_with_room(torque_on_j, m);
 
-  transposed_ = false;
   position_at_build_ = p.position;
-}
-
-void PairList::transpose() {
-  if (transposed_) return;
-  const Index n = static_cast<Index>(start.size()) - 1;
-  reverse_start.assign(n + 1, 0);
-  for (Index j : partner) ++reverse_start[j + 1];
-  for (Index i = 0; i < n; ++i) reverse_start[i + 1] += reverse_start[i];
-  resize_with_room(reverse_pair, partner.size());
-  std::vector<Index> fill(reverse_start.begin(), reverse_start.end() - 1);
-  for (Index i = 0; i < n; ++i)
-    for (Index k = start[i]; k < start[i + 1]; ++k) reverse_pair[fill[partner[k]]++] = k;
-  transposed_ = true;
 }
 
 void PairList::renumber(const std::vector<Index>& new_of_old) {
   const Index n = static_cast<Index>(new_of_old.size());
   if (start.size() != static_cast<std::size_t>(n) + 1) return;  // never built
   verlet_start_.clear();  // in the old numbering: build() must follow
-  transposed_ = false;
   position_at_verlet_build_.clear();
   struct Kept {
     Index i, j;

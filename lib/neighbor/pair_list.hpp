@@ -68,12 +68,6 @@ class PairList {
   // Results of the last force pass for pairs across a thread-block edge only (the others are
   // added straight into the particles).
   std::vector<Vec3> force_on_i, torque_on_i, torque_on_j;
-  // Transposed rows: for particle j, the pairs (ascending) in which it is the partner. Made by
-  // transpose(), which does nothing until the next build, refresh or renumber: one row block
-  // never reads them, and they were a sixth of a refresh (0.68 to 0.70 ms, 0.57 to 0.60 without).
-  void transpose();
-  std::vector<Index> reverse_start, reverse_pair;
-
 
  private:
   // A TeamRun that calls pass(member, team) for every member: at once on the team, else in turn.
@@ -84,7 +78,6 @@ class PairList {
 
   double skin_ = 0.0, inner_skin_ = std::numeric_limits<double>::infinity();
   double verlet_drift_ = 0.0;
-  bool transposed_ = false;
   std::vector<Index> verlet_start_, verlet_partner_;  // CSR, as start and partner
   std::vector<Vec3> position_at_verlet_build_;
   std::vector<Vec3> position_at_build_;

@@ -21,19 +21,24 @@ results=$out/results.txt
       "$(printf '%s\n' "${rates[@]}" | sort -g | sed -n 3p)"
   done
   # Rotations skipped where nothing can turn a sphere: a frictionless compaction of the quick
-  # scene, sheared frictionless, with the skip on and off (the numbers are the same).
+  # scene, sheared frictionless, with the skip on and off (the numbers are the same), the two
+  # back to back in each of 7 rounds: the ratio within a round is what the VM's speed flips
+  # disturb least (all runs of one setting, then all of the other, once gave 0.74x for a skip
+  # that saves 8 % paired).
   [ -e $out/frictionless.h5 ] || bin/pack --config data/scenes/quick.ini --seed 1 --pack.friction 0 \
       --out $out/frictionless.h5 -q >/dev/null
-  for skip in true false; do
-    rates=()
-    for rep in 1 2 3 4 5; do
-      rates+=($(bin/shear --in $out/frictionless.h5 --out $out/frictionless-end.h5 --duration 0.1 \
-                  --contact.mu_static 0 --contact.mu_dynamic 0 --run.skip_idle_rotations $skip -q |
-                sed -n 's/.*s: \([0-9.e+]*\) particle-steps\/s.*/\1/p'))
-    done
-    printf 'quick-frictionless skip_idle_rotations=%s median_particle_steps_per_s=%.4g\n' $skip \
-      "$(printf '%s\n' "${rates[@]}" | sort -g | sed -n 3p)"
+  frictionless_rate() {
+    bin/shear --in $out/frictionless.h5 --out $out/frictionless-end.h5 --duration 0.1 \
+      --contact.mu_static 0 --contact.mu_dynamic 0 --run.skip_idle_rotations $1 -q |
+      sed -n 's/.*s: \([0-9.e+]*\) particle-steps\/s.*/\1/p'
+  }
+  skip_ratios=()
+  for rep in 1 2 3 4 5 6 7; do
+    on=$(frictionless_rate true) off=$(frictionless_rate false)
+    skip_ratios+=($(awk -v a=$on -v b=$off 'BEGIN {printf "%.3f", a / b}'))
   done
+  printf 'quick-frictionless rotation_skip_paired_ratio=%s (rounds: %s)\n' \
+    "$(printf '%s\n' "${skip_ratios[@]}" | sort -g | sed -n 4p)" "${skip_ratios[*]}"
   bash bench/engine_throughput.sh
   bash bench/peers/run_peers.sh 2>/dev/null | grep -E "^(lammps|liggghts) "
   # gouge-dem and the peers alternating under the same machine state: the ratios to read
@@ -61,10 +66,9 @@ for t in (1, 2):
         for peer in ("lammps", "liggghts"):
             if ours and rate.get((peer, t)):
                 print(f"unpaired ratio {ours_name}/{peer} threads={t}: {ours / rate[(peer, t)]:.2f}")
-skip = dict(re.findall(r"quick-frictionless skip_idle_rotations=(\w+) median_particle_steps_per_s=([0-9.e+]+)",
-                       open(sys.argv[1]).read()))
-if "true" in skip and "false" in skip:
-    print(f"rotation skip on a frictionless run: {float(skip['true']) / float(skip['false']):.3f}x")
+skip = re.search(r"quick-frictionless rotation_skip_paired_ratio=([0-9.]+)", open(sys.argv[1]).read())
+if skip:
+    print(f"rotation skip on a frictionless run: {skip.group(1)}x (median of 7 paired rounds)")
 if rate.get(("gouge-dem", 1)) and rate.get(("gouge-dem", 2)):
     print(f"gouge-dem speed-up 1 -> 2 threads: {rate[('gouge-dem', 2)] / rate[('gouge-dem', 1)]:.2f}")
 PY

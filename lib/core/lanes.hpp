@@ -131,6 +131,27 @@ inline Avx2::Mask operator>(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(
 inline Avx2::Mask operator>=(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)}; }
 inline Avx2::Mask operator!=(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_NEQ_UQ)}; }
 inline Avx2::Mask operator<=(Avx2::Real a, Avx2::Real b) { return {_mm256_cmp_pd(a.v, b.v, _CMP_LE_OQ)}; }
+
+// AVX2 has no compress: for each 4-bit keep mask, the kept lanes in order as indices for
+// _mm256_permutevar8x32 (of doubles: two 32-bit halves per lane; of 32-bit ids: one).
+struct CompressTables {
+  alignas(32) std::int32_t doubles[16][8];
+  alignas(32) std::int32_t ids[16][8];
+  constexpr CompressTables() : doubles{}, ids{} {
+    for (int m = 0; m < 16; ++m)
+      for (int l = 0, n = 0; l < 4; ++l)
+        if (m >> l & 1) {
+          doubles[m][2 * n] = 2 * l, doubles[m][2 * n + 1] = 2 * l + 1, ids[m][n] = l;
+          ++n;
+        }
+  }
+};
+inline constexpr CompressTables kCompress4{};
+// The lanes of v whose bit is set in keep (of 4), packed to the front.
+inline __m128i compress_ids4(__m128i v, unsigned keep) {
+  const __m256i pick = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress4.ids[keep]));
+  return _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(_mm256_castsi128_si256(v), pick));
+}
 #endif
 
 #ifdef __AVX512F__

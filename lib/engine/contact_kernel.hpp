@@ -169,21 +169,6 @@ struct FilterSources {
 // to be forgotten and perhaps a release force added in its place, which the caller's scalar
 // filter does pair by pair.
 
-// AVX2 has no compress: for each 4-bit keep mask, the kept lanes in order as indices for
-// _mm256_permutevar8x32 (of doubles: two 32-bit halves per lane; of 32-bit ids: one).
-struct CompressTables {
-  alignas(32) std::int32_t doubles[16][8];
-  alignas(32) std::int32_t ids[16][8];
-  constexpr CompressTables() : doubles{}, ids{} {
-    for (int m = 0; m < 16; ++m)
-      for (int l = 0, n = 0; l < 4; ++l)
-        if (m >> l & 1) {
-          doubles[m][2 * n] = 2 * l, doubles[m][2 * n + 1] = 2 * l + 1, ids[m][n] = l;
-          ++n;
-        }
-  }
-};
-inline constexpr CompressTables kCompress4{};
 
 // The filter's geometry of W candidates (rows i_ids, partners j_ids): both records, the branch
 // vector d (min image), |d|^2 and r_i + r_j.
@@ -254,11 +239,9 @@ template <class L, class Put, class PutIds, class IdLanes, int W>
   const unsigned keep = touch | (beyond & (touched | released));
   if (!keep) return true;
   const int c = chunk.count;
-  const __m256i pick_doubles = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress4.doubles[keep]));
-  const __m256i pick_ids = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress4.ids[keep]));
+  const __m256i pick_doubles = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes::kCompress4.doubles[keep]));
   const auto put_ids = [&](std::int32_t* out, __m128i v) {
-    const __m256i kept = _mm256_permutevar8x32_epi32(_mm256_castsi128_si256(v), pick_ids);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c), _mm256_castsi256_si128(kept));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + c), lanes::compress_ids4(v, keep));
   };
   const auto put = [&](double* out, R v) {
     _mm256_storeu_pd(out + c, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v.v), pick_doubles)));

@@ -47,7 +47,29 @@ Index near_in_run(const BinnedSpheres& g, Index first, Index end, const Box& box
     kept += __builtin_popcount(keep);
   }
 #else
-  for (Index s = first; s < end; ++s) {
+  Index s = first;
+#ifdef __AVX2__
+  // Four at a time, with the kept rows packed by a permute (AVX2 has no compress); the last
+  // few candidates of a run by the scalar loop below.
+  using L = lanes::Avx2;
+  using R = L::Real;
+  const R x0 = L::broadcast(xi[0]), x1 = L::broadcast(xi[1]), x2 = L::broadcast(xi[2]);
+  const R radius_i = L::broadcast(ri), skin_lanes = L::broadcast(skin);
+  const __m128i row_i = _mm_set1_epi32(i);
+  for (; s + 4 <= end; s += 4) {
+    R d[3] = {L::load(g.x.data() + s) - x0, L::load(g.y.data() + s) - x1, L::load(g.z.data() + s) - x2};
+    for (int a = 0; a < 3; ++a)
+      if (box.periodic[a]) d[a] = lanes::min_image<L>(d[a], box.edges[a]);
+    const R d2 = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+    const R cut = (radius_i + L::load(g.radius.data() + s)) + skin_lanes;
+    const __m128i rows = _mm_loadu_si128(reinterpret_cast<const __m128i*>(g.row.data() + s));
+    const unsigned later = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(rows, row_i))));
+    const unsigned keep = later & L::bits(lanes::negate(d2 >= cut * cut));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + kept), lanes::compress_ids4(rows, keep));
+    kept += __builtin_popcount(keep);
+  }
+#endif
+  for (; s < end; ++s) {
     const double cut = ri + g.radius[s] + skin;
     const double d2 = box.min_image(Vec3(g.x[s], g.y[s], g.z[s]) - xi).squaredNorm();
     out[kept] = g.row[s];

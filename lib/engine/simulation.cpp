@@ -703,9 +703,7 @@ LaneSources Simulation::lane_sources(const ContactHistory* history) const {
 // through the lanes at once, and its results are added in the chunk's order, which is the
 // walk order. Every particle therefore receives the same additions in the same order as in
 // pair_pass(), and the law gives the same bits in a lane as in the scalar code.
-// How many rows ahead the lane pass prefetches partners (a row holds 3 to 7 candidates).
-constexpr Index kPrefetchRows = 4;
-// The same for the vector filter, in pairs (about four rows).
+// How many pairs ahead the vector filter prefetches partners (about four rows of 3 to 7).
 constexpr Index kPrefetchPairs = 24;
 
 template <class L, class Law, class BlockDone>
@@ -759,16 +757,12 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       released[k] = 1;
       return true;
     };
-    // The partners' records of a row a few rows ahead: the filter's loads are indirect, which
+    // The partners' records a few rows ahead: the filter's loads are indirect, which
     // the hardware prefetcher cannot follow, and each candidate's test waits on its load.
     const auto prefetch_partner = [&](Index j) {
       __builtin_prefetch(&xr[j]);
       __builtin_prefetch(&p.velocity[j]);
       __builtin_prefetch(&p.angular_velocity[j]);
-    };
-    const auto prefetch_partners = [&](Index row, Index end) {
-      if (row >= end) return;
-      for (Index k = pairs_.first(row); k < pairs_.last(row); ++k) prefetch_partner(partner[k]);
     };
     // A pair evaluated in the cross-block phase, kept (if it touches, or has just released)
     // for its place in the walk.
@@ -874,6 +868,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     for (int blk = member; blk < blocks; blk += team) {
       const Index a = row_block_[blk], b = row_block_[blk + 1];
       start_from_earlier_blocks(a, b, alone);
+      // The lanes exist only with AVX2, which has the vector filter.
 #ifdef GOUGE_VECTOR_FILTER
       {
         // The block's candidates W at a time, in pair order; a group in which a contact has
@@ -889,15 +884,8 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
             for (Index k = k0; k < k0 + count; ++k) offer_one(row[k], k, b);
           if (chunk.count >= W) run_full_chunk();
         }
-        run_chunk(add_results);
-        block_done(a, b);
-        continue;
       }
 #endif
-      for (Index i = a; i < b; ++i) {
-        prefetch_partners(i + kPrefetchRows, b);
-        for (Index k = pairs_.first(i); k < pairs_.last(i); ++k) offer_one(i, k, b);
-      }
       run_chunk(add_results);
       block_done(a, b);
     }

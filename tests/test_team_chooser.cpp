@@ -15,7 +15,8 @@ namespace {
 // or one_time (one thread); returns the fraction of steps that ran on the full team and the
 // total time.
 std::pair<double, double> run(int steps, double team_time, double one_time, int load_from = -1,
-                              double loaded_time = 0.0, int hiccup_every = 0, double hiccup = 0.0) {
+                              double loaded_time = 0.0, int hiccup_every = 0, double hiccup = 0.0,
+                              int spell_every = 0, int spell_steps = 0, double spell_factor = 1.0) {
   TeamChooser chooser(2);
   int on_team = 0;
   double total = 0.0;
@@ -25,6 +26,7 @@ std::pair<double, double> run(int steps, double team_time, double one_time, int 
     on_team += team == 2;
     double t = team == 1 ? one_time : load_from >= 0 && k >= load_from ? loaded_time : team_time;
     if (hiccup_every > 0 && k % hiccup_every == 0) t += hiccup;  // the VM took a core away
+    if (spell_every > 0 && k % spell_every < spell_steps) t *= spell_factor;  // the whole VM slowed
     total += t;
     chooser.record(t);
   }
@@ -80,4 +82,18 @@ TEST(TeamChooser, AnOccasionalSlowStepDoesNotDecide) {
             << "x the all-team time\n";
   EXPECT_GT(share, 0.98);
   EXPECT_LT(total, 1.02 * best);
+}
+
+TEST(TeamChooser, ASlowSpellDuringAProbeCostsLittle) {
+  // Quiet, but every 3,000 steps the whole VM runs 3x slower for 80 steps, whichever team runs
+  // (a VM's speed flips so, docs/performance.md): a spell that falls on the team's probe window
+  // and ends before the single thread's must not hand the steps to one thread for long.
+  const int steps = 200000, every = 3000, spell = 80;
+  const double factor = 3.0;
+  const auto [share, total] = run(steps, 0.55, 1.0, -1, 0.0, 0, 0.0, every, spell, factor);
+  const double best = 0.55 * (steps + (steps / every + 1) * spell * (factor - 1.0));
+  std::cout << "[team] slow spells: " << share << " of the steps on 2 threads, " << total / best
+            << "x the all-team time\n";
+  EXPECT_GT(share, 0.97);
+  EXPECT_LT(total, 1.03 * best);
 }

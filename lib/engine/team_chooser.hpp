@@ -19,17 +19,24 @@ class TeamChooser {
   // The team for the next step.
   int size() const { return phase_ == Phase::probe_one ? 1 : phase_ == Phase::probe_full ? threads_ : chosen_; }
 
-  // The wall time of the step just run on size() threads. Steps are timed in windows: one on
-  // the full team, then one on a single thread, then the faster of the two for hold_ windows.
-  // A window is judged by its median step: a single slow step (the VM taking a core away for
-  // a few milliseconds, a list build) does not decide it, a load that slows most steps does.
-  // A window on the full team (probe or hold) ends early once more than half of its steps were
-  // slower than the single thread's median (its median can no longer win), or once it has
-  // taken twice what a single-thread window of its length would (a heavy load: each team step
-  // can cost ten), and one thread takes over. The hold doubles (up to kMaxHold) while the same team
-  // keeps winning, so a quiet machine loses little to the probes. The first two windows are
-  // short (kFirstWindow), so that a short run on a loaded machine does not pay a long team
-  // window; the first is the full team's, so a run of a few steps (a test) runs on all threads.
+  // The wall time of the step just run on size() threads. Steps are timed in windows, and a
+  // window is judged by its median step: a single slow step (the VM taking a core away for a
+  // few milliseconds, a list build) does not decide it, a load that slows most steps does.
+  // The team and one thread are compared on windows next to each other in time: a VM whose
+  // speed flips for a while slows both, so the single thread's median from before a slow spell
+  // must not judge a team window inside it. The sequence is a window on the full team, one on
+  // a single thread, then the faster of the two for hold_ windows; a hold on one thread keeps
+  // its median fresh, and ends in a team window judged against it at once.
+  // A window on the full team ends early once more than half of its steps were slower than
+  // the single thread's median (its median can no longer win), or once it has taken twice
+  // what a single-thread window of its length would (a heavy load: each team step can cost
+  // ten); a hold on the team that ends so goes to a single-thread window. One thread takes over
+  // from the team only after winning twice in a row (its window, then a team window right
+  // after): a spell that slowed the team's window and ended before the single thread's does
+  // not hand it the steps. The hold doubles (up to kMaxHold) while the same team keeps winning,
+  // so a quiet machine loses little to the probes. The first two windows are short
+  // (kFirstWindow), so that a short run on a loaded machine does not pay a long team window;
+  // the first is the full team's, so a run of a few steps (a test) runs on all threads.
   void record(double seconds) {
     if (threads_ <= 1) return;
     window_seconds_ += seconds;
@@ -38,30 +45,33 @@ class TeamChooser {
     if (on_team && seconds > one_median_) ++slower_;
     const bool team_lost = on_team && (2 * slower_ > window_ || window_seconds_ > 2.0 * one_median_ * window_);
     if (static_cast<int>(times_.size()) < window_ && !team_lost) return;
-    const double median = median_of(times_);
+    (on_team ? full_median_ : one_median_) = median_of(times_);
     times_.clear();
     window_seconds_ = 0.0;
     slower_ = 0;
     switch (phase_) {
       case Phase::probe_full:
-        if (team_lost) {
-          hold(1);
+        if (one_fresh_) {
+          hold(full_median_ <= one_median_ ? threads_ : 1);
         } else {
-          full_median_ = median;
           phase_ = Phase::probe_one;
         }
         break;
       case Phase::probe_one:
-        one_median_ = median;
-        hold(median < full_median_ ? 1 : threads_);
+        if (one_median_ < full_median_ && chosen_ == threads_) {
+          phase_ = Phase::probe_full;  // the team once more, right after: the second win decides
+        } else {
+          hold(one_median_ < full_median_ ? 1 : threads_);
+        }
         break;
       case Phase::hold:
-        if (team_lost)
-          hold(1);
-        else if (--held_ == 0)
+        if (team_lost || (--held_ == 0 && on_team))
+          phase_ = Phase::probe_one;
+        else if (held_ == 0)
           phase_ = Phase::probe_full;
         break;
     }
+    one_fresh_ = !on_team;
   }
 
  private:
@@ -89,8 +99,9 @@ class TeamChooser {
   std::vector<double> times_;  // the step times of the current window
   int slower_ = 0;  // its full-team steps slower than one_median_
   double window_seconds_ = 0.0;
-  double full_median_ = 0.0;  // median step time of the last full-team probe window
+  double full_median_ = 0.0;  // median step time of the last full-team window
   double one_median_ = std::numeric_limits<double>::infinity();  // ... and single-thread window
+  bool one_fresh_ = false;  // the last window ran on one thread
   int hold_ = kMinHold, held_ = 0;
 };
 

@@ -163,6 +163,7 @@ void BondTable::compute_loads(const Particles& p, const Box& box, int member, in
 }
 
 void BondTable::add_loads(Particles& p, Index a, Index b) const {
+  if (active_.empty()) return;  // a scene without bonds walks no rows (1 % of a 2-thread dense step)
   for (Index x = a; x < b; ++x) {
     for (Index r = particle_bond_start_[x]; r < particle_bond_start_[x + 1]; ++r) {
       const std::uint32_t n_k = particle_bonds_[r];

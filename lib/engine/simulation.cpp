@@ -763,6 +763,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
       __builtin_prefetch(&xr[j]);
       __builtin_prefetch(&p.velocity[j]);
       __builtin_prefetch(&p.angular_velocity[j]);
+      if (releases) __builtin_prefetch(&step_velocity_[j]);
     };
     // A pair evaluated in the cross-block phase, kept (if it touches, or has just released)
     // for its place in the walk.

@@ -31,9 +31,9 @@ class TeamChooser {
   // the single thread's median (its median can no longer win), or once it has taken twice
   // what a single-thread window of its length would (a heavy load: each team step can cost
   // ten); a hold on the team that ends so goes to a single-thread window. One thread takes over
-  // from the team only after winning twice in a row (its window, then a team window right
-  // after): a spell that slowed the team's window and ended before the single thread's does
-  // not hand it the steps. The hold doubles (up to kMaxHold) while the same team keeps winning,
+  // from the team only after winning twice in a row (its window, then a short team window
+  // right after): a spell that slowed the team's window and ended before the single thread's
+  // does not hand it the steps. The hold doubles (up to kMaxHold) while the same team keeps winning,
   // so a quiet machine loses little to the probes. The first two windows are short
   // (kFirstWindow), so that a short run on a loaded machine does not pay a long team window;
   // the first is the full team's, so a run of a few steps (a test) runs on all threads.
@@ -59,7 +59,10 @@ class TeamChooser {
         break;
       case Phase::probe_one:
         if (one_median_ < full_median_ && chosen_ == threads_) {
-          phase_ = Phase::probe_full;  // the team once more, right after: the second win decides
+          // The team once more, right after, in a short window (a loaded team's steps are
+          // dear): the second win decides.
+          phase_ = Phase::probe_full;
+          window_ = kFirstWindow;
         } else {
           hold(one_median_ < full_median_ ? 1 : threads_);
         }

@@ -33,8 +33,8 @@ class TeamChooser {
   // ten); a hold on the team that ends so goes to a single-thread window. One thread takes over
   // from the team only after winning twice in a row (its window, then a short team window
   // right after): a spell that slowed the team's window and ended before the single thread's
-  // does not hand it the steps. The hold doubles (up to kMaxHold) while the same team keeps winning,
-  // so a quiet machine loses little to the probes. The first two windows are short
+  // does not hand it the steps. The hold doubles (up to kMaxHold) while the same team keeps
+  // winning, so a quiet machine loses little to the probes. The first two windows are short
   // (kFirstWindow), so that a short run on a loaded machine does not pay a long team window;
   // the first is the full team's, so a run of a few steps (a test) runs on all threads.
   void record(double seconds) {

@@ -51,27 +51,26 @@ class TeamChooser {
     slower_ = 0;
     switch (phase_) {
       case Phase::probe_full:
-        if (one_fresh_) {
-          hold(full_median_ <= one_median_ ? threads_ : 1);
-        } else {
+        if (one_fresh_)
+          hold(faster());
+        else
           phase_ = Phase::probe_one;
-        }
         break;
       case Phase::probe_one:
-        if (one_median_ < full_median_ && chosen_ == threads_) {
+        if (faster() == 1 && chosen_ == threads_) {
           // The team once more, right after, in a short window (a loaded team's steps are
           // dear): the second win decides.
           phase_ = Phase::probe_full;
           window_ = kFirstWindow;
         } else {
-          hold(one_median_ < full_median_ ? 1 : threads_);
+          hold(faster());
         }
         break;
       case Phase::hold:
-        if (team_lost || (--held_ == 0 && on_team))
+        if (team_lost)
           phase_ = Phase::probe_one;
-        else if (held_ == 0)
-          phase_ = Phase::probe_full;
+        else if (--held_ == 0)
+          phase_ = on_team ? Phase::probe_one : Phase::probe_full;  // the probe's other side
         break;
     }
     one_fresh_ = !on_team;
@@ -79,6 +78,8 @@ class TeamChooser {
 
  private:
   enum class Phase { probe_full, probe_one, hold };
+  // The team of the last two windows' medians (ties to the full team).
+  int faster() const { return one_median_ < full_median_ ? 1 : threads_; }
   static double median_of(std::vector<double>& t) {
     const std::size_t mid = t.size() / 2;
     std::nth_element(t.begin(), t.begin() + mid, t.end());

@@ -6,6 +6,8 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -429,23 +431,43 @@ void Simulation::refresh_neighbors() {
 
 // As many blocks as the team that runs the next step: the results do not depend on the block
 // count, and one thread on one block skips the cross-block buffers altogether. Block t gets
-// the share block_share_[t] of the pairs (equal until the team has been timed).
+// the share pair_split_.shares()[t] of the pairs (equal until the team has been timed).
 void Simulation::balance_row_blocks() {
   const Index n = static_cast<Index>(s_.particles.size());
   const double pairs = static_cast<double>(pairs_.pair_count());
   const int blocks = team_.size();
-  if (static_cast<int>(block_share_.size()) != blocks) block_share_.assign(blocks, 1.0 / blocks);
+  if (pair_split_.members() != blocks) pair_split_.reset(blocks);
+  const std::vector<double>& share = pair_split_.shares();
   row_block_.assign(blocks + 1, n);
   row_block_[0] = 0;
   double before = 0.0;  // the shares of the blocks before t
   for (int t = 1; t < blocks; ++t) {
-    before += block_share_[t - 1];
+    before += share[t - 1];
     const auto target = static_cast<Index>(pairs * before);
     const Index row = static_cast<Index>(std::lower_bound(pairs_.start.begin(), pairs_.start.end() - 1, target) -
                                          pairs_.start.begin());
     row_block_[t] = std::max(row_block_[t - 1], std::min(row, n));
   }
   list_cross_block_pairs();
+  balance_drift_blocks();
+}
+
+// The drift's blocks: drift_split_.shares()[t] of the rows each, their boundaries on multiples
+// of 8 so that the drift's lanes run full (each row drifts on its own: any split gives the
+// same bits).
+void Simulation::balance_drift_blocks() {
+  const Index n = static_cast<Index>(s_.particles.size());
+  const int blocks = team_.size();
+  if (drift_split_.members() != blocks) drift_split_.reset(blocks);
+  const std::vector<double>& share = drift_split_.shares();
+  drift_block_.assign(blocks + 1, n);
+  drift_block_[0] = 0;
+  double before = 0.0;
+  for (int t = 1; t < blocks; ++t) {
+    before += share[t - 1];
+    const Index row = static_cast<Index>(static_cast<double>(n) * before) / 8 * 8;
+    drift_block_[t] = std::clamp(row, drift_block_[t - 1], n);
+  }
 }
 
 // The pairs whose partner lies in a later block, ascending: the members evaluate equal shares
@@ -462,28 +484,6 @@ void Simulation::list_cross_block_pairs() {
   incoming_ = cross_pairs_;
   const Index* partner = pairs_.partner.data();
   std::stable_sort(incoming_.begin(), incoming_.end(), [&](Index k, Index q) { return partner[k] < partner[q]; });
-}
-
-// The blocks' boundaries do not change a bit of the result, so they may follow the members'
-// speeds: a member that waited at the end of a run for the others gets a larger share of the
-// pairs for the next step, one that was waited for a smaller one. The cores of a VM need not
-// be equally fast (here one ran a dense step's share up to 1.6x slower than the other), and
-// an even split of the pairs left one member waiting 70-90 us of a 1 ms step.
-void Simulation::adapt_block_shares(const std::vector<double>& waited, double busy) {
-  const int blocks = static_cast<int>(block_share_.size());
-  if (blocks < 2 || static_cast<int>(waited.size()) != blocks || !(busy > 0.0)) return;
-  double mean = 0.0;
-  for (double w : waited) mean += w / blocks;
-  double total = 0.0;
-  for (int t = 0; t < blocks; ++t) {
-    // Half of the imbalance per step (fast enough to follow a core that slows down, slow
-    // enough that a step's jitter moves the boundary little), within [1/4, 4] of even.
-    const double change = 1.0 + kShareGain * (waited[t] - mean) / busy;
-    block_share_[t] = std::clamp(block_share_[t] * change, 0.25 / blocks, 4.0 / blocks);
-    total += block_share_[t];
-  }
-  for (double& share : block_share_) share /= total;
-  balance_row_blocks();
 }
 
 double Simulation::max_wall_travel() const {
@@ -1240,9 +1240,9 @@ void Simulation::drift_blocks(int member, int team, Index& escaped, double& move
   const std::vector<Vec3>& reference = pairs_.reference_positions();
   const bool have_reference = reference.size() == p.size();
   const bool predict_velocity = !step_velocity_.empty();
-  const int blocks = static_cast<int>(row_block_.size()) - 1;
+  const int blocks = static_cast<int>(drift_block_.size()) - 1;
   for (int blk = member; blk < blocks; blk += team) {
-    const Index a = row_block_[blk], b = row_block_[blk + 1];
+    const Index a = drift_block_[blk], b = drift_block_[blk + 1];
     Index tail = a;  // the rows from here on take the scalar drift (and rotate_orientations)
 #ifdef __AVX2__
     by_path(
@@ -1307,13 +1307,17 @@ void Simulation::step() {
     if (team > 1) member_done_[member] = seconds_since(started);
   });
   forces_zeroed_ = true;
-  std::vector<double> waited(team_.size(), 0.0);
   const bool timed = team_.size() > 1;
-  const auto note_waits = [&] {
+  // How long each member waited at the end of the run just timed, and when that run ended.
+  const auto waits = [&](double since) {
     const double last = *std::max_element(member_done_.begin(), member_done_.end());
-    for (std::size_t m = 0; m < waited.size(); ++m) waited[m] += last - member_done_[m];
+    std::vector<double> waited(member_done_.size());
+    for (std::size_t m = 0; m < waited.size(); ++m) waited[m] = last - member_done_[m];
+    return std::pair(waited, last - since);
   };
-  if (timed) note_waits();
+  std::vector<double> drift_waited;
+  double drift_seconds = 0.0;
+  if (timed) std::tie(drift_waited, drift_seconds) = waits(0.0);
   for (std::size_t m = 0; m < escaped_by_member.size(); ++m) {
     escaped = std::max(escaped, escaped_by_member[m]);
     moved2 = std::max(moved2, moved2_by_member[m]);
@@ -1364,22 +1368,16 @@ void Simulation::step() {
   }, started);
   const double seconds = seconds_since(started);
   if (timed) {
-    note_waits();
+    const auto [force_waited, force_seconds] = waits(drift_seconds);
     ++diag_.team_steps;
-    diag_.team_seconds += seconds * static_cast<double>(waited.size());
-    for (double w : waited) diag_.team_wait_seconds += w;
-  }
-  // Not after a rebuild: its serial part would count as the step's, and its new blocks are
-  // balanced already.
-  if (timed && !rebuild && !refresh) {
-    waited_since_adapt_.resize(waited.size(), 0.0);
-    for (std::size_t m = 0; m < waited.size(); ++m) waited_since_adapt_[m] += waited[m];
-    busy_since_adapt_ += seconds;
-    if (++steps_since_adapt_ == kAdaptEvery) {
-      adapt_block_shares(waited_since_adapt_, busy_since_adapt_);
-      waited_since_adapt_.assign(waited.size(), 0.0);
-      busy_since_adapt_ = 0.0;
-      steps_since_adapt_ = 0;
+    diag_.team_seconds += seconds * static_cast<double>(force_waited.size());
+    for (std::size_t m = 0; m < force_waited.size(); ++m)
+      diag_.team_wait_seconds += drift_waited[m] + force_waited[m];
+    // Not after a rebuild: its serial part would count as the force pass's, and its new blocks
+    // are balanced already. Each split follows the waits at the end of its own pass.
+    if (!rebuild && !refresh) {
+      if (drift_split_.note(drift_waited, drift_seconds)) balance_drift_blocks();
+      if (pair_split_.note(force_waited, force_seconds)) balance_row_blocks();
     }
   }
   check_overlap();

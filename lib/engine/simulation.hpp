@@ -13,6 +13,7 @@
 #include "engine/state.hpp"
 #include "engine/team.hpp"
 #include "engine/team_chooser.hpp"
+#include "engine/team_split.hpp"
 #include "neighbor/pair_list.hpp"
 #include "walls/walls.hpp"
 
@@ -146,12 +147,12 @@ class Simulation {
   // Contact, wall and bond forces in one team pass over the row blocks; then finish(a, b) on
   // each block's rows [a, b), once all of their forces are in (the second kick in step(), body
   // forces in refresh_forces()).
-  // `started`: when the step began (for the members' times, adapt_block_shares).
+  // `started`: when the step began (for the members' times, pair_split_).
   using Clock = std::chrono::steady_clock;
   static double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
   template <class Finish>
   void compute_forces(double spring_dt, const Finish& finish, Clock::time_point started = Clock::now());
-  // The first half of a step on the rows of the blocks this team member runs: kick, drift,
+  // The first half of a step on the rows of the drift block this team member runs: kick, drift,
   // wrap and orientations. Returns the largest escaped row (or -1) and squared displacement.
   void drift_blocks(int member, int team, Index& escaped, double& moved2);
   template <class L>
@@ -227,18 +228,15 @@ class Simulation {
   void wall_block(const Law& law, double spring_dt, Index a, Index b, LargestOverlap& largest);
   // Where the lanes gather the particles' data, with these contact histories.
   LaneSources lane_sources(const ContactHistory* history) const;
-  // Splits the rows into team_.size() contiguous blocks with block_share_ of the pairs each.
+  // Splits the rows into team_.size() contiguous blocks with pair_split_'s share of the pairs
+  // each (each new split lists the cross-block pairs anew: a scan of the pairs).
   void balance_row_blocks();
-  // Moves pairs towards the members that waited for the others in the last steps (waited:
-  // seconds per member; busy: the steps' time), and splits the rows anew.
-  void adapt_block_shares(const std::vector<double>& waited, double busy);
-  static constexpr double kShareGain = 0.5;
-  // Every kAdaptEvery timed steps, with their waits summed: each new split lists the
-  // cross-block pairs anew (a scan of the pairs).
-  static constexpr int kAdaptEvery = 8;
-  std::vector<double> waited_since_adapt_;
-  double busy_since_adapt_ = 0.0;
-  int steps_since_adapt_ = 0;
+  // Splits the rows into the drift's blocks, with drift_split_'s share of the rows each.
+  void balance_drift_blocks();
+  // The force pass's blocks hold shares of the pairs and the drift's shares of the rows: a row
+  // costs the drift about the same whatever its pairs, so one split cannot balance both (with
+  // the force pass's blocks, one member waited 17 us of a 0.7 ms dense step at the drift's end).
+  TeamSplit pair_split_, drift_split_;
   void list_cross_block_pairs();
   std::vector<Index> cross_pairs_;  // pairs whose partner lies in a later block, ascending
   std::vector<Index> incoming_;     // the same by partner, then pair: start_from_earlier_blocks
@@ -283,8 +281,8 @@ class Simulation {
   // earlier_blocks then has nothing to do on one block); cleared by the force pass.
   bool forces_zeroed_ = false;
   std::vector<Vec3> wall_point_at_build_;
-  std::vector<Index> row_block_;  // thread t owns rows [row_block_[t], row_block_[t+1])
-  std::vector<double> block_share_;  // of the pairs, per block (sums to 1)
+  std::vector<Index> row_block_;    // thread t owns rows [row_block_[t], row_block_[t+1]) in the force pass
+  std::vector<Index> drift_block_;  // and drifts rows [drift_block_[t], drift_block_[t+1])
   std::vector<double> member_done_;  // when each member finished its part of a run (s into the step)
   // Which code evaluates the pair law and the bonds: the scalar reference (the law itself, one
   // pair at a time) or lanes (engine/contact_kernel.hpp); all give the same bits.

@@ -431,18 +431,18 @@ void Simulation::refresh_neighbors() {
 
 // As many blocks as the team that runs the next step: the results do not depend on the block
 // count, and one thread on one block skips the cross-block buffers altogether. Block t gets
-// the share pair_split_.shares()[t] of the pairs (equal until the team has been timed).
+// the share pair_split_.shares()[t] of the pairs (equal until the team has been timed; the
+// shares outlast a hold on one thread, where the one block has all).
 void Simulation::balance_row_blocks() {
   const Index n = static_cast<Index>(s_.particles.size());
   const double pairs = static_cast<double>(pairs_.pair_count());
   const int blocks = team_.size();
-  if (pair_split_.members() != blocks) pair_split_.reset(blocks);
-  const std::vector<double>& share = pair_split_.shares();
+  if (blocks > 1 && pair_split_.members() != blocks) pair_split_.reset(blocks);
   row_block_.assign(blocks + 1, n);
   row_block_[0] = 0;
   double before = 0.0;  // the shares of the blocks before t
   for (int t = 1; t < blocks; ++t) {
-    before += share[t - 1];
+    before += pair_split_.shares()[t - 1];
     const auto target = static_cast<Index>(pairs * before);
     const Index row = static_cast<Index>(std::lower_bound(pairs_.start.begin(), pairs_.start.end() - 1, target) -
                                          pairs_.start.begin());
@@ -458,13 +458,12 @@ void Simulation::balance_row_blocks() {
 void Simulation::balance_drift_blocks() {
   const Index n = static_cast<Index>(s_.particles.size());
   const int blocks = team_.size();
-  if (drift_split_.members() != blocks) drift_split_.reset(blocks);
-  const std::vector<double>& share = drift_split_.shares();
+  if (blocks > 1 && drift_split_.members() != blocks) drift_split_.reset(blocks);
   drift_block_.assign(blocks + 1, n);
   drift_block_[0] = 0;
   double before = 0.0;
   for (int t = 1; t < blocks; ++t) {
-    before += share[t - 1];
+    before += drift_split_.shares()[t - 1];
     const Index row = static_cast<Index>(static_cast<double>(n) * before) / 8 * 8;
     drift_block_[t] = std::clamp(row, drift_block_[t - 1], n);
   }

@@ -32,12 +32,25 @@ namespace {
   throw UsageError("bad value '" + shorten_value(text) + "' for " + key + ": " + why);
 }
 
-double parse_double(const std::string& key, const std::string& text) {
-  const char* begin = text.c_str();
+// The value without a trailing " UNIT" (the key's model unit, as --help and --print-config
+// show it): "0.002 t0" reads as 0.002. No other unit is converted.
+std::string without_unit(const std::string& text, const std::string& unit) {
+  if (unit.empty() || text.size() <= unit.size() || text.compare(text.size() - unit.size(), unit.size(), unit) != 0)
+    return text;
+  const std::string number = text.substr(0, text.size() - unit.size());
+  if (number.back() != ' ') return text;
+  return number;
+}
+
+double parse_double(const std::string& key, const std::string& text, const std::string& unit) {
+  const std::string number = without_unit(text, unit);
+  const char* begin = number.c_str();
   char* end = nullptr;
   const double v = std::strtod(begin, &end);
-  while (end && *end == ' ') ++end;
-  if (end == begin || *end != '\0') bad_value(key, text, "not a number");
+  const bool converted = end != begin;  // (strtod skips leading blanks, but " " is no number)
+  while (*end == ' ') ++end;
+  if (!converted || *end != '\0')
+    bad_value(key, text, unit.empty() ? "not a number" : "not a number in " + unit + " (model units: the number alone, or followed by " + unit + ")");
   if (!std::isfinite(v)) bad_value(key, text, "must be finite");
   return v;
 }
@@ -53,8 +66,8 @@ void check_range(const std::string& key, const std::string& text, double v, cons
 void ConfigSchema::add(const std::string& key, double* target, const std::string& help, Range range,
                        bool persistent) {
   push(key, help, persistent,
-                      [=](const std::string& t) {
-                        const double v = parse_double(key, t);
+                      [=, unit = unit_of_key(key)](const std::string& t) {
+                        const double v = parse_double(key, t, unit);
                         check_range(key, t, v, range);
                         *target = v;
                       },
@@ -89,15 +102,15 @@ void ConfigSchema::add(const std::string& key, bool* target, const std::string& 
 
 void ConfigSchema::add(const std::string& key, Vec3* target, const std::string& help, bool persistent) {
   push(key, help, persistent,
-                      [=](const std::string& t) {
-                        std::string s = t;
+                      [=, unit = unit_of_key(key)](const std::string& t) {
+                        std::string s = without_unit(t, unit);
                         for (char& c : s)
                           if (c == ',') c = ' ';
                         std::istringstream in(s);
                         std::string a, b, c, extra;
                         if (!(in >> a >> b >> c) || (in >> extra))
-                          bad_value(key, t, "expected three numbers 'x,y,z'");
-                        *target = Vec3(parse_double(key, a), parse_double(key, b), parse_double(key, c));
+                          bad_value(key, t, "expected three numbers 'x,y,z'" + (unit.empty() ? "" : " in " + unit));
+                        *target = Vec3(parse_double(key, a, ""), parse_double(key, b, ""), parse_double(key, c, ""));
                       },
                       [=] {
                         return format_double((*target)[0]) + "," + format_double((*target)[1]) + "," +

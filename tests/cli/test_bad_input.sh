@@ -178,6 +178,11 @@ run_case restitution-zero 2 good.h5 'restitution' --contact.restitution 0
 run_case mu-dynamic-above-static 2 good.h5 'mu_dynamic' --contact.mu_dynamic 0.9 --contact.mu_static 0.5
 run_case unknown-option 2 good.h5 'contact\.bogus' --contact.bogus 1
 run_case non-numeric-value 2 good.h5 'contact\.kn.*abc|abc.*contact\.kn' --contact.kn abc
+# A blank value is no number (strtod skips blanks: it was once read as 0).
+run_case blank-value 2 good.h5 "contact\.restitution.*not a number" --contact.restitution ' '
+# A value may carry its key's model unit, as --help shows the defaults; another unit is refused.
+run_case other-unit 2 good.h5 "output\.series_every.*not a number in t0" --output.series_every '0.002 s'
+run_case other-unit-vector 2 good.h5 "body\.gravity.*in L0/t0\^2" --body.gravity '0,-9.8,0 m/s^2'
 
 # A bad value in a --config file: a usage error whose one line names the file and the key.
 mkdir case-bad-ini && cp good.h5 case-bad-ini/ && printf '[contact]\nkn = abc\n' >case-bad-ini/bad.ini
@@ -247,6 +252,13 @@ mkdir "$run_ok_dir" && cp good.h5 "$run_ok_dir/"
 (cd "$run_ok_dir" && "$BIN/shear" -q --in good.h5 --out out.h5 --duration 0.01) || fail "the good scene fails"
 [ -s "$run_ok_dir/out.h5" ] || fail "the good scene wrote no output"
 ls "$run_ok_dir" | grep -q 'part-' && fail "a temporary file was left behind by a successful run"
+
+# The key's own unit after a value, on the command line and in a --config file, is the value.
+printf '[output]\nseries_every = 0.004 t0\n' >unit.ini
+config=$("$BIN/shear" --in good.h5 --out unused.h5 --duration '0.01 t0' --body.gravity '0,-1,0 L0/t0^2' --config unit.ini --print-config)
+grep -qx 'duration = 0.01' <<<"$config" || fail "'0.01 t0' is not read as 0.01: $(grep duration <<<"$config")"
+grep -qx 'series_every = 0.004' <<<"$config" || fail "'0.004 t0' in an INI file is not read as 0.004"
+grep -qx 'gravity = 0,-1,0' <<<"$config" || fail "'0,-1,0 L0/t0^2' is not read as 0,-1,0"
 
 echo "bad-input checks: $failures failed"
 [ "$failures" = 0 ]

@@ -178,7 +178,7 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
     po::options_description generic("General options");
     generic.add_options()("help,h", "show this help and exit")("version", "show the version and exit")(
         "config", po::value<std::string>(), "read settings from an INI file ([section] key = value)")(
-        "print-config", "print the effective configuration as INI and exit")("quiet,q", "no progress output");
+        "print-config", "print the effective configuration as INI and exit")("quiet,q", "no progress lines and no commentary on what is run or written (results and errors are still printed)");
     for (const auto& f : flags_) generic.add_options()(f.name.c_str(), f.help.c_str());
     po::options_description settings("Settings (also valid in --config files as [section] key = value)");
     for (const auto& e : schema_.entries()) {

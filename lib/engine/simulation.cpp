@@ -480,9 +480,14 @@ void Simulation::list_cross_block_pairs() {
     for (Index k = pairs_.first(row_block_[blk]); k < pairs_.first(b); ++k)
       if (pairs_.partner[k] >= b) cross_pairs_.push_back(k);
   }
-  incoming_ = cross_pairs_;
+  // By partner, then pair (cross_pairs_ ascends): a counting sort over the partners' rows, as
+  // this runs at every new split (a stable sort of the pairs took 1 % of a 2-thread run).
   const Index* partner = pairs_.partner.data();
-  std::stable_sort(incoming_.begin(), incoming_.end(), [&](Index k, Index q) { return partner[k] < partner[q]; });
+  incoming_.resize(cross_pairs_.size());
+  incoming_at_.assign(s_.particles.size() + 1, 0);
+  for (Index k : cross_pairs_) ++incoming_at_[partner[k] + 1];
+  for (std::size_t i = 1; i < incoming_at_.size(); ++i) incoming_at_[i] += incoming_at_[i - 1];
+  for (Index k : cross_pairs_) incoming_[incoming_at_[partner[k]]++] = k;
 }
 
 double Simulation::max_wall_travel() const {

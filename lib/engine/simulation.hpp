@@ -240,6 +240,7 @@ class Simulation {
   void list_cross_block_pairs();
   std::vector<Index> cross_pairs_;  // pairs whose partner lies in a later block, ascending
   std::vector<Index> incoming_;     // the same by partner, then pair: start_from_earlier_blocks
+  std::vector<Index> incoming_at_;  // list_cross_block_pairs' counts (kept: no allocation per split)
   // Member `member`'s share [from, to) of cross_pairs_.
   std::pair<std::size_t, std::size_t> cross_share(int member, int team) const {
     const std::size_t m = cross_pairs_.size();

@@ -143,6 +143,9 @@ std::string read_config_file(const std::string& path) {
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (static_cast<long>(text.size()) > kMaxConfigBytes)
     throw UsageError(path + ": the configuration file is larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+  // Windows editors start UTF-8 files with a byte-order mark, which the INI parser would take
+  // for part of the first line.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   return text;
 }
 

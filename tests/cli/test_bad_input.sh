@@ -259,6 +259,10 @@ config=$("$BIN/shear" --in good.h5 --out unused.h5 --duration '0.01 t0' --body.g
 grep -qx 'duration = 0.01' <<<"$config" || fail "'0.01 t0' is not read as 0.01: $(grep duration <<<"$config")"
 grep -qx 'series_every = 0.004' <<<"$config" || fail "'0.004 t0' in an INI file is not read as 0.004"
 grep -qx 'gravity = 0,-1,0' <<<"$config" || fail "'0,-1,0 L0/t0^2' is not read as 0,-1,0"
+# An INI file as Windows editors write it: a UTF-8 byte-order mark and CRLF line ends.
+printf '\xef\xbb\xbf[contact]\r\nmu_static = 0.7\r\n' >windows.ini
+config=$("$BIN/shear" --in good.h5 --out unused.h5 --duration 0.01 --config windows.ini --print-config 2>&1)
+grep -qx 'mu_static = 0.7' <<<"$config" || fail "an INI file with a byte-order mark and CRLF is not read: $config"
 
 echo "bad-input checks: $failures failed"
 [ "$failures" = 0 ]

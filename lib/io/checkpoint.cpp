@@ -9,6 +9,7 @@
 
 #include "config/units.hpp"
 #include "core/error.hpp"
+#include "io/file_kind.hpp"
 #include "io/history_fields.hpp"
 #include "io/temporary_file.hpp"
 #include "io/xdmf.hpp"
@@ -261,6 +262,10 @@ std::vector<double> read_box_edges(const h5::File& f) {
 }
 
 State read_state(const h5::File& f) {
+  // Another of the tools' files (a series given as --in is an easy slip): say which.
+  if (!h5::exists(f, "/particles"))
+    if (const FileKind kind = file_kind(f); kind != FileKind::unknown)
+      throw Error(f.path() + ": " + kind_description(kind) + ", not a checkpoint");
   if (!h5::exists(f, "/h5md")) throw Error(f.path() + ": not an H5MD file (no /h5md group)");
   if (!h5::has_attr(f, "/h5md/modules/gouge", "version"))
     throw Error(f.path() + ": missing /h5md/modules/gouge@version (not a gouge-dem scene)");

@@ -9,6 +9,7 @@
 #include "config/schema.hpp"
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
+#include "io/file_kind.hpp"
 
 namespace gouge {
 
@@ -160,8 +161,9 @@ FileReport inspect_file(const std::string& path, const std::map<std::string, std
   r.path = path;
   {
     const h5::File f = h5::File::open_read(path);
-    if (h5::exists(f, "/contact_network")) {
-      r.kind = "network";
+    const FileKind kind = file_kind(f);
+    r.kind = kind_name(kind);
+    if (kind == FileKind::network) {
       const std::string g = "/contact_network";
       r.network_contacts = h5::read_doubles(f, g + "/fn", {0}).size();
       r.has_clock = true;
@@ -170,19 +172,14 @@ FileReport inspect_file(const std::string& path, const std::map<std::string, std
       r.network_groups = h5::has_attr(f, g, "groups") ? h5::attr_text(f, g, "groups") : "";
       r.mean_fn = h5::attr_double(f, g, "mean_fn");
       r.strong_fraction = h5::attr_double(f, g, "strong_fraction");
-    } else if (h5::exists(f, "/particles")) {
-      r.kind = h5::exists(f, "/gouge/run") ? "restart checkpoint" : "checkpoint";
+    } else if (kind == FileKind::checkpoint || kind == FileKind::restart_checkpoint) {
       if (h5::has_attr(f, "/gouge/state", "dt")) r.dt = h5::attr_double(f, "/gouge/state", "dt");
-    } else if (h5::exists(f, "/observables")) {
-      r.kind = "series";
-    } else if (h5::exists(f, "/contact_statistics") || h5::exists(f, "/clock_advance")) {
-      r.table_group = h5::exists(f, "/contact_statistics") ? "/contact_statistics" : "/clock_advance";
-      r.kind = r.table_group == "/contact_statistics" ? "contact statistics" : "clock-advance table";
+    } else if (kind == FileKind::contact_statistics || kind == FileKind::clock_advance) {
+      r.table_group = kind == FileKind::contact_statistics ? "/contact_statistics" : "/clock_advance";
       r.table = read_numeric_columns(f, r.table_group);
-    } else if (h5::exists(f, "/units") && h5::has_attr(f, "/", "bulk_modulus")) {
-      r.kind = "modulus probe";
+    } else if (kind == FileKind::modulus_probe) {
       read_probe_result(f, r);
-    } else {
+    } else if (kind == FileKind::unknown) {
       throw Error(path + ": not a file the tools write (no /particles, /observables, /contact_network, "
                          "/contact_statistics, /clock_advance or modulus probe result)");
     }

@@ -8,7 +8,7 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 "$PYTHON" "$EXAMPLES/two_sphere_scene.py" --out good.h5 >/dev/null || { echo "cannot build the scene"; exit 1; }
 # An engine-written checkpoint (H5MD time-dependent elements, contact and bond tables).
-"$BIN/shear" -q --in good.h5 --out checkpoint.h5 --duration 0.1 || { echo "cannot run the good scene"; exit 1; }
+"$BIN/shear" -q --in good.h5 --out checkpoint.h5 --series series.h5 --duration 0.1 || { echo "cannot run the good scene"; exit 1; }
 
 # edit SOURCE TARGET PYTHON-STATEMENTS (h5py file f, numpy np)
 source "$(dirname "${BASH_SOURCE[0]}")/h5_edit.sh"
@@ -177,6 +177,8 @@ run_case nan-option 2 good.h5 'contact\.kn.*nan|finite' --contact.kn nan
 run_case restitution-zero 2 good.h5 'restitution' --contact.restitution 0
 run_case mu-dynamic-above-static 2 good.h5 'mu_dynamic' --contact.mu_dynamic 0.9 --contact.mu_static 0.5
 run_case unknown-option 2 good.h5 'contact\.bogus' --contact.bogus 1
+# Another of the tools' files as --in: the error says which kind it is.
+run_case series-as-input 1 series.h5 'a time series.*not a checkpoint'
 run_case non-numeric-value 2 good.h5 'contact\.kn.*abc|abc.*contact\.kn' --contact.kn abc
 # A blank value is no number (strtod skips blanks: it was once read as 0).
 run_case blank-value 2 good.h5 "contact\.restitution.*not a number" --contact.restitution ' '

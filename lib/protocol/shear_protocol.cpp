@@ -14,7 +14,10 @@
 namespace gouge {
 
 void ShearOutputSettings::register_keys(ConfigSchema& s) {
-  s.add("output.series_every", &series_every, "time-series sampling interval", Range::positive(), false);
+  s.add("output.series_every", &series_every,
+        "time-series sampling interval, counted in steps from the run's start (its first sample); a run that ends "
+        "between two samples has its end state in --out only",
+        Range::positive(), false);
   s.add("output.checkpoint_every", &checkpoint_every, "interval of the rolling restart file STEM.restart.h5 (0 = off)",
         Range::non_negative(), false);
   s.add("output.checkpoint_times", &checkpoint_times,

@@ -729,7 +729,17 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     ContactHistory* history = pairs_.history.data();
     ContactChunk<W> chunk;
     LaneResults<W> r;
-    const auto track = [&](int c, Index k) { largest.offer_overlap(r.overlap[c], r.min_radius[c], k); };
+    // The chunk's lanes that offer_overlap() would look at, with the largest fraction before
+    // the chunk: it only grows along the chunk, so a lane left out would be refused there too.
+    // One vector test instead of a test per contact (2 % of a one-thread step).
+    const auto may_be_largest = [&] {
+      using R = typename L::Real;
+      const R threshold = L::broadcast(largest.fraction) * L::load(r.min_radius) * L::broadcast(1.0 - 1e-12);
+      return L::bits(L::load(r.overlap) >= threshold);
+    };
+    const auto track = [&](unsigned candidates, int c, Index k) {
+      if (candidates >> c & 1u) largest.offer_overlap(r.overlap[c], r.min_radius[c], k);
+    };
     std::uint8_t* released = releases ? released_.data() : nullptr;
 #ifdef GOUGE_VECTOR_FILTER
     const FilterSources filter{reinterpret_cast<const double*>(xr), partner, pairs_.row.data(), touching, released,
@@ -792,13 +802,14 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     };
     // Cross-block pairs: results into the pair buffers.
     const auto buffer_results = [&] {
+      const unsigned candidates = may_be_largest();
       for (int c = 0; c < chunk.count; ++c) {
         const Index k = chunk.pair[c];
         pairs_.force_on_i[k] = Vec3(r.fx[c], r.fy[c], r.fz[c]);
         pairs_.torque_on_i[k] = Vec3(r.tix[c], r.tiy[c], r.tiz[c]);
         pairs_.torque_on_j[k] = Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
         keep_spring(c, k);
-        track(c, k);
+        track(candidates, c, k);
       }
     };
     // A block's own pairs: results straight into both particles, buffered ones into i.
@@ -808,6 +819,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
     const auto add_results = [&] {
       Index row = chunk.i[0];
       Vec3 force_i = p.force[row], torque_i = p.torque[row];
+      const unsigned candidates = may_be_largest();
       for (int c = 0; c < chunk.count; ++c) {
         const Index k = chunk.pair[c], i = chunk.i[c];
         if (i != row) {
@@ -826,7 +838,7 @@ void Simulation::pair_pass_lanes(const Law& law, const LaneLaw& lane_form, doubl
         p.force[j] -= f;
         p.torque[j] += Vec3(r.tjx[c], r.tjy[c], r.tjz[c]);
         keep_spring(c, k);
-        track(c, k);
+        track(candidates, c, k);
       }
       p.force[row] = force_i, p.torque[row] = torque_i;
     };

@@ -80,7 +80,9 @@ void ConfigSchema::add(const std::string& key, long* target, const std::string& 
                       [=](const std::string& t) {
                         char* end = nullptr;
                         const long v = std::strtol(t.c_str(), &end, 10);
-                        if (t.empty() || *end != '\0') bad_value(key, t, "not an integer");
+                        const bool converted = end != t.c_str();
+                        while (*end == ' ') ++end;  // trailing blanks, as a number's
+                        if (!converted || *end != '\0') bad_value(key, t, "not an integer");
                         check_range(key, t, static_cast<double>(v), range);
                         *target = v;
                       },

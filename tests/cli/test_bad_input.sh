@@ -182,6 +182,7 @@ run_case series-as-input 1 series.h5 'a time series.*not a checkpoint'
 run_case non-numeric-value 2 good.h5 'contact\.kn.*abc|abc.*contact\.kn' --contact.kn abc
 # A blank value is no number (strtod skips blanks: it was once read as 0).
 run_case blank-value 2 good.h5 "contact\.restitution.*not a number" --contact.restitution ' '
+run_case blank-integer 2 good.h5 "neighbor\.sort_every.*not an integer" --neighbor.sort_every ' '
 # A value may carry its key's model unit, as --help shows the defaults; another unit is refused.
 run_case other-unit 2 good.h5 "output\.series_every.*not a number in t0" --output.series_every '0.002 s'
 run_case other-unit-vector 2 good.h5 "body\.gravity.*in L0/t0\^2" --body.gravity '0,-9.8,0 m/s^2'
@@ -261,6 +262,8 @@ config=$("$BIN/shear" --in good.h5 --out unused.h5 --duration '0.01 t0' --body.g
 grep -qx 'duration = 0.01' <<<"$config" || fail "'0.01 t0' is not read as 0.01: $(grep duration <<<"$config")"
 grep -qx 'series_every = 0.004' <<<"$config" || fail "'0.004 t0' in an INI file is not read as 0.004"
 grep -qx 'gravity = 0,-1,0' <<<"$config" || fail "'0,-1,0 L0/t0^2' is not read as 0,-1,0"
+config=$("$BIN/shear" --in good.h5 --out unused.h5 --steps '5 ' --print-config)
+grep -qx 'steps = 5' <<<"$config" || fail "'5 ' is not read as the integer 5"
 # An INI file as Windows editors write it: a UTF-8 byte-order mark and CRLF line ends.
 printf '\xef\xbb\xbf[contact]\r\nmu_static = 0.7\r\n' >windows.ini
 config=$("$BIN/shear" --in good.h5 --out unused.h5 --duration 0.01 --config windows.ini --print-config 2>&1)

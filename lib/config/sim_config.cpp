@@ -88,7 +88,8 @@ void SimConfig::register_keys(ConfigSchema& s) {
 
 ContactModel make_contact_model(const ContactSettings& c) {
   if (c.mu_dynamic > c.mu_static)
-    throw UsageError("contact.mu_dynamic must not exceed contact.mu_static");
+    throw UsageError("contact.mu_dynamic = " + format_double(c.mu_dynamic) +
+                     " must not exceed contact.mu_static = " + format_double(c.mu_static));
   const double beta = RestitutionDamping::beta_from_restitution(c.restitution);
   const bool by_overlap = c.damping_scheme == "overlap";
   if (c.model == "linear") {

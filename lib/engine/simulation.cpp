@@ -437,13 +437,11 @@ void Simulation::balance_row_blocks() {
   const Index n = static_cast<Index>(s_.particles.size());
   const double pairs = static_cast<double>(pairs_.pair_count());
   const int blocks = team_.size();
-  if (blocks > 1 && pair_split_.members() != blocks) pair_split_.reset(blocks);
+  pair_split_.fit(blocks);
   row_block_.assign(blocks + 1, n);
   row_block_[0] = 0;
-  double before = 0.0;  // the shares of the blocks before t
   for (int t = 1; t < blocks; ++t) {
-    before += pair_split_.shares()[t - 1];
-    const auto target = static_cast<Index>(pairs * before);
+    const auto target = static_cast<Index>(pairs * pair_split_.share_before(t));
     const Index row = static_cast<Index>(std::lower_bound(pairs_.start.begin(), pairs_.start.end() - 1, target) -
                                          pairs_.start.begin());
     row_block_[t] = std::max(row_block_[t - 1], std::min(row, n));
@@ -458,13 +456,11 @@ void Simulation::balance_row_blocks() {
 void Simulation::balance_drift_blocks() {
   const Index n = static_cast<Index>(s_.particles.size());
   const int blocks = team_.size();
-  if (blocks > 1 && drift_split_.members() != blocks) drift_split_.reset(blocks);
+  drift_split_.fit(blocks);
   drift_block_.assign(blocks + 1, n);
   drift_block_[0] = 0;
-  double before = 0.0;
   for (int t = 1; t < blocks; ++t) {
-    before += drift_split_.shares()[t - 1];
-    const Index row = static_cast<Index>(static_cast<double>(n) * before) / 8 * 8;
+    const Index row = static_cast<Index>(static_cast<double>(n) * drift_split_.share_before(t)) / 8 * 8;
     drift_block_[t] = std::clamp(row, drift_block_[t - 1], n);
   }
 }

@@ -24,8 +24,19 @@ class TeamSplit {
     busy_ = 0.0;
     steps_ = 0;
   }
+  // Even shares for a team of `members` unless the split already has that many; a team of
+  // one leaves the split alone (one block holds everything), so its shares outlast a hold there.
+  void fit(int members) {
+    if (members > 1 && members != this->members()) reset(members);
+  }
   int members() const { return static_cast<int>(share_.size()); }
   const std::vector<double>& shares() const { return share_; }
+  // The shares of the members before `member`: where its part of the work begins.
+  double share_before(int member) const {
+    double before = 0.0;
+    for (int m = 0; m < member; ++m) before += share_[m];
+    return before;
+  }
 
   // One timed pass: how long each member waited at its end for the others (seconds), and how
   // long the pass took. Every kEvery passes the shares move; true then (split the work anew).

@@ -12,6 +12,7 @@ the plotted numbers under the table's provenance lines.
 """
 import csv
 import math
+import re
 import os
 import sys
 
@@ -45,7 +46,9 @@ def curve_key(figure, r):
     if figure == "fig3b":
         return f"{float(r['frequency_hz']):g} Hz"
     if figure == "figS-stick-fraction":
-        return f"from {float(r['vibration_stick_fraction']):.2f} of the stick phase"
+        twin = re.search(r" twin (\d+)$", r.get("group", ""))
+        at = f"from {float(r['vibration_stick_fraction']):.2f} of the stick phase"
+        return at + (f", twin {twin.group(1)}" if twin else "")
     if figure == "figS-directions":
         return f"{r['event']} {r['direction'].upper()}"
     return f"{r['direction'].upper()}, {float(r['duration_t0']):g} t0"
@@ -65,13 +68,26 @@ def main():
         fig, ax = plt.subplots(figsize=(6.4, 4.6))
     floors = {}
     points = []
+    start_colours, labelled_twins = {}, set()
     for k, (name, rs) in enumerate(sorted(curves.items(), key=lambda kv: (len(kv[0]), kv[0]))):
         rs.sort(key=lambda r: num(r["strain"]))
         marker = MARKERS[k % len(MARKERS)]
         xs = [num(r["strain"]) for r in rs]
         ys = [num(r["clock_advance"]) for r in rs]
+        # A vibrated twin (a jittered start, timed against its own null member) is drawn thin,
+        # in its start's colour; the legend names the twins of a start once.
+        style = {"marker": marker, "linestyle": "-", "label": name}
+        twin = ", twin " in name
+        if twin:
+            start = name.split(", twin ")[0]
+            style = {"marker": ".", "linestyle": "--", "linewidth": 0.8, "alpha": 0.7,
+                     "color": start_colours.setdefault(start, f"C{len(start_colours)}"),
+                     "label": f"{start}: jittered twins" if start not in labelled_twins else None}
+            labelled_twins.add(start)
+        elif figure == "figS-stick-fraction":
+            style["color"] = start_colours.setdefault(name, f"C{len(start_colours)}")
         line, = ax.plot([x for x, y in zip(xs, ys) if not math.isnan(y)], [y for y in ys if not math.isnan(y)],
-                        marker=marker, linestyle="-", label=name)
+                        **style)
         censored = [(x, -num(r["delay_at_least"])) for x, r in zip(xs, rs) if math.isnan(num(r["clock_advance"]))]
         if censored:
             ax.plot(*zip(*censored), marker=marker, linestyle="none", markerfacecolor="none", color=line.get_color())

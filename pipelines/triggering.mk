@@ -100,8 +100,21 @@ $(TRIG_RUN)/$(1)/f1000-y-d0.1-at$(2)/a$(3).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/
 	  --series $$@ > $$(@D)/a$(3).log
 endef
 $(foreach f,$(STICK_FRACTIONS),$(foreach a,$(AMPLITUDES),$(eval $(call fraction_rule,$(FIG3B_EVENT),$(f),$(a)))))
+# Where the vibration meets a state reached by chaotic evolution from the checkpoint, one run
+# per strain is one realization (docs/triggering.md): twins of the null ensemble's jitter
+# (seeds NULL_SEEDS), each timed by clock-advance against its own null member, at TWIN_AMPLITUDES.
+TWIN_AMPLITUDES ?= 1e-6 3e-6 5e-6 1e-5
+define twin_rule
+$(TRIG_RUN)/$(1)/f1000-y-d0.1-at$(2)/twin$(4)-a$(3).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/$(1)/modulus.h5 | bin/perturb
+	@mkdir -p $$(@D)
+	$$(LAUNCH) $$(PERTURB) --in $$< --modulus $(TRIG_RUN)/$(1)/modulus.h5 --amplitude $(3) --frequency 1000 \
+	  --direction y --vibration.duration 0.1 --vibration.start_fraction $(2) --null.jitter 1e-12 --null.seed $(4) \
+	  --out $$(@D)/twin$(4)-a$(3)-end.h5 --series $$@ > $$(@D)/twin$(4)-a$(3).log
+endef
+$(foreach f,$(STICK_FRACTIONS),$(foreach a,$(TWIN_AMPLITUDES),$(foreach s,$(NULL_SEEDS),$(eval $(call twin_rule,$(FIG3B_EVENT),$(f),$(a),$(s))))))
 FIGF_RUNS := $(call sweep_files,$(FIG3B_EVENT),1000,y,0.1) \
-             $(foreach f,$(STICK_FRACTIONS),$(foreach a,$(AMPLITUDES),$(TRIG_RUN)/$(FIG3B_EVENT)/f1000-y-d0.1-at$(f)/a$(a).h5))
+             $(foreach f,$(STICK_FRACTIONS),$(foreach a,$(AMPLITUDES),$(TRIG_RUN)/$(FIG3B_EVENT)/f1000-y-d0.1-at$(f)/a$(a).h5)) \
+             $(foreach f,$(STICK_FRACTIONS),$(foreach a,$(TWIN_AMPLITUDES),$(foreach s,$(NULL_SEEDS),$(TRIG_RUN)/$(FIG3B_EVENT)/f1000-y-d0.1-at$(f)/twin$(s)-a$(a).h5)))
 
 event_inputs = $(TRIG_RUN)/$(1)/reference.h5 $(call null_files,$(1))
 

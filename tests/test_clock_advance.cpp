@@ -176,6 +176,45 @@ TEST(ClockAdvanceTable, AdvancesFloorsAndThresholdFromOutcomes) {
   EXPECT_FALSE(late.thresholds.begin()->second.found);
 }
 
+TEST(ClockAdvanceTable, AVibratedTwinIsTimedAgainstItsOwnNullMember) {
+  // Reference slips at 10 (T_rec 8); null members of seeds 1 and 2 at 10.08 and 9.92. Twins of
+  // the same jitter, vibrated: seed 1 slips at 8.08 (0.25 before its member: an advance of 0.25,
+  // 0.24 against the reference), seed 2 at 9.92 (its member's time: no advance, 0.01 against the
+  // reference). Each twin is its own group.
+  auto member = [](const char* file, long seed, double amplitude, double slip) {
+    RunOutcome o = run(file, "e1", amplitude, amplitude, slip, 20, 1e-12);
+    o.record.null_seed = seed;
+    return o;
+  };
+  const std::vector<RunOutcome> refs = {run("ref.h5", "e1", 0, NAN, 10.0)};
+  const std::vector<RunOutcome> perturbed = {member("n1.h5", 1, 0, 10.08), member("n2.h5", 2, 0, 9.92),
+                                             member("t1.h5", 1, 3e-6, 8.08), member("t2.h5", 2, 3e-6, 9.92)};
+  const SignificanceSettings sig;
+  const ClockAdvanceResult r = clock_advance(refs, perturbed, sig);
+  ASSERT_EQ(r.rows.size(), 2u);
+  EXPECT_EQ(r.rows[0].twin_reference, "n1.h5");
+  EXPECT_EQ(r.rows[0].reference_slip, 10.08);
+  EXPECT_NEAR(r.rows[0].advance, 0.25, 1e-12);
+  EXPECT_EQ(r.rows[0].significance, Significance::advance);
+  EXPECT_EQ(r.rows[1].twin_reference, "n2.h5");
+  EXPECT_NEAR(r.rows[1].advance, 0.0, 1e-15);
+  EXPECT_EQ(r.rows[1].significance, Significance::none);
+  EXPECT_NE(r.rows[0].group, r.rows[1].group);
+  EXPECT_EQ(r.thresholds.size(), 2u);
+  EXPECT_EQ(r.references.at("e1").floor.members, 2) << "the null members still form the floor";
+  // An unjittered run at the same strain is timed against the reference.
+  const ClockAdvanceResult plain = clock_advance(refs, {run("a.h5", "e1", 3e-6, 3e-6, 8.0)}, sig);
+  EXPECT_TRUE(plain.rows[0].twin_reference.empty());
+  EXPECT_NEAR(plain.rows[0].advance, 0.25, 1e-12);
+  // A twin without its member, or with two members of its jitter and seed, is refused.
+  EXPECT_THROW(clock_advance(refs, {member("n1.h5", 1, 0, 10.08), member("t2.h5", 2, 3e-6, 9.9)}, sig), UsageError);
+  EXPECT_THROW(clock_advance(refs, {member("n1.h5", 1, 0, 10.08), member("m1.h5", 1, 0, 10.0),
+                                    member("t1.h5", 1, 3e-6, 8.0)}, sig),
+               UsageError);
+  // A member that never slipped cannot time its twin.
+  EXPECT_THROW(clock_advance(refs, {member("n1.h5", 1, 0, NAN), member("t1.h5", 1, 3e-6, 8.0)}, sig), Error);
+}
+
 TEST(ClockAdvanceTable, RefusesUnmatchedAndDoubledReferences) {
   const SignificanceSettings sig;
   const std::vector<RunOutcome> refs = {run("ref.h5", "e1", 0, NAN, 10.0)};

@@ -68,6 +68,13 @@ double stick_fraction_of(const PerturbationRecord& r) {
   return m.slip_onset > m.stick_start ? (r.vibration_start - m.stick_start) / (m.slip_onset - m.stick_start) : NAN;
 }
 
+namespace {
+// A start and its jitter: a null member, and the vibrated twins timed against it.
+std::string twin_key(const PerturbationRecord& r) {
+  return r.start_sha256 + " " + format_double(r.null_jitter) + " " + std::to_string(r.null_seed);
+}
+}  // namespace
+
 ClockAdvanceResult clock_advance(const std::vector<RunOutcome>& references, const std::vector<RunOutcome>& perturbed,
                                  const SignificanceSettings& significance) {
   ClockAdvanceResult result;
@@ -82,6 +89,7 @@ ClockAdvanceResult clock_advance(const std::vector<RunOutcome>& references, cons
   }
   std::map<std::string, std::vector<double>> null_advances;
   std::map<std::string, int> null_censored;
+  std::map<std::string, std::vector<const RunOutcome*>> jittered_members;  // by twin_key
   std::vector<const RunOutcome*> runs;
   for (const RunOutcome& o : perturbed) {
     auto ref = result.references.find(o.record.start_sha256);
@@ -91,6 +99,7 @@ ClockAdvanceResult clock_advance(const std::vector<RunOutcome>& references, cons
       runs.push_back(&o);
       continue;
     }
+    if (o.record.null_jitter != 0) jittered_members[twin_key(o.record)].push_back(&o);
     if (o.slip)
       null_advances[o.record.start_sha256].push_back((ref->second.run.slip->t_start - o.slip->t_start) /
                                                      ref->second.recurrence);
@@ -107,6 +116,27 @@ ClockAdvanceResult clock_advance(const std::vector<RunOutcome>& references, cons
     r.run = *o;
     r.reference_slip = ref.run.slip->t_start;
     r.recurrence = ref.recurrence;
+    // A vibrated twin (a jittered start) is timed against the null member of the same jitter:
+    // the same start without the vibration.
+    const bool twin = o->record.null_jitter != 0;
+    if (twin) {
+      const auto members = jittered_members.find(twin_key(o->record));
+      const std::string jitter = "null.jitter " + format_double(o->record.null_jitter) + ", null.seed " +
+                                 std::to_string(o->record.null_seed);
+      if (members == jittered_members.end())
+        throw UsageError(o->file + ": a vibrated twin (" + jitter +
+                         ") needs the null member of the same jitter and seed among --perturbed");
+      if (members->second.size() > 1)
+        throw UsageError(o->file + ": a vibrated twin (" + jitter + ") matches " +
+                         std::to_string(members->second.size()) + " null members (" + members->second[0]->file +
+                         ", " + members->second[1]->file + "): give one");
+      const RunOutcome& member = *members->second.front();
+      if (!member.slip)
+        throw Error(o->file + ": its twin's null member " + member.file + " has no slip of the event by t = " +
+                    format_double(member.end_time));
+      r.reference_slip = member.slip->t_start;
+      r.twin_reference = member.file;
+    }
     if (o->slip)
       r.advance = (r.reference_slip - o->slip->t_start) / r.recurrence;
     else
@@ -120,6 +150,7 @@ ClockAdvanceResult clock_advance(const std::vector<RunOutcome>& references, cons
     char at[32];
     std::snprintf(at, sizeof at, " at %.3g", r.stick_fraction);
     if (std::isfinite(r.stick_fraction)) g << at;
+    if (twin) g << " twin " << o->record.null_seed;
     r.group = g.str();
     by_group[r.group].push_back({o->record.strain, r.significance == Significance::advance});
     result.rows.push_back(r);
@@ -149,6 +180,8 @@ Table clock_advance_table(const ClockAdvanceResult& result, const SlipMatchSetti
          " sd of the null ensemble, " + format_double(significance.min_advance) +
          "); threshold_strain: smallest strain of the group from which on every run is a significant advance; "
          "transition_below: the largest strain under it that is not");
+  t.note("a vibrated twin (a start jittered as a null member is) is timed against that null member, "
+         "twin_reference, and grouped by its null.seed");
 
   const auto& rows = result.rows;
   const auto threshold = [&](const ClockAdvanceRow& r) -> const ThresholdStrain& { return result.thresholds.at(r.group); };
@@ -183,6 +216,7 @@ Table clock_advance_table(const ClockAdvanceResult& result, const SlipMatchSetti
           return threshold(r).found ? threshold(r).below : NAN;
         }));
   t.add_text("group", column_of(rows, [](const ClockAdvanceRow& r) { return r.group; }));
+  t.add_text("twin_reference", column_of(rows, [](const ClockAdvanceRow& r) { return r.twin_reference; }));
   return t;
 }
 

@@ -56,7 +56,8 @@ struct ClockAdvanceRow {
   double noise_floor = 0;
   double stick_fraction = NAN;  // where in the reference stick phase the vibration started
   Significance significance = Significance::none;
-  std::string group;            // event, frequency, direction, duration, envelope, stick fraction
+  std::string group;            // event, frequency, direction, duration, envelope, stick fraction, twin
+  std::string twin_reference;   // a vibrated twin's null member (its reference_slip), else empty
 };
 
 // (t_v - stick start) / (slip onset - stick start) of the reference event; NaN without one.

@@ -90,28 +90,23 @@ sweep_words = $(subst :, ,$(1))
 $(foreach w,$(sort $(SWEEPS)),$(foreach a,$(call amplitudes_at,$(word 2,$(call sweep_words,$(w)))),$(eval $(call perturbed_rule,$(word 1,$(call sweep_words,$(w))),$(word 2,$(call sweep_words,$(w))),$(word 3,$(call sweep_words,$(w))),$(word 4,$(call sweep_words,$(w))),$(a)))))
 
 # The vibration later in the stick phase (the checkpoints are at 70 %): one event at 1000 Hz,
-# Y, 0.1 t0, starting at STICK_FRACTIONS of its phase. $(call fraction_rule,EVENT,FRACTION,AMPLITUDE)
+# Y, 0.1 t0, starting at STICK_FRACTIONS of its phase. There the vibration meets a state reached
+# by chaotic evolution from the checkpoint, so one run per strain is one realization
+# (docs/triggering.md): twins of the null ensemble's jitter (seeds NULL_SEEDS) are vibrated too,
+# at TWIN_AMPLITUDES, each timed by clock-advance against its own null member.
+# $(call fraction_rule,EVENT,FRACTION,AMPLITUDE[,TWIN_SEED])
 STICK_FRACTIONS ?= 0.8 0.9
+TWIN_AMPLITUDES ?= 1e-6 3e-6 5e-6 1e-5
+fraction_name = $(if $(4),twin$(4)-)a$(3)
 define fraction_rule
-$(TRIG_RUN)/$(1)/f1000-y-d0.1-at$(2)/a$(3).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/$(1)/modulus.h5 | bin/perturb
+$(TRIG_RUN)/$(1)/f1000-y-d0.1-at$(2)/$(call fraction_name,$(1),$(2),$(3),$(4)).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/$(1)/modulus.h5 | bin/perturb
 	@mkdir -p $$(@D)
 	$$(LAUNCH) $$(PERTURB) --in $$< --modulus $(TRIG_RUN)/$(1)/modulus.h5 --amplitude $(3) --frequency 1000 \
-	  --direction y --vibration.duration 0.1 --vibration.start_fraction $(2) --out $$(@D)/a$(3)-end.h5 \
-	  --series $$@ > $$(@D)/a$(3).log
+	  --direction y --vibration.duration 0.1 --vibration.start_fraction $(2) $(if $(4),--null.jitter 1e-12 --null.seed $(4)) \
+	  --out $$(@D)/$(call fraction_name,$(1),$(2),$(3),$(4))-end.h5 --series $$@ > $$(@D)/$(call fraction_name,$(1),$(2),$(3),$(4)).log
 endef
 $(foreach f,$(STICK_FRACTIONS),$(foreach a,$(AMPLITUDES),$(eval $(call fraction_rule,$(FIG3B_EVENT),$(f),$(a)))))
-# Where the vibration meets a state reached by chaotic evolution from the checkpoint, one run
-# per strain is one realization (docs/triggering.md): twins of the null ensemble's jitter
-# (seeds NULL_SEEDS), each timed by clock-advance against its own null member, at TWIN_AMPLITUDES.
-TWIN_AMPLITUDES ?= 1e-6 3e-6 5e-6 1e-5
-define twin_rule
-$(TRIG_RUN)/$(1)/f1000-y-d0.1-at$(2)/twin$(4)-a$(3).h5: $(EVENT_DIR)/$(1).h5 $(TRIG_RUN)/$(1)/modulus.h5 | bin/perturb
-	@mkdir -p $$(@D)
-	$$(LAUNCH) $$(PERTURB) --in $$< --modulus $(TRIG_RUN)/$(1)/modulus.h5 --amplitude $(3) --frequency 1000 \
-	  --direction y --vibration.duration 0.1 --vibration.start_fraction $(2) --null.jitter 1e-12 --null.seed $(4) \
-	  --out $$(@D)/twin$(4)-a$(3)-end.h5 --series $$@ > $$(@D)/twin$(4)-a$(3).log
-endef
-$(foreach f,$(STICK_FRACTIONS),$(foreach a,$(TWIN_AMPLITUDES),$(foreach s,$(NULL_SEEDS),$(eval $(call twin_rule,$(FIG3B_EVENT),$(f),$(a),$(s))))))
+$(foreach f,$(STICK_FRACTIONS),$(foreach a,$(TWIN_AMPLITUDES),$(foreach s,$(NULL_SEEDS),$(eval $(call fraction_rule,$(FIG3B_EVENT),$(f),$(a),$(s))))))
 FIGF_RUNS := $(call sweep_files,$(FIG3B_EVENT),1000,y,0.1) \
              $(foreach f,$(STICK_FRACTIONS),$(foreach a,$(AMPLITUDES),$(TRIG_RUN)/$(FIG3B_EVENT)/f1000-y-d0.1-at$(f)/a$(a).h5)) \
              $(foreach f,$(STICK_FRACTIONS),$(foreach a,$(TWIN_AMPLITUDES),$(foreach s,$(NULL_SEEDS),$(TRIG_RUN)/$(FIG3B_EVENT)/f1000-y-d0.1-at$(f)/twin$(s)-a$(a).h5)))

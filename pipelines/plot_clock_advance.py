@@ -12,7 +12,6 @@ the plotted numbers under the table's provenance lines.
 """
 import csv
 import math
-import re
 import os
 import sys
 
@@ -46,9 +45,11 @@ def curve_key(figure, r):
     if figure == "fig3b":
         return f"{float(r['frequency_hz']):g} Hz"
     if figure == "figS-stick-fraction":
-        twin = re.search(r" twin (\d+)$", r.get("group", ""))
+        # A twin is its seed and jitter (clock-advance's twin_seed, twin_jitter; 0 for other runs).
         at = f"from {float(r['vibration_stick_fraction']):.2f} of the stick phase"
-        return at + (f", twin {twin.group(1)}" if twin else "")
+        if num(r.get("twin_jitter", "")) > 0:
+            return at + f", twin {int(num(r['twin_seed']))} (jitter {num(r['twin_jitter']):g})"
+        return at
     if figure == "figS-directions":
         return f"{r['event']} {r['direction'].upper()}"
     return f"{r['direction'].upper()}, {float(r['duration_t0']):g} t0"

@@ -211,6 +211,21 @@ TEST(ClockAdvanceTable, AVibratedTwinIsTimedAgainstItsOwnNullMember) {
   EXPECT_THROW(clock_advance(refs, {member("n1.h5", 1, 0, 10.08), member("m1.h5", 1, 0, 10.0),
                                     member("t1.h5", 1, 3e-6, 8.0)}, sig),
                UsageError);
+  // Twins of one seed and two jitters are two realizations: each is timed against the member
+  // of its own jitter and has its own group, and the table gives the seed and jitter as numbers.
+  RunOutcome coarse_member = member("c1.h5", 1, 0, 9.6), coarse_twin = member("u1.h5", 1, 3e-6, 9.6);
+  coarse_member.record.null_jitter = coarse_twin.record.null_jitter = 1e-10;
+  const ClockAdvanceResult both = clock_advance(refs, {member("n1.h5", 1, 0, 10.08), coarse_member,
+                                                       member("t1.h5", 1, 3e-6, 8.08), coarse_twin}, sig);
+  ASSERT_EQ(both.rows.size(), 2u);
+  EXPECT_EQ(both.rows[1].twin_reference, "c1.h5");
+  EXPECT_NEAR(both.rows[1].advance, 0.0, 1e-15);
+  EXPECT_NE(both.rows[0].group, both.rows[1].group);
+  EXPECT_EQ(both.thresholds.size(), 2u);
+  const std::string table = clock_advance_table(both, SlipMatchSettings{}, sig).csv(Provenance{});
+  EXPECT_NE(table.find("twin_seed"), std::string::npos);
+  EXPECT_NE(table.find("twin_jitter"), std::string::npos);
+  EXPECT_NE(table.find(",1,1e-10"), std::string::npos) << table;
   // A member that never slipped cannot time its twin.
   EXPECT_THROW(clock_advance(refs, {member("n1.h5", 1, 0, NAN), member("t1.h5", 1, 3e-6, 8.0)}, sig), Error);
 }

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
               "writes one row per perturbed run to --out (CSV, or HDF5 when it ends in .h5): clock advance\n"
               "(t_ref - t_pert) / T_rec, whether it exceeds the noise floor, and the threshold strain of its\n"
               "group (start checkpoint, frequency, direction, duration). A vibrated run with null.jitter (a\n"
-              "twin) is timed against the null member of the same jitter and seed, and grouped by its seed.\n"
+              "twin) is timed against the null member of the same jitter and seed, and grouped by both.\n"
               "With --reference alone (a shear series): prints its slip events and their regularity.");
   SlipSettings slip;
   SlipMatchSettings match;

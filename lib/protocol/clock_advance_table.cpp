@@ -150,7 +150,9 @@ ClockAdvanceResult clock_advance(const std::vector<RunOutcome>& references, cons
     char at[32];
     std::snprintf(at, sizeof at, " at %.3g", r.stick_fraction);
     if (std::isfinite(r.stick_fraction)) g << at;
-    if (twin) g << " twin " << o->record.null_seed;
+    // The twin's realization is its jitter and seed: twins of one seed and two jitters are
+    // different starts, each with its own threshold.
+    if (twin) g << " twin " << o->record.null_seed << " (jitter " << format_double(o->record.null_jitter) << ")";
     r.group = g.str();
     by_group[r.group].push_back({o->record.strain, r.significance == Significance::advance});
     result.rows.push_back(r);
@@ -181,7 +183,7 @@ Table clock_advance_table(const ClockAdvanceResult& result, const SlipMatchSetti
          "); threshold_strain: smallest strain of the group from which on every run is a significant advance; "
          "transition_below: the largest strain under it that is not");
   t.note("a vibrated twin (a start jittered as a null member is) is timed against that null member, "
-         "twin_reference, and grouped by its null.seed");
+         "twin_reference, and grouped by its null.seed and null.jitter (twin_seed, twin_jitter; 0 for other runs)");
 
   const auto& rows = result.rows;
   const auto threshold = [&](const ClockAdvanceRow& r) -> const ThresholdStrain& { return result.thresholds.at(r.group); };
@@ -217,6 +219,14 @@ Table clock_advance_table(const ClockAdvanceResult& result, const SlipMatchSetti
         }));
   t.add_text("group", column_of(rows, [](const ClockAdvanceRow& r) { return r.group; }));
   t.add_text("twin_reference", column_of(rows, [](const ClockAdvanceRow& r) { return r.twin_reference; }));
+  // A twin's realization as numbers, so that a reader need not parse the group.
+  const auto twin_only = [](const ClockAdvanceRow& r, double value) { return r.twin_reference.empty() ? 0.0 : value; };
+  t.add("twin_seed", "1", column_of(rows, [&](const ClockAdvanceRow& r) {
+          return twin_only(r, static_cast<double>(r.run.record.null_seed));
+        }));
+  t.add("twin_jitter", length, column_of(rows, [&](const ClockAdvanceRow& r) {
+          return twin_only(r, r.run.record.null_jitter);
+        }));
   return t;
 }
 

@@ -20,6 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
+import numpy  # noqa: E402
 
 MARKERS = "o^sDvP*X"
 
@@ -96,8 +97,16 @@ def main():
             floors[r["event"]] = num(r["noise_floor"])
             points.append((name, r["strain"], r["clock_advance"], r["delay_at_least"], r["significant"],
                            r["threshold_strain"]))
-    floor = max(floors.values())
+    # Each event has its own null ensemble and floor: the band is the lowest, and an event whose
+    # floor lies above it gets dotted lines of its own (one band would hide its neighbours'
+    # significant runs, or show the noisy event's runs as significant).
+    floor = min(floors.values())
     ax.axhspan(-floor, floor, color="0.85", zorder=0, label=f"noise floor (±{floor:.2g})")
+    for k, (event, f) in enumerate(sorted(floors.items())):
+        if f > floor * (1 + 1e-9):
+            style = {"color": "0.35", "linestyle": (0, (1, 2 + k)), "linewidth": 1.0}
+            ax.axhline(f, label=f"{event} noise floor (±{f:.2g})", **style)
+            ax.axhline(-f, **style)
     ax.axhline(0, color="0.5", linewidth=0.8)
     ax.set_xscale("log")
     ax.set_xlabel("vibration strain ε = A / λ")
@@ -122,8 +131,15 @@ def main():
         inset.set_xlabel("frequency (Hz)", fontsize=9)
         inset.set_ylabel("threshold strain ε (10⁻⁶)", fontsize=9)
         inset.tick_params(labelsize=7)
-        top = inset.secondary_xaxis("top", functions=(lambda f: pts[0][2] * pts[0][0] / f if pts else f,
-                                                      lambda r: pts[0][2] * pts[0][0] / r if pts else r))
+        # λ/d = c / f both ways; matplotlib also passes 0 and the far ends of the axis, where the
+        # quotient is infinite: that is the right value there, not a warning.
+        product = pts[0][2] * pts[0][0] if pts else 1.0
+
+        def reciprocal(v):
+            with numpy.errstate(divide="ignore"):
+                return product / numpy.asarray(v, dtype=float)
+
+        top = inset.secondary_xaxis("top", functions=(reciprocal, reciprocal))
         top.set_xlabel("λ / mean grain diameter", fontsize=9)
         top.set_xticks([10, 5, 3, 2, 1.5, 1.25])  # λ/d falls as 1/f: spread the labels over the high frequencies
         top.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))

@@ -58,7 +58,7 @@ help:
 	@echo "make figS-vibration  one event vibrated along X, Y, Z and for 0.05, 0.1, 0.2 t0"
 	@echo "make figS-directions  X, Y and Z vibration for each event of fig3a (1000 Hz, 0.1 t0)"
 	@echo "make figS-stick-fraction  event2 vibrated from 0.8 and 0.9 of its stick phase"
-	@echo "make prepare-paper  the same from the paper preset (8,590 spheres) into runs/paper/ (about 47 min on one core)"
+	@echo "make prepare-paper  the same from the paper preset (8,590 spheres) into runs/paper/ (about 47 min on one core; SHEAR_THREADS=2: 37 min)"
 	@echo "make prepare-events  stick-phase checkpoints of the prepared state: data/prepared/events (LAUNCH='srun -n1 -c1' for Slurm)"
 	@echo "make bench      throughput vs LAMMPS and LIGGGHTS (installs them), 1 and 2 threads"
 	@echo "make check-paraview  open a tiny state and its force network in ParaView (headless); not in make test (installs paraview)"

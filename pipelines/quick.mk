@@ -5,7 +5,10 @@ PREP_RUN   := runs/prepare
 DEMO_RUN   := runs/demo
 DEMO_TIME  ?= 13
 # Every shear stage keeps a rolling restart and resumes from it when rerun after an interruption.
-SHEAR      := bin/shear --resume true --output.checkpoint_every 0.25
+# The preparation runs are serial: SHEAR_THREADS=2 gives each a team of two threads (the same
+# bits for any thread count); by default a job has one thread, as `make -j` expects.
+SHEAR_THREADS ?=
+SHEAR      := bin/shear --resume true --output.checkpoint_every 0.25 $(if $(SHEAR_THREADS),--run.threads $(SHEAR_THREADS))
 
 .PHONY: prepare demo
 # Compact (pack), run in fast (V = 0.4 to 22 % strain; CALIBRATION-NOTES.md found a run-in

@@ -30,18 +30,20 @@ $(FIG2_RUN)/a%-contacts.csv: $(FIG2_RUN)/a%.h5 | bin/analyze-contacts
 	  $(LAUNCH) bin/analyze-contacts -q --in $(EVENT_DIR)/$(FIG2_EVENT).h5 $$frames --out $@
 
 # G at one frame: $(FIG2_RUN)/aA-G/NNNNN.csv. A frame the run did not write (it stopped at its
-# slip) has none; nor has one on which the probe refuses its result (an unphysical K or G:
-# the layer was slipping through the relaxation), which is recorded, so that the figure
-# shows every G the probe stands by. Any other failure of the probe stops make.
+# slip) has none; nor has one on which the probe refuses its result (exit status 3: an
+# unphysical K or G, a layer slipping through the relaxation), which is recorded, so that the
+# figure shows every G the probe stands by. Any other failure of the probe stops make.
 define fig2_probe_rule
 $(FIG2_RUN)/$(1)-G/$(2).csv: $(FIG2_RUN)/$(1).h5 | bin/probe-modulus
 	@mkdir -p $$(@D)
 	f=$(if $(filter 0,$(2)),$(EVENT_DIR)/$(FIG2_EVENT).h5,$(FIG2_RUN)/$(1)-end.frame$$$$(printf %05d $(2)).h5); \
 	if [ ! -e $$$$f ]; then echo "# no frame $(2): the run stopped at its slip before it" > $$@; \
-	elif $$(LAUNCH) bin/probe-modulus -q --in $$$$f --out $$(@D)/$(2).h5 --csv $$@ 2> $$@.err; then cat $$@.err >&2; rm -f $$@.err; \
-	elif grep -q 'unphysical probe result' $$@.err; then \
-	  { echo "# frame $(2): the probe refused its result:"; sed 's/^/# /' $$@.err; } > $$@.part && mv $$@.part $$@ && rm -f $$@.err; \
-	else cat $$@.err >&2; rm -f $$@.err; exit 1; fi
+	else status=0; $$(LAUNCH) bin/probe-modulus -q --in $$$$f --out $$(@D)/$(2).h5 --csv $$@ 2> $$@.err || status=$$$$?; \
+	  cat $$@.err >&2; \
+	  if [ $$$$status = 3 ]; then \
+	    { echo "# frame $(2): the probe refused its result:"; sed 's/^/# /' $$@.err; } > $$@.part && mv $$@.part $$@ || \
+	      { rm -f $$@.err $$@.part; exit 1; }; fi; \
+	  rm -f $$@.err; [ $$$$status = 0 ] || [ $$$$status = 3 ]; fi
 endef
 $(foreach c,$(FIG2_CASES),$(foreach k,$(FIG2_PROBES),$(eval $(call fig2_probe_rule,$(c),$(k)))))
 

@@ -128,7 +128,7 @@ TEST(ModulusProbe, UnphysicalResultsAreErrorsAndBoundsWarn) {
   auto fails = [&](auto change) {
     ModulusProbeResult r = good;
     change(r);
-    EXPECT_THROW(judge_probe_result(r, s), Error);
+    EXPECT_THROW(judge_probe_result(r, s), RefusedResult);
   };
   fails([](ModulusProbeResult& r) { r.bulk_modulus = -94e9 / 6666.67; });  // defect 13's K
   fails([](ModulusProbeResult& r) { r.cycle.shear_modulus = -1.0; });

@@ -53,8 +53,10 @@ int main(int argc, char** argv) {
         throw;
       } catch (const Interrupted&) {
         throw;  // the user's signal, not the state's fault
+      } catch (const RefusedResult& e) {
+        throw RefusedResult(in + ": " + e.what());  // the result belongs to this state: name it
       } catch (const Error& e) {
-        throw Error(in + ": " + e.what());  // the result belongs to this state: name it
+        throw Error(in + ": " + e.what());
       }
     }();
     for (const std::string& w : r.warnings) std::fprintf(stderr, "probe-modulus: warning: %s: %s\n", in.c_str(), w.c_str());

@@ -287,6 +287,10 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
     if (rethrow_) throw;
     std::cerr << tool_ << ": error: " << one_line(e.what()) << " (see " << tool_ << " --help)\n";
     return 2;
+  } catch (const RefusedResult& e) {
+    if (rethrow_) throw;
+    std::cerr << tool_ << ": error: " << one_line(e.what()) << "\n";
+    return 3;
   } catch (const std::bad_alloc&) {
     if (rethrow_) throw;
     std::cerr << tool_ << ": error: out of memory\n";

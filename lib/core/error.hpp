@@ -1,4 +1,5 @@
-// Error kinds every tool maps to an exit status: usage errors exit 2, everything else 1.
+// Error kinds every tool maps to an exit status: usage errors exit 2, refused results 3,
+// everything else 1.
 #pragma once
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,13 @@ struct Error : std::runtime_error {
 
 // A bad command line or configuration value (exit status 2).
 struct UsageError : Error {
+  using Error::Error;
+};
+
+// A measurement the tool made but does not stand by: an unphysical value, a layer that did not
+// relax, a response that is not linear (exit status 3, so that a pipeline can tell a refused
+// result from a failure, and record it).
+struct RefusedResult : Error {
   using Error::Error;
 };
 

@@ -312,7 +312,7 @@ void judge_probe_result(ModulusProbeResult& r, const ModulusProbeSettings& s) {
   auto positive = [&](double v, const char* what, const char* why) {
     if (std::isfinite(v) && v > 0) return;
     std::snprintf(msg, sizeof msg, "unphysical probe result: %s = %.4g (must be positive and finite)%s", what, v, why);
-    throw Error(msg);
+    throw RefusedResult(msg);
   };
   positive(r.strain, "measured volumetric strain", "; the compressive step did not compress the layer");
   positive(r.bulk_modulus, "bulk modulus K", hint);
@@ -326,14 +326,14 @@ void judge_probe_result(ModulusProbeResult& r, const ModulusProbeSettings& s) {
                   "not relaxed: mean contact forces changed by %.3g %% (fn) and %.3g %% (ft) over %ld relaxation "
                   "steps, above probe.relax_limit %.3g %%",
                   100 * r.relax_fn_change, 100 * r.relax_ft_change, s.relax_steps, 100 * s.relax_limit);
-    throw Error(msg);
+    throw RefusedResult(msg);
   }
   if (std::abs(r.linearity_difference) > s.linearity_limit) {
     std::snprintf(msg, sizeof msg,
                   "not linear: G at strain amplitude %.3g differs from G at %.3g by %.3g %%, above "
                   "probe.linearity_limit %.3g %%",
                   r.check_cycle.amplitude, r.cycle.amplitude, 100 * r.linearity_difference, 100 * s.linearity_limit);
-    throw Error(msg);
+    throw RefusedResult(msg);
   }
   if (relax > s.relax_tolerance) {
     std::snprintf(msg, sizeof msg,

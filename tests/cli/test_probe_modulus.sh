@@ -4,7 +4,7 @@
 # provenance, the CSV says the same in SI; the input is never changed; settings that leave
 # nothing to average are refused (issue 11 defect 14: relax_steps 1, 2, 10; defect 13:
 # relax_steps 100 and ramp_time 1e-300), an unphysical result (here: "not relaxed" against an
-# impossible limit) exits 1 with one line naming the file, and a bound above its tolerance
+# impossible limit) exits 3, a refused result, with one line naming the file, and a bound above its tolerance
 # warns. No failed run leaves a file.
 set -euo pipefail
 scenes="$EXAMPLES/../data/scenes"
@@ -35,7 +35,7 @@ for n in 1 2 10 100; do
 done
 expect_refusal 2 'ramp_time.*steps' "ramp_time 1e-300" "${short[@]}" --probe.ramp_time 1e-300 --out r.h5
 expect_refusal 2 'cycle_time.*steps' "cycle_time of 2 steps" --probe.relax_steps 1000 --probe.cycle_time 3e-5 --out r.h5
-expect_refusal 1 'tiny\.h5.*not relaxed' "an impossible relaxation limit" "${short[@]}" \
+expect_refusal 3 'tiny\.h5.*not relaxed' "an impossible relaxation limit" "${short[@]}" \
   --probe.relax_tolerance 1e-12 --probe.relax_limit 1e-12 --out r.h5 --csv r.csv
 expect_refusal 2 'input' "--out naming the input" "${short[@]}" --out ./tiny.h5
 expect_refusal 2 'same file' "--csv equal to --out" "${short[@]}" --out r.h5 --csv r.h5

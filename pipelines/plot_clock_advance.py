@@ -40,7 +40,12 @@ def num(text):
     return float(text) if text not in ("", None) else math.nan
 
 
-def curve_key(figure, r):
+def is_twin(r):
+    """A vibrated twin: a jittered start timed against its own null member (clock-advance's twin_jitter)."""
+    return num(r.get("twin_jitter", "")) > 0
+
+
+def curve_key(figure, r, with_twin=True):
     if figure == "fig3a":
         return r["event"]
     if figure == "fig3b":
@@ -48,7 +53,7 @@ def curve_key(figure, r):
     if figure == "figS-stick-fraction":
         # A twin is its seed and jitter (clock-advance's twin_seed, twin_jitter; 0 for other runs).
         at = f"from {float(r['vibration_stick_fraction']):.2f} of the stick phase"
-        if num(r.get("twin_jitter", "")) > 0:
+        if with_twin and is_twin(r):
             return at + f", twin {int(num(r['twin_seed']))} (jitter {num(r['twin_jitter']):g})"
         return at
     if figure == "figS-directions":
@@ -79,9 +84,8 @@ def main():
         # A vibrated twin (a jittered start, timed against its own null member) is drawn thin,
         # in its start's colour; the legend names the twins of a start once.
         style = {"marker": marker, "linestyle": "-", "label": name}
-        twin = ", twin " in name
-        if twin:
-            start = name.split(", twin ")[0]
+        if is_twin(rs[0]):
+            start = curve_key(figure, rs[0], with_twin=False)
             style = {"marker": ".", "linestyle": "--", "linewidth": 0.8, "alpha": 0.7,
                      "color": start_colours.setdefault(start, f"C{len(start_colours)}"),
                      "label": f"{start}: jittered twins" if start not in labelled_twins else None}

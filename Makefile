@@ -34,6 +34,7 @@ include mk/viz.mk
 include mk/fuzz.mk
 include mk/accuracy.mk
 include mk/slurm.mk
+include mk/crosscheck.mk
 
 .PHONY: all test help clean deps bench stress bench-regularity
 bench: all

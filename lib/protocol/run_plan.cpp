@@ -10,6 +10,7 @@
 
 #include "cli/signals.hpp"
 #include "core/error.hpp"
+#include "io/provenance.hpp"
 #include "io/xdmf.hpp"
 #include "protocol/shear_protocol.hpp"
 
@@ -61,7 +62,26 @@ std::string output_stem(const std::string& out_path) {
 
 std::string restart_path(const std::string& out_path) { return output_stem(out_path) + ".restart.h5"; }
 
-std::optional<RunRecord> matching_restart(const std::string& path, const RunPlan& plan) {
+namespace {
+
+// Whether the run that wrote the restart `path` finished: its output is in place and was
+// written by the same command from the same input.
+bool run_finished(const std::string& path, const std::string& out_path) {
+  if (!std::filesystem::exists(out_path)) return false;
+  try {
+    const Provenance restart = Provenance::read(h5::File::open_read(path));
+    const Provenance out = Provenance::read(h5::File::open_read(out_path));
+    const auto parent = [](const Provenance& p) { return p.parents.empty() ? std::string() : p.parents.front().sha256; };
+    return restart.command_line == out.command_line && restart.config_ini == out.config_ini &&
+           parent(restart) == parent(out);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+std::optional<RunRecord> matching_restart(const std::string& path, const std::string& out_path, const RunPlan& plan) {
   if (!std::filesystem::exists(path)) return std::nullopt;
   RunRecord stored;
   try {
@@ -72,16 +92,18 @@ std::optional<RunRecord> matching_restart(const std::string& path, const RunPlan
     std::fprintf(stderr, "not resuming from %s: %s\n", path.c_str(), e.what());
     return std::nullopt;
   }
-  if (stored.plan.input_sha256 != plan.input_sha256 || stored.plan.duration != plan.duration) {
-    std::fprintf(stderr, "not resuming from %s: it continues another input or duration\n", path.c_str());
-    return std::nullopt;
-  }
-  if (stored.plan.configuration != plan.configuration) {
-    std::fprintf(stderr, "not resuming from %s: it was written with other settings (%s)\n", path.c_str(),
-                 first_difference(stored.plan.configuration, plan.configuration).c_str());
-    return std::nullopt;
-  }
-  return stored;
+  std::string other;
+  if (stored.plan.input_sha256 != plan.input_sha256 || stored.plan.duration != plan.duration)
+    other = "it continues another input or duration";
+  else if (stored.plan.configuration != plan.configuration)
+    other = "it was written with other settings (" + first_difference(stored.plan.configuration, plan.configuration) +
+            ")";
+  if (other.empty()) return stored;
+  if (!run_finished(path, out_path))
+    throw UsageError(path + " holds the unfinished run of another command: " + other +
+                     "; continue it with that command, or remove it to start this one");
+  std::fprintf(stderr, "not resuming from %s: %s (that run finished)\n", path.c_str(), other.c_str());
+  return std::nullopt;
 }
 
 void require_restarts_for_resume(bool resume, const ShearOutputSettings& out) {

@@ -40,10 +40,12 @@ struct RunRecord : CheckpointPart {
 std::string output_stem(const std::string& out_path);
 // The rolling restart of a run writing out_path.
 std::string restart_path(const std::string& out_path);
-// The record stored in a restart file if it continues `plan` (same input file, duration and
-// effective configuration), else nothing; a restart of another run is reported on stderr and
-// left alone.
-std::optional<RunRecord> matching_restart(const std::string& path, const RunPlan& plan);
+// The record stored in the restart file `path` of a run writing `out_path` if it continues
+// `plan` (same input file, duration and effective configuration), else nothing: a damaged
+// restart, or one whose run finished (its out_path, written by the same command, is in
+// place), is reported on stderr and will be replaced. The unfinished restart of another
+// command is progress that replacing it would lose: a UsageError naming it.
+std::optional<RunRecord> matching_restart(const std::string& path, const std::string& out_path, const RunPlan& plan);
 
 // The steps at which a run writes its further checkpoints, counted from the start of the run
 // (not of this process), so that a resumed run writes them at the same steps and under the

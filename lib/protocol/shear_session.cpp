@@ -68,7 +68,7 @@ RunStart start_run(State state, const SimConfig& config, const std::string& in, 
   r.state_file = in;
   const std::string restart = restart_path(out);
   if (!resume) return r;
-  if (std::optional<RunRecord> stored = matching_restart(restart, r.plan)) {
+  if (std::optional<RunRecord> stored = matching_restart(restart, out, r.plan)) {
     LoadedCheckpoint at = read_checkpoint(restart);
     r.sim = std::make_unique<Simulation>(simulation_of(std::move(at.state), config, restart));
     r.plan = stored->plan;

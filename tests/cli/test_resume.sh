@@ -32,18 +32,33 @@ for sig in KILL INT; do
   echo "$dir ($sig): resumed at $(sed -n 's/resuming from run.restart.h5 at //p' $dir/log), end state and series identical"
 done
 
-# A restart of a different run (duration 0.2) next to this run's output is left alone.
+# The restart of a different run (duration 0.2) that finished, its output in place, is not
+# continued: it is replaced.
 (cd other && "$BIN/shear" -q --in ../start.h5 --out run.h5 --duration 0.2 --output.checkpoint_every 0.05 >/dev/null)
-rm other/run.h5
 run other > other/log 2>&1
-grep -q "not resuming from run.restart.h5: it continues another input or duration" other/log
+grep -q "not resuming from run.restart.h5: it continues another input or duration (that run finished)" other/log
 ! grep -q "resuming from run.restart.h5 at" other/log
 cmp straight/run.h5 other/run.h5
-echo "a restart of another run was not used"
+echo "the restart of another run that finished was not used"
+
+# The restart of a different run that did not finish (its output is not there) is progress:
+# the command is refused (usage error) and the restart left as it was.
+(cd other && "$BIN/shear" -q --in ../start.h5 --out cut.h5 --duration 0.2 --output.checkpoint_every 0.05 >/dev/null \
+   && rm cut.h5)
+before=$(sha256sum < other/cut.restart.h5)
+status=0
+(cd other && "$BIN/shear" -q --in ../start.h5 --out cut.h5 --duration 0.3 --output.checkpoint_every 0.05 \
+   --resume true > cut-log 2>&1) || status=$?
+[ $status = 2 ] || { echo "an unfinished restart of another run: exit $status, expected 2"; cat other/cut-log; exit 1; }
+grep -q "cut.restart.h5 holds the unfinished run of another command: it continues another input or duration" other/cut-log \
+  || { cat other/cut-log; exit 1; }
+[ "$(sha256sum < other/cut.restart.h5)" = "$before" ] || { echo "the unfinished restart was changed"; exit 1; }
+[ ! -e other/cut.h5 ] || { echo "the refused run wrote its output"; exit 1; }
+echo "the unfinished restart of another run was kept and the command refused"
 
 # A restart written with other physics (another drive velocity) is not continued either.
 (cd other && "$BIN/shear" -q --in ../start.h5 --out fast.h5 --duration 0.2 --output.checkpoint_every 0.05 \
-   --drive.velocity 0.8 >/dev/null && rm fast.h5)
+   --drive.velocity 0.8 >/dev/null)
 (cd other && "$BIN/shear" -q --in ../start.h5 --out fast.h5 --duration 0.2 --output.checkpoint_every 0.05 \
    --resume true > settings-log 2>&1)
 grep -q "not resuming from fast.restart.h5: it was written with other settings" other/settings-log \

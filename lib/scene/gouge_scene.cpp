@@ -1,6 +1,9 @@
 #include "scene/gouge_scene.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "core/error.hpp"
@@ -91,6 +94,36 @@ struct BlockBuilder {
   }
 };
 
+// The machine's physical memory in bytes (0 if unknown).
+double physical_memory() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+// Refuses, before anything is allocated, a scene that cannot fit in this machine's memory:
+// the spheres are counted in floating point (lattice cells of huge boxes overflow an int),
+// at the least the engine needs per sphere (about 600 bytes measured while packing the paper
+// preset; more once contacts form), so a scene refused here could never have run.
+void check_scene_size(const GougeSceneSettings& s, double nx, double nz) {
+  constexpr double kBytesPerSphere = 600.0;
+  const double blocks = 2.0 * s.block_layers * nx * nz, bumps = 2.0 * s.bump_fraction * nx * nz;
+  const double spheres = blocks + bumps + static_cast<double>(s.gouge_particles);
+  const double memory = physical_memory();
+  const bool too_many = spheres > 2e9;  // beyond 32-bit particle rows
+  if (!too_many && (memory == 0.0 || spheres * kBytesPerSphere <= memory)) return;
+  const auto rough = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", v);
+    return std::string(text);
+  };
+  throw UsageError("scene.lx = " + format_double(s.lx) + ", scene.lz = " + format_double(s.lz) + ", scene.block_radius = " +
+                   format_double(s.block_radius) + " and scene.gouge_particles = " +
+                   std::to_string(s.gouge_particles) + " make about " + rough(spheres) + " spheres (block lattices " +
+                   rough(blocks) + "), which need at least " + rough(spheres * kBytesPerSphere / 1e9) +
+                   " GB; this machine has " + rough(memory / 1e9) + " GB" +
+                   (too_many ? " and a scene holds at most 2e9 spheres" : ""));
+}
+
 }  // namespace
 
 BuiltScene build_gouge_scene(const GougeSceneSettings& s, std::uint64_t seed) {
@@ -98,11 +131,12 @@ BuiltScene build_gouge_scene(const GougeSceneSettings& s, std::uint64_t seed) {
   const double spacing = 2.0 * s.block_radius;
   if (2.0 * s.radius_min < spacing * (std::sqrt(2.0) - 1.0))
     throw UsageError("gouge spheres smaller than the block hollows would fall through the blocks");
+  const double cells_x = std::max(1.0, std::round(s.lx / spacing)), cells_z = std::max(1.0, std::round(s.lz / spacing));
+  check_scene_size(s, cells_x, cells_z);
   std::mt19937_64 rng(seed);
   BuiltScene out;
   State& st = out.state;
-  const int nx = std::max(1, static_cast<int>(std::lround(s.lx / spacing)));
-  const int nz = std::max(1, static_cast<int>(std::lround(s.lz / spacing)));
+  const int nx = static_cast<int>(cells_x), nz = static_cast<int>(cells_z);
   st.box.periodic = {true, false, true};
   st.box.edges = Vec3(nx * spacing, 1.0, nz * spacing);  // height fixed below
 

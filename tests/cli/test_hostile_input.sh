@@ -114,6 +114,26 @@ rm series.h5 mu_time_swapped.h5 time_backwards.h5 ke_nan.h5 mu_nan.h5
 # --resume true without the rolling restart it continues was a silent no-op.
 expect resume-without-restarts 2 'resume true.*output\.checkpoint_every' "$BIN/shear" -q --in sheared.h5 --out out.h5 --duration 0.01 --resume true
 expect resume-without-restarts-free 2 'resume true.*output\.checkpoint_every' "${shear[@]}" --resume true
+# pack built any scene it was asked for: a box of 1e9 x 5 took 23 GB before the kernel killed
+# it. A scene that cannot fit in memory is refused before anything is allocated (the 2 GB
+# address-space limit makes a regression fail here instead of exhausting the machine).
+cp "$data/scenes/tiny.ini" tiny.ini
+limited=(bash -c 'ulimit -v 2000000 && exec "$@"' limited)
+for big in "--scene.lx 1e9" "--scene.lx 3000 --scene.lz 3000" "--scene.block_radius 1e-5" \
+           "--scene.gouge_particles 100000000"; do
+  # shellcheck disable=SC2086
+  expect "pack-too-big-${big// /}" 2 'make about .* spheres .* need at least .* GB; this machine has' \
+    "${limited[@]}" "$BIN/pack" -q --config tiny.ini --out out.h5 $big
+done
+# ... and what every later tool would refuse in the stored configuration, or the box's edge.
+expect pack-mu-rule 2 'contact\.mu_dynamic = 0\.5 must not exceed contact\.mu_static = 0\.3' "$BIN/pack" -q \
+  --config tiny.ini --out out.h5 --contact.mu_static 0.3 --contact.mu_dynamic 0.5
+expect pack-damping-group 2 "damping\.groups names group 'nosuch', which the gouge scene does not have" "$BIN/pack" -q \
+  --config tiny.ini --out out.h5 --damping.groups nosuch
+expect pack-short-edge 2 'scene\.lz = 2\.3 gives a periodic box edge of 2 .*contact cutoff' "$BIN/pack" -q \
+  --config tiny.ini --out out.h5 --scene.lz 2.3
+rm tiny.ini
+
 # The good scene still runs through the same harness' commands.
 "${shear[@]}" >/dev/null 2>good.stderr || fail "the good scene fails: $(cat good.stderr)"
 

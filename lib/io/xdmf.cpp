@@ -24,15 +24,34 @@ std::string item(const std::string& file, const std::string& dataset, const std:
   return x.str();
 }
 
+// The file's name as XML character data: a legal file name such as "a&b<c.h5" would
+// otherwise break the sidecar for every reader.
+std::string xml_text(const std::string& raw) {
+  std::string out;
+  for (const char c : raw) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 std::string base_name(const std::string& path) {
   const auto slash = path.rfind('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
+  return xml_text(slash == std::string::npos ? path : path.substr(slash + 1));
 }
 
 struct GridWriter {
   std::ostringstream x;
-  GridWriter(const std::string& file, const char* grid, double time) {
-    x << "<?xml version=\"1.0\" ?>\n<!-- sidecar of " << file << ": open this file in ParaView -->\n"
+  // The comment does not name the file: "--" is not allowed inside an XML comment, and a
+  // file name may hold it (run--1.h5).
+  GridWriter(const char* grid, double time) {
+    x << "<?xml version=\"1.0\" ?>\n<!-- sidecar of the HDF5 file its DataItems name: open this file in ParaView -->\n"
       << "<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"" << grid << "\" GridType=\"Uniform\">\n"
       << "   <Time Value=\"" << format_double(time) << "\"/>\n";
   }
@@ -56,7 +75,7 @@ std::string xdmf_sidecar_text(const std::string& h5_path, const State& state) {
   // points through a HyperSlab item, and make no cells of a Polyvertex without explicit
   // connectivity, hence the plain references and the inline 0..N-1 list.
   const std::string frame = "1 " + std::to_string(n) + " 3";
-  GridWriter g(file, "particles", state.time);
+  GridWriter g("particles", state.time);
   g.x << "   <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n"
       << "      <DataItem Dimensions=\"" << n << "\" NumberType=\"Int\" Precision=\"8\" Format=\"XML\">";
   for (std::size_t k = 0; k < n; ++k) g.x << (k % 20 ? " " : "\n        ") << k;
@@ -77,7 +96,7 @@ std::string xdmf_sidecar_text(const std::string& h5_path, const State& state) {
 std::string network_xdmf_text(const std::string& h5_path, std::size_t contacts, double time) {
   const std::string file = base_name(h5_path);
   const std::string c = std::to_string(contacts);
-  GridWriter g(file, "contact_network", time);
+  GridWriter g("contact_network", time);
   g.x << "   <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << c << "\" NodesPerElement=\"2\">\n      "
       << item(file, "/contact_network/segments", c + " 2", "Int", 8) << "\n   </Topology>\n"
       << "   <Geometry GeometryType=\"XYZ\">\n      "

@@ -163,3 +163,19 @@ if failures:
     sys.exit(1)
 print("layout as documented")
 EOF
+
+# The XDMF sidecars are well-formed XML whatever legal name the file has: a "--" in a comment
+# and an unescaped "&" or "<" in a DataItem made ParaView read no points.
+odd='run--1&b<c'
+"$BIN/shear" -q --in "$EXAMPLES/../data/prepared/quick-sheared.h5" --out "$odd.h5" --steps 2 >/dev/null
+"$BIN/analyze-contacts" -q --in "$odd.h5" --network "$odd-net.h5" >/dev/null
+"$PYTHON" - "$odd" <<'PY'
+import sys
+import xml.etree.ElementTree as ET
+
+stem = sys.argv[1]
+for sidecar, h5 in ((stem + ".xdmf", stem + ".h5"), (stem + "-net.xdmf", stem + "-net.h5")):
+    items = [e.text.strip() for e in ET.parse(sidecar).iter("DataItem") if e.get("Format") == "HDF"]
+    assert items and all(t.startswith(h5 + ":/") for t in items), f"{sidecar}: DataItems do not name {h5}: {items[:2]}"
+print("sidecars of an odd file name are XML naming the file")
+PY

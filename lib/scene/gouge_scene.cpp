@@ -74,13 +74,33 @@ struct BlockBuilder {
             bond(a, lattice(k + 1, ix, iz));
         }
     // Roughness: spheres resting in the face hollows, touching their four lattice neighbours.
+    // A bump larger than the lattice spheres can reach into the next hollow's bump: it is left
+    // out there (its draws are still made, so scenes without such overlaps are unchanged).
     double reach = face_y + toward_gouge * s.block_radius;
+    const double half = 0.5 * spacing;
+    const auto height = [&](double r) {
+      return std::sqrt((s.block_radius + r) * (s.block_radius + r) - 2.0 * half * half);
+    };
+    std::vector<double> bump(static_cast<std::size_t>(nx) * nz, 0.0);  // radius per hollow, 0: none
+    const auto overlaps_neighbour = [&](int ix, int iz, double r) {
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int jx = (ix + dx + nx) % nx, jz = (iz + dz + nz) % nz;
+          const double other = bump[jx + static_cast<std::size_t>(nx) * jz];
+          if ((dx == 0 && dz == 0) || other == 0.0) continue;
+          const double dy = height(r) - height(other);
+          const double dist2 = (dx * dx + dz * dz) * spacing * spacing + dy * dy;
+          if (dist2 < (r + other) * (r + other)) return true;
+        }
+      return false;
+    };
     for (int iz = 0; iz < nz; ++iz)
       for (int ix = 0; ix < nx; ++ix) {
         if (uniform01(rng) >= s.bump_fraction) continue;
         const double r = s.radius_min + (s.radius_max - s.radius_min) * uniform01(rng);
-        const double half = 0.5 * spacing;
-        const double h = std::sqrt((s.block_radius + r) * (s.block_radius + r) - 2.0 * half * half);
+        if (overlaps_neighbour(ix, iz, r)) continue;
+        bump[ix + static_cast<std::size_t>(nx) * iz] = r;
+        const double h = height(r);
         const Vec3 x((ix + 1.0) * spacing, face_y + toward_gouge * h, (iz + 1.0) * spacing);
         Vec3 wrapped = x;
         Vec3i image = Vec3i::Zero();

@@ -68,7 +68,11 @@ expect pack-max-duration-huge 2 'pack\.max_duration of 1e\+300' "$BIN/pack" -q -
   --pack.max_duration 1e300
 expect pack-check-every-huge 2 'pack\.check_every of 1e\+300' "$BIN/pack" -q --config tiny.ini --out out.h5 \
   --pack.check_every 1e300
-rm tiny.ini
+# Gouge larger than the block spheres: roughness bumps in neighbouring hollows overlapped,
+# and pack stopped on its overlap guard at step 0 (radius_max 0.58 and up).
+"$BIN/pack" -q --config tiny.ini --out wide-radii.h5 --scene.radius_max 0.6 >/dev/null 2>wide.stderr \
+  || fail "pack with scene.radius_max 0.6: $(cat wide.stderr)"
+rm -f tiny.ini wide-radii.h5 wide-radii.xdmf wide.stderr
 # Checkpoint times outside the run used to be dropped without a word.
 expect checkpoint-time-outside 2 'output\.checkpoint_times: 5 is outside the run' "${shear[@]}" --output.checkpoint_times 5
 expect checkpoint-time-far-outside 2 'output\.checkpoint_times: 1e300 is outside the run' "${shear[@]}" \

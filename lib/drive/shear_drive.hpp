@@ -31,6 +31,11 @@ struct DriveSettings {
   void register_keys(ConfigSchema& schema);
 };
 
+// With drive.mode off and no servo a gouge scene runs freely, but its driven row is still
+// the drive's: it is held at rest (mode off stops it along X, no servo along Y) instead of
+// going on at the velocity the checkpoint stored. Returns how many rows were stopped.
+std::size_t hold_drive_group(State& state, const DriveSettings& settings);
+
 class ShearDrive : public Controller {
  public:
   enum class Mode { kinematic, spring, off };  // DriveSettings::mode

@@ -114,3 +114,29 @@ grep -q "resuming from run.restart.h5" interrupted/log || { echo "did not resume
 cmp straight/run.h5 interrupted/run.h5
 cmp straight/run-s.h5 interrupted/run-s.h5
 echo "free mode: resumed at $(sed -n 's/resuming from run.restart.h5 at //p' interrupted/log), end state and series identical"
+
+# A gouge scene with its drive off and no servo runs freely, but its driven row is held: it
+# used to go on at the velocity the checkpoint stored, shearing and lifting the block.
+"$BIN/shear" -q --in "$EXAMPLES/../data/prepared/quick-sheared.h5" --out held.h5 --duration 0.01 \
+  --drive.mode off --servo.enabled false >/dev/null
+"$PYTHON" - "$EXAMPLES/../data/prepared/quick-sheared.h5" <<'PY'
+import sys
+import h5py
+import numpy as np
+
+def driven_rows(path):
+    with h5py.File(path, "r") as f:
+        a = f["particles/all"]
+        value = lambda k: a[k]["value"][-1] if isinstance(a[k], h5py.Group) else a[k][()]
+        names = [n.decode() if isinstance(n, bytes) else str(n) for n in a["group"].attrs["names"]]
+        top = value("group") == names.index("driver_top")
+        order = np.argsort(value("id")[top])
+        return value("position")[top][order], value("velocity")[top][order]
+
+x0, v0 = driven_rows(sys.argv[1])
+x1, v1 = driven_rows("held.h5")
+assert np.abs(v0).max() > 0, "the prepared state's driven row should be moving"
+assert np.all(v1 == 0), f"the driven row still moves: {np.abs(v1).max()}"
+assert np.all(x1 == x0), f"the driven row moved by {np.abs(x1 - x0).max()}"
+print("free mode of a gouge scene with the drive off: the driven row is held at rest")
+PY

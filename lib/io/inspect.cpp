@@ -154,11 +154,28 @@ std::string columns_json(const std::vector<Column>& columns) {
   return o.str();
 }
 
+// The tools' text outputs (CSV tables headed by '#' lines, XDMF sidecars) are meant to be read
+// as they are: say so instead of "not an HDF5 file".
+void refuse_text_outputs(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return;  // open_read names the problem
+  char head[6] = {0};
+  const std::size_t n = std::fread(head, 1, sizeof head - 1, f);
+  std::fclose(f);
+  const std::string start(head, n);
+  if (start.rfind("<?xml", 0) == 0)
+    throw Error(path + ": an XDMF sidecar (text): inspect reads the HDF5 file its DataItems name");
+  if (start.rfind("#", 0) == 0)
+    throw Error(path + ": a CSV table (text): its '#' header lines give its source's hash and provenance, then the "
+                       "columns with their units; inspect reads the tools' HDF5 files");
+}
+
 }  // namespace
 
 FileReport inspect_file(const std::string& path, const std::map<std::string, std::string>& defaults) {
   FileReport r;
   r.path = path;
+  refuse_text_outputs(path);
   {
     const h5::File f = h5::File::open_read(path);
     const FileKind kind = file_kind(f);

@@ -99,4 +99,10 @@ status=0; "$BIN/inspect" 2>err.txt >/dev/null || status=$?
 [ "$status" = 2 ] || { echo "no file: status $status"; exit 1; }
 status=0; "$BIN/inspect" end.h5 series.h5 2>err.txt >/dev/null || status=$?
 [ "$status" = 2 ] || { echo "two files: status $status"; exit 1; }
+# The text outputs are named for what they are, not "not an HDF5 file".
+"$BIN/analyze-contacts" -q --in end.h5 --out stats.csv
+status=0; "$BIN/inspect" stats.csv 2>err.txt >/dev/null || status=$?
+[ "$status" = 1 ] && grep -q 'stats.csv: a CSV table (text)' err.txt || { echo "CSV: status $status: $(cat err.txt)"; exit 1; }
+status=0; "$BIN/inspect" end.xdmf 2>err.txt >/dev/null || status=$?
+[ "$status" = 1 ] && grep -q 'end.xdmf: an XDMF sidecar (text)' err.txt || { echo "XDMF: status $status: $(cat err.txt)"; exit 1; }
 echo "inspect checks passed"

@@ -62,7 +62,9 @@ BoundaryVibration::BoundaryVibration(const VibrationSettings& settings, const St
   const std::vector<Index>& rows = members_.rows(state.particles);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     if (!state.particles.is_kinematic(rows[k]))
-      throw Error("vibration group '" + settings.group + "' holds particles that are not kinematic");
+      throw UsageError("vibration.group = '" + settings.group +
+                       "' names a group with particles that are not kinematic: the vibration moves a kinematic row "
+                       "(the gouge scene's is substrate_base)");
     rest_[members_.slots()[k]] = unwrapped(state, rows[k]);
   }
 }

@@ -45,7 +45,9 @@ ShearDrive::ShearDrive(const DriveSettings& settings, const State& state)
     : settings_(settings), mode_(parse_mode(settings.mode)), members_(group_rows(state.particles, settings.group)) {
   for (Index i : members_.rows(state.particles))
     if (!state.particles.is_kinematic(i))
-      throw Error("drive group '" + settings.group + "' holds particles that are not kinematic");
+      throw UsageError("drive.group = '" + settings.group +
+                       "' names a group with particles that are not kinematic: the drive moves a kinematic row "
+                       "(the gouge scene's is driver_top)");
   area_ = state.box.edges[0] * state.box.edges[2];
   measure(state);
 }

@@ -65,6 +65,7 @@ help:
 	@echo "make check-paraview  open a tiny state and its force network in ParaView (headless); not in make test (installs paraview)"
 	@echo "make check-mdanalysis  open the same state with MDAnalysis' own H5MD reader (installs python3-mdanalysis)"
 	@echo "make bench-accuracy  run time against error for dt = 1/5..1/80 of the critical step (and neighbour skins); runs/accuracy/, docs/accuracy.md"
+	@echo "make bench-crosscheck  physics against LAMMPS (impacts, the dense shear scene) and ESyS-Particle (oblique impacts), about 5 min; docs/crosscheck.md (installs them)"
 	@echo "make bench-regularity  stick-slip regularity of the quick preset under parameter and scene variants (~1.5 h); runs/regularity/, docs/calibration.md"
 	@echo "make check-slurm  reduced fig3a on a private one-node Slurm cluster (srun) and without it; tables must match; not in make test (installs slurm-wlm, munge)"
 	@echo "make stress     stability stress test (dt, stiffness, overlaps, shock, tiny radii); table as in docs/stability.md"

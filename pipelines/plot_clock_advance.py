@@ -8,7 +8,8 @@ event shaded. fig3b: one curve per frequency, and an inset of the threshold stra
 frequency with the wavelength over the mean gouge grain diameter on its top axis.
 figS-vibration: one curve per direction and duration. Runs without a slip by their end are drawn
 as open symbols at their lower bound of delay. Writes OUT.png, OUT.pdf, and OUT-points.csv with
-the plotted numbers under the table's provenance lines.
+the plotted numbers under the table's provenance lines, all three renamed into place together,
+OUT.png (the make target) last (pipelines/atomic_outputs.py).
 """
 import csv
 import math
@@ -21,6 +22,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy  # noqa: E402
+
+from atomic_outputs import Outputs  # noqa: E402
 
 MARKERS = "o^sDvP*X"
 
@@ -150,19 +153,19 @@ def main():
         top.tick_params(labelsize=7)
     fig.tight_layout()
     stem = os.path.splitext(out)[0]
-    for path in (out, stem + ".pdf"):
-        part = f"{path}.part-{os.getpid()}{os.path.splitext(path)[1]}"
-        fig.savefig(part, dpi=150)
-        os.replace(part, path)
     csv_path = stem + "-points.csv"
-    with open(csv_path + ".part", "w") as f:
-        f.write("\n".join(header) + "\n" + f"# figure: {figure} from {table}\n")
-        f.write("# units: curve [label]; strain [1]; clock_advance [1 (of the recurrence interval T_rec)]; "
-                "delay_at_least [1 (of T_rec)]; significant [flag]; threshold_strain [1]\n")
-        f.write("curve,strain,clock_advance,delay_at_least,significant,threshold_strain\n")
-        for p in points:
-            f.write(",".join(str(v) for v in p) + "\n")
-    os.replace(csv_path + ".part", csv_path)
+    # OUT.png is the make target: written last (pipelines/atomic_outputs.py).
+    with Outputs(target=out) as outputs:
+        outputs.check(csv_path, stem + ".pdf", out)
+        with outputs.open(csv_path) as f:
+            f.write("\n".join(header) + "\n" + f"# figure: {figure} from {table}\n")
+            f.write("# units: curve [label]; strain [1]; clock_advance [1 (of the recurrence interval T_rec)]; "
+                    "delay_at_least [1 (of T_rec)]; significant [flag]; threshold_strain [1]\n")
+            f.write("curve,strain,clock_advance,delay_at_least,significant,threshold_strain\n")
+            for p in points:
+                f.write(",".join(str(v) for v in p) + "\n")
+        outputs.savefig(fig, stem + ".pdf", dpi=150)
+        outputs.savefig(fig, out, dpi=150)
 
 
 if __name__ == "__main__":

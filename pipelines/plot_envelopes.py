@@ -5,13 +5,14 @@ s = t' / D, for hann, tukey (taper 0.25) and flat, at F = 1000 Hz and D = 0.1 t0
 usage: plot_envelopes.py OUT.png
 """
 import math
-import os
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from atomic_outputs import Outputs  # noqa: E402
 
 
 def weight(kind, s, taper=0.25):
@@ -40,9 +41,8 @@ def main():
     axes[0].legend(fontsize=8, loc="upper right")
     axes[-1].set_xlabel("t - t_v (t0), F = 1000 Hz, D = 0.1 t0")
     fig.tight_layout()
-    part = f"{out}.part-{os.getpid()}.png"
-    fig.savefig(part, dpi=130)
-    os.replace(part, out)
+    with Outputs(target=out) as outputs:
+        outputs.savefig(fig, out, dpi=130)
 
 
 if __name__ == "__main__":

@@ -6,7 +6,9 @@ interval shaded; (d) total, (e) weak and (f) strong contacts of the gouge during
 usage: plot_fig2.py --run DIR --cases a0 a2e-6 ... --probes 0 5 10 ... --out FIGDIR
 
 Each panel is written as FIGDIR/fig2X.png, .pdf and .csv (the plotted numbers under comment
-lines naming every source file with its SHA-256 and the tool that wrote it).
+lines naming every source file with its SHA-256 and the tool that wrote it). All 18 files are
+written under temporary names and renamed into place together, fig2a.png (the make target)
+last; a failure leaves none of them changed (pipelines/atomic_outputs.py).
 """
 import argparse
 import csv
@@ -20,6 +22,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from atomic_outputs import Outputs  # noqa: E402
+
 
 def sha(path):
     return hashlib.sha256(open(path, "rb").read()).hexdigest()
@@ -29,12 +33,6 @@ def read_csv(path):
     with open(path) as f:
         lines = [l for l in f.read().splitlines() if l and not l.startswith("#")]
     return list(csv.DictReader(lines))
-
-
-def save_atomically(fig, path):
-    part = f"{path}.part-{os.getpid()}{os.path.splitext(path)[1]}"
-    fig.savefig(part, dpi=150)
-    os.replace(part, path)
 
 
 def main():
@@ -76,6 +74,13 @@ def main():
         runs[name] = run
     header = "".join(f"# source: {s} sha256 {sha(s)}\n" for s in sources)
     os.makedirs(a.out, exist_ok=True)
+    with Outputs(target=os.path.join(a.out, "fig2a.png")) as outputs:
+        outputs.check(*(os.path.join(a.out, f"fig2{letter}.{ext}") for letter in "abcdef" for ext in ("csv", "pdf", "png")))
+        draw(a, runs, header, outputs)
+
+
+def draw(a, runs, header, outputs):
+    """The six panels, each under the temporary names of `outputs`."""
     dur = next(iter(runs.values()))["duration"]
 
     def panel(letter, ylabel, unit, curves, xlim=None, title=""):
@@ -94,10 +99,10 @@ def main():
         ax.legend(fontsize=7)
         fig.tight_layout()
         stem = os.path.join(a.out, f"fig2{letter}")
-        save_atomically(fig, stem + ".png")
-        save_atomically(fig, stem + ".pdf")
+        outputs.savefig(fig, stem + ".png", dpi=150)
+        outputs.savefig(fig, stem + ".pdf", dpi=150)
         plt.close(fig)
-        with open(stem + ".csv.part", "w") as out:
+        with outputs.open(stem + ".csv") as out:
             out.write(header + f"# fig2{letter}: {ylabel} against t - t_v (t0); vibration 0..{dur} t0\n")
             out.write(f"# units: curve [label]; t_minus_tv_t0 [t0]; value [{unit}]; model units L0 = 150e-6 m, "
                       "t0 = 1 s, M0 = 1 kg\n")
@@ -105,7 +110,6 @@ def main():
             for name, (xs, ys) in curves.items():
                 for x, y in zip(xs, ys):
                     out.write(f"{name},{x:.6g},{y:.8g}\n")
-        os.replace(stem + ".csv.part", stem + ".csv")
 
     span = max(r["t"][-1] for r in runs.values())
     panel("a", "friction coefficient μ", "1", {n: (r["t"], r["mu"]) for n, r in runs.items()}, (-0.02, min(span, 0.6)))

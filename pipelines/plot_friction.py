@@ -4,12 +4,13 @@
 usage: plot_friction.py SERIES.h5 OUT.png [--title TEXT]
 
 Beside OUT.png it writes the plotted numbers: OUT.csv (time, mu, gouge kinetic energy) and
-OUT-events.csv (the slip events), each headed by comment lines naming the source file, its
-SHA-256 and the source's provenance.
+OUT-events.csv (the slip events; removed, if an earlier run left one, when the series has none),
+each headed by comment lines naming the source file, its SHA-256 and the source's provenance.
+All three are written under temporary names and renamed into place together, OUT.png (the make
+target) last; a failure leaves none of them changed (pipelines/atomic_outputs.py).
 """
 import argparse
 import hashlib
-import os
 import sys
 
 import h5py
@@ -17,6 +18,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from atomic_outputs import Outputs  # noqa: E402
 
 
 def provenance_header(path, f, figure):
@@ -39,18 +42,16 @@ def unit_of(dataset):
     return unit.decode() if isinstance(unit, bytes) else str(unit)
 
 
-def write_csv(path, header, columns, units, rows):
-    """Written to a temporary name and renamed, so a failed run leaves no half-written table.
-    A '# units:' line names the unit of every column."""
-    part = f"{path}.part-{os.getpid()}"
-    with open(part, "w") as out:
+def write_csv(outputs, path, header, columns, units, rows):
+    """Written under its temporary name (outputs.open); a '# units:' line names the unit of
+    every column."""
+    with outputs.open(path) as out:
         out.write(header)
         out.write("# units: " + "; ".join(f"{c} [{u}]" for c, u in zip(columns, units))
                   + "; model units L0 = 150e-6 m, t0 = 1 s, M0 = 1 kg\n")
         out.write(",".join(columns) + "\n")
         for row in rows:
             out.write(",".join(f"{v:.10g}" for v in row) + "\n")
-    os.replace(part, path)
 
 
 def main():
@@ -91,16 +92,20 @@ def main():
     ax_ke.set_xlabel(r"time [$t_0$]")
     fig.text(0.01, 0.01, f"source: {args.series}", fontsize=6, color="gray")
     fig.tight_layout()
-    fig.savefig(args.out, dpi=130)
 
     stem = args.out[:-4] if args.out.endswith(".png") else args.out
     header = provenance_header(args.series, f, args.out)
-    write_csv(stem + ".csv", header, ["time", "mu", "gouge_kinetic_energy"], units, zip(t, mu, ke))
-    if events is not None:
-        names = ["t_start", "t_end", "mu_start", "mu_end", "drop", "ke_peak", "recurrence", "large"]
-        cols = [events[n][...] for n in names]
-        event_units = ["flag (1 large slip, 0 microslip)" if n == "large" else unit_of(events[n]) for n in names]
-        write_csv(stem + "-events.csv", header, names, event_units, zip(*cols))
+    with Outputs(target=args.out) as out:
+        out.check(stem + ".csv", stem + "-events.csv", args.out)
+        write_csv(out, stem + ".csv", header, ["time", "mu", "gouge_kinetic_energy"], units, zip(t, mu, ke))
+        if events is not None:
+            names = ["t_start", "t_end", "mu_start", "mu_end", "drop", "ke_peak", "recurrence", "large"]
+            cols = [events[n][...] for n in names]
+            event_units = ["flag (1 large slip, 0 microslip)" if n == "large" else unit_of(events[n]) for n in names]
+            write_csv(out, stem + "-events.csv", header, names, event_units, zip(*cols))
+        else:
+            out.discard(stem + "-events.csv")
+        out.savefig(fig, args.out, dpi=130)
     print(f"wrote {args.out} ({len(t)} samples, {n_large} large slips)")
 
 

@@ -10,13 +10,14 @@ unknown" for each of ~1800 of them) and stores the rasterized spheres uncompress
 Here the picture is embedded as it is, losslessly compressed, through Debian's matplotlib.
 """
 import argparse
-import os
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.image as mpimg  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
+
+from atomic_outputs import Outputs  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("png")
@@ -31,7 +32,7 @@ figure = plt.figure(figsize=(width / args.dpi, height / args.dpi), dpi=args.dpi)
 # figimage places the pixels one to one on a figure of the same pixel size: no resampling.
 figure.figimage(image, xo=0, yo=0, origin="upper")
 # Written to a temporary name and renamed, so a failed run leaves no half-written file.
-part = f"{args.pdf}.part-{os.getpid()}"
-figure.savefig(part, format="pdf", dpi=args.dpi, metadata={"Title": args.title} if args.title else None)
-os.replace(part, args.pdf)
+with Outputs(target=args.pdf) as outputs:
+    figure.savefig(outputs.part(args.pdf), format="pdf", dpi=args.dpi,
+                   metadata={"Title": args.title} if args.title else None)
 print(f"wrote {args.pdf} ({width} x {height} px, {width / args.dpi:.2f} x {height / args.dpi:.2f} in)")

@@ -18,6 +18,9 @@ import h5py
 import numpy as np
 from paraview import simple as pv
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from atomic_outputs import Outputs  # noqa: E402
+
 parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
 parser.add_argument("state", help="sidecar of a checkpoint (X.xdmf beside X.h5)")
 parser.add_argument("--png", required=True, help="output picture")
@@ -207,5 +210,11 @@ view.CameraViewUp = [0.0, 1.0, 0.0]
 
 pv.Render(view)
 os.makedirs(os.path.dirname(os.path.abspath(args.png)), exist_ok=True)
-pv.SaveScreenshot(os.path.abspath(args.png), view, ImageResolution=[width, height], TransparentBackground=0)
+# Under a temporary name (hidden, with the extension ParaView takes the format from) and renamed
+# when complete, so a failed render leaves no half-written picture (pipelines/atomic_outputs.py).
+with Outputs(target=os.path.abspath(args.png), program="render_model.py") as outputs:
+    part = outputs.part(os.path.abspath(args.png), keep_extension=True)
+    if not pv.SaveScreenshot(part, view, ImageResolution=[width, height], TransparentBackground=0) or \
+            not os.path.isfile(part):
+        fail(f"{args.png}: ParaView wrote no picture")
 print(f"wrote {args.png}")

@@ -13,9 +13,12 @@ above the noise floor.
 """
 import argparse
 import os
+import re
 import shutil
 
 import h5py
+
+from atomic_outputs import Outputs
 
 
 def main():
@@ -44,13 +47,28 @@ def main():
     chosen = sorted([r for r in rows if r["ok"]], key=lambda r: -r["recurrence"])[: a.count]
     chosen.sort(key=lambda r: r["time"])
     os.makedirs(a.out, exist_ok=True)
+    table = os.path.join(a.out, "events.csv")
+    # The checkpoints and the table appear together, the table last (pipelines/atomic_outputs.py);
+    # an eventN.h5 of an earlier selection beyond this one's count goes (the figures take every
+    # event*.h5 of the folder).
+    with Outputs(target=table) as outputs:
+        outputs.check(table, *(os.path.join(a.out, f"event{k}.h5") for k in range(1, len(chosen) + 1)))
+        write(a, rows, chosen, table, outputs)
+        chosen_names = {f"event{k}.h5" for k in range(1, len(chosen) + 1)}
+        for name in os.listdir(a.out):
+            if re.fullmatch(r"event[0-9]+\.h5", name) and name not in chosen_names:
+                outputs.discard(os.path.join(a.out, name))
+    for r in rows:
+        print(f"{r['path']}: t {r['time']:.2f}, onset {r['onset']:.2f}, recurrence {r['recurrence']:.2f}, drop "
+              f"{r['drop']:.3f}, {r['microslips']} microslips (worst margin {r['worst_margin']:.3f})"
+              + (f" -> {r['name']}" if "name" in r else ""))
+
+
+def write(a, rows, chosen, table, outputs):
     for k, r in enumerate(chosen, 1):
         r["name"] = f"event{k}"
-        part = os.path.join(a.out, f".event{k}.h5.part-{os.getpid()}")
-        shutil.copyfile(r["path"], part)
-        os.replace(part, os.path.join(a.out, f"event{k}.h5"))
-    table = os.path.join(a.out, "events.csv")
-    with open(table + ".part", "w") as out:
+        shutil.copyfile(r["path"], outputs.part(os.path.join(a.out, f"event{k}.h5")))
+    with outputs.open(table) as out:
         out.write(f"# chosen from {a.series}: qualifying microslip margin >= {a.margin} at release {a.release}, "
                   f"longest recurrence first\n")
         out.write("# units: name [label]; source [file]; checkpoint_time [t0]; slip_onset [t0]; recurrence [t0]; "
@@ -59,11 +77,6 @@ def main():
         for r in rows:
             out.write(f"{r.get('name', '')},{r['path']},{r['time']:.6g},{r['onset']:.6g},{r['recurrence']:.6g},"
                       f"{r['drop']:.4g},{r['level']:.4g},{r['microslips']},{r['worst_margin']:.4g},{r['ok']}\n")
-    os.replace(table + ".part", table)
-    for r in rows:
-        print(f"{r['path']}: t {r['time']:.2f}, onset {r['onset']:.2f}, recurrence {r['recurrence']:.2f}, drop "
-              f"{r['drop']:.3f}, {r['microslips']} microslips (worst margin {r['worst_margin']:.3f})"
-              + (f" -> {r['name']}" if "name" in r else ""))
 
 
 if __name__ == "__main__":

@@ -64,6 +64,37 @@ def curve_key(figure, r, with_twin=True):
     return f"{r['direction'].upper()}, {float(r['duration_t0']):g} t0"
 
 
+NUMBERS = ["no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten"]
+
+
+def count(n, noun, plural=None):
+    """'one reference event', 'three reference events'."""
+    return f"{NUMBERS[n] if n < len(NUMBERS) else n} {noun if n == 1 else plural or noun + 's'}"
+
+
+def describe(figure, rows):
+    """The title: what the table holds (its events, frequencies, directions), not what the
+    full figure target would run."""
+    events = sorted({r["event"] for r in rows})
+    names = f" ({', '.join(events)})" if len(events) < 4 else ""
+    hz = sorted({float(r["frequency_hz"]) for r in rows})
+    freq = f"{hz[0]:g} Hz" if len(hz) == 1 else count(len(hz), "frequency", "frequencies")
+    dirs = sorted({r["direction"].upper() for r in rows})
+    durs = sorted({float(r["duration_t0"]) for r in rows})
+    dur = ", ".join(f"{d:g}" for d in durs) + " t0"
+    if figure == "fig3a":
+        return f"Fig. 3a: {count(len(events), 'reference event')}{names}, {freq}, {', '.join(dirs)}"
+    if figure == "fig3b":
+        return f"Fig. 3b: {count(len(events), 'event')}{names}, {freq}"
+    if figure == "figS-vibration":
+        return f"{count(len(events), 'event')}{names}: directions and durations, {freq}"
+    if figure == "figS-directions":
+        return f"{', '.join(dirs)} for {count(len(events), 'event')}{names}, {freq}, {dur}"
+    if figure == "figS-stick-fraction":
+        return f"{count(len(events), 'event')}{names}, vibration later in the stick phase, {freq}, {', '.join(dirs)}"
+    return figure
+
+
 def main():
     figure, table, out = sys.argv[1:4]
     header, rows = read_table(table)
@@ -118,11 +149,8 @@ def main():
     ax.set_xscale("log")
     ax.set_xlabel("vibration strain ε = A / λ")
     ax.set_ylabel("normalised clock advance (t_ref − t_pert) / T_rec")
-    titles = {"fig3a": "Fig. 3a: three reference events, 1000 Hz, Y",
-              "fig3b": "Fig. 3b: one event, frequencies", "figS-vibration": "directions and durations, 1000 Hz",
-              "figS-directions": "X, Y, Z for three events, 1000 Hz, 0.1 t0",
-              "figS-stick-fraction": "one event, vibration later in the stick phase, 1000 Hz, Y"}
-    ax.set_title(titles.get(figure, figure))
+    title = describe(figure, rows)
+    ax.set_title(title)
     ax.legend(fontsize=8, loc="upper left")
     if figure == "fig3b":
         pts = []
@@ -159,6 +187,7 @@ def main():
         outputs.check(csv_path, stem + ".pdf", out)
         with outputs.open(csv_path) as f:
             f.write("\n".join(header) + "\n" + f"# figure: {figure} from {table}\n")
+            f.write(f"# title: {title}\n")
             f.write("# units: curve [label]; strain [1]; clock_advance [1 (of the recurrence interval T_rec)]; "
                     "delay_at_least [1 (of T_rec)]; significant [flag]; threshold_strain [1]\n")
             f.write("curve,strain,clock_advance,delay_at_least,significant,threshold_strain\n")

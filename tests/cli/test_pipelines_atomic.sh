@@ -7,7 +7,8 @@
 # Here, on small synthetic inputs, each multi-output script meets a directory in place of one of
 # its outputs, and a full tmpfs at several amounts of room (root only): every run either
 # succeeds with every output or fails with one line on stderr, exit 1, the outputs of the
-# earlier run untouched and no temporary file left.
+# earlier run untouched and no temporary file left. Also: the fig3a title says what the table
+# holds (it said "three reference events" for a one-event run).
 set -uo pipefail
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
@@ -107,6 +108,10 @@ in_the_way friction mu.csv
 in_the_way clock fig3a.pdf
 in_the_way fig2 fig2f.csv
 in_the_way selection events.csv
+
+# The fig3a title names what was run (the table's one event), not the full figure's three.
+grep -q '^# title: Fig. 3a: one reference event (event1), 1000 Hz, Y$' way-clock-fig3a.pdf/fig3a-points.csv.before ||
+  fail "fig3a title: $(grep '^# title' way-clock-fig3a.pdf/fig3a-points.csv.before || echo none written)"
 
 # A full disk, at several amounts of room: all outputs or none, nothing else left.
 mkdir full

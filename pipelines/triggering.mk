@@ -11,6 +11,11 @@
 # state, made by `make prepare-events`); SCENE=paper from runs/paper/events (`make prepare-paper`
 # then `make prepare-events SCENE=paper`).
 SCENE        ?= quick
+SCENES       := quick paper
+# Any other value (a typo) would silently run the quick preset's events into runs/SCENE/.
+ifneq ($(words $(SCENE)) $(filter $(SCENE),$(SCENES)),1 $(SCENE))
+$(error SCENE '$(SCENE)' is not a preset; the presets: $(SCENES))
+endif
 LAUNCH       ?=
 ifeq ($(SCENE),paper)
 EVENT_DIR    := runs/paper/events

@@ -17,16 +17,27 @@ FIG2_CASES        := a0 $(addprefix a,$(FIG2_AMPLITUDES))
 # The checkpoint's time, read when a recipe runs (not every time make parses this file).
 stick_time = $$(/usr/bin/python3 -c "import h5py; print(float(h5py.File('$(1)', 'r')['gouge/stick'].attrs['time']))")
 
+# A run's frames (aA-end.frameNNNNN.h5 and their sidecars) are taken by name by the rules below,
+# so none may be left from an earlier run of another command (another FIG2_WINDOW, FIG2_FRAME,
+# event or scene): the command is recorded in aA.cmd, and when it is not the one recorded (or
+# none is) the family's frames and its rolling restart go before the run starts. The same command
+# keeps them: it is an interrupted run, which --resume continues from its restart without writing
+# again the frames before it.
 $(FIG2_RUN)/a%.h5: $(EVENT_DIR)/$(FIG2_EVENT).h5 $(TRIG_RUN)/$(FIG2_EVENT)/modulus.h5 | bin/perturb
 	@mkdir -p $(@D)
-	t=$(call stick_time,$<) && $(LAUNCH) $(PERTURB) --in $< --modulus $(TRIG_RUN)/$(FIG2_EVENT)/modulus.h5 \
+	t=$(call stick_time,$<) && \
+	command="$(PERTURB) --in $< --modulus $(TRIG_RUN)/$(FIG2_EVENT)/modulus.h5 \
 	  --amplitude $* --frequency 1000 --direction y --vibration.duration 0.1 \
 	  --output.frame_every $(FIG2_FRAME) --output.frame_end $$(awk "BEGIN { print $$t + $(FIG2_WINDOW) + 0.001 }") \
-	  --out $(@D)/a$*-end.h5 --series $@ > $(@D)/a$*.log
+	  --out $(@D)/a$*-end.h5 --series $@" && \
+	if [ "$$(cat $(@D)/a$*.cmd 2>/dev/null)" != "$$command" ]; then \
+	  rm -f $(@D)/a$*-end.frame[0-9]*.h5 $(@D)/a$*-end.frame[0-9]*.xdmf $(@D)/a$*-end.restart.h5 $(@D)/a$*-end.restart.xdmf && \
+	  printf '%s\n' "$$command" > $(@D)/a$*.cmd.part && mv -f $(@D)/a$*.cmd.part $(@D)/a$*.cmd; fi && \
+	$(LAUNCH) $$command > $(@D)/a$*.log
 
-# Contact statistics of every frame a run wrote.
+# Contact statistics of every frame the run wrote (the rule above leaves no other).
 $(FIG2_RUN)/a%-contacts.csv: $(FIG2_RUN)/a%.h5 | bin/analyze-contacts
-	frames=$$(ls $(FIG2_RUN)/a$*-end.frame*.h5) && \
+	frames=$$(ls $(FIG2_RUN)/a$*-end.frame[0-9]*.h5) && \
 	  $(LAUNCH) bin/analyze-contacts -q --in $(EVENT_DIR)/$(FIG2_EVENT).h5 $$frames --out $@
 
 # G at one frame: $(FIG2_RUN)/aA-G/NNNNN.csv. A frame the run did not write (it stopped at its

@@ -61,7 +61,11 @@ def read_layout(h5):
         group = p["group"][()]
         x = p["position/value"][-1] if isinstance(p["position"], h5py.Group) else p["position"][()]
         radius = p["radius"][()]
-        edges = p["box/edges"][()]
+        # The tools write the box as a time-dependent element holding the edge matrix
+        # diag(L_x, L_y, L_z) (docs/checkpoint-format.md); older files hold the edge vector.
+        edges = p["box/edges"]
+        edges = edges["value"][-1] if isinstance(edges, h5py.Group) else edges[()]
+        edges = np.diagonal(edges) if np.ndim(edges) == 2 else edges
         boundary = [b.decode() if isinstance(b, bytes) else str(b) for b in p["box"].attrs["boundary"]]
     part_of_group = []
     for name in names:

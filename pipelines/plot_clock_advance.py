@@ -8,7 +8,8 @@ event shaded. fig3b: one curve per frequency, and an inset of the threshold stra
 frequency with the wavelength over the mean gouge grain diameter on its top axis.
 figS-vibration: one curve per direction and duration. Runs without a slip by their end are drawn
 as open symbols at their lower bound of delay. Writes OUT.png, OUT.pdf, and OUT-points.csv with
-the plotted numbers under the table's provenance lines.
+the plotted numbers under the table's provenance lines, all three renamed into place together,
+OUT.png (the make target) last (pipelines/atomic_outputs.py).
 """
 import csv
 import math
@@ -21,6 +22,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy  # noqa: E402
+
+from atomic_outputs import Outputs  # noqa: E402
 
 MARKERS = "o^sDvP*X"
 
@@ -59,6 +62,37 @@ def curve_key(figure, r, with_twin=True):
     if figure == "figS-directions":
         return f"{r['event']} {r['direction'].upper()}"
     return f"{r['direction'].upper()}, {float(r['duration_t0']):g} t0"
+
+
+NUMBERS = ["no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten"]
+
+
+def count(n, noun, plural=None):
+    """'one reference event', 'three reference events'."""
+    return f"{NUMBERS[n] if n < len(NUMBERS) else n} {noun if n == 1 else plural or noun + 's'}"
+
+
+def describe(figure, rows):
+    """The title: what the table holds (its events, frequencies, directions), not what the
+    full figure target would run."""
+    events = sorted({r["event"] for r in rows})
+    names = f" ({', '.join(events)})" if len(events) < 4 else ""
+    hz = sorted({float(r["frequency_hz"]) for r in rows})
+    freq = f"{hz[0]:g} Hz" if len(hz) == 1 else count(len(hz), "frequency", "frequencies")
+    dirs = sorted({r["direction"].upper() for r in rows})
+    durs = sorted({float(r["duration_t0"]) for r in rows})
+    dur = ", ".join(f"{d:g}" for d in durs) + " t0"
+    if figure == "fig3a":
+        return f"Fig. 3a: {count(len(events), 'reference event')}{names}, {freq}, {', '.join(dirs)}"
+    if figure == "fig3b":
+        return f"Fig. 3b: {count(len(events), 'event')}{names}, {freq}"
+    if figure == "figS-vibration":
+        return f"{count(len(events), 'event')}{names}: directions and durations, {freq}"
+    if figure == "figS-directions":
+        return f"{', '.join(dirs)} for {count(len(events), 'event')}{names}, {freq}, {dur}"
+    if figure == "figS-stick-fraction":
+        return f"{count(len(events), 'event')}{names}, vibration later in the stick phase, {freq}, {', '.join(dirs)}"
+    return figure
 
 
 def main():
@@ -115,11 +149,8 @@ def main():
     ax.set_xscale("log")
     ax.set_xlabel("vibration strain ε = A / λ")
     ax.set_ylabel("normalised clock advance (t_ref − t_pert) / T_rec")
-    titles = {"fig3a": "Fig. 3a: three reference events, 1000 Hz, Y",
-              "fig3b": "Fig. 3b: one event, frequencies", "figS-vibration": "directions and durations, 1000 Hz",
-              "figS-directions": "X, Y, Z for three events, 1000 Hz, 0.1 t0",
-              "figS-stick-fraction": "one event, vibration later in the stick phase, 1000 Hz, Y"}
-    ax.set_title(titles.get(figure, figure))
+    title = describe(figure, rows)
+    ax.set_title(title)
     ax.legend(fontsize=8, loc="upper left")
     if figure == "fig3b":
         pts = []
@@ -150,19 +181,20 @@ def main():
         top.tick_params(labelsize=7)
     fig.tight_layout()
     stem = os.path.splitext(out)[0]
-    for path in (out, stem + ".pdf"):
-        part = f"{path}.part-{os.getpid()}{os.path.splitext(path)[1]}"
-        fig.savefig(part, dpi=150)
-        os.replace(part, path)
     csv_path = stem + "-points.csv"
-    with open(csv_path + ".part", "w") as f:
-        f.write("\n".join(header) + "\n" + f"# figure: {figure} from {table}\n")
-        f.write("# units: curve [label]; strain [1]; clock_advance [1 (of the recurrence interval T_rec)]; "
-                "delay_at_least [1 (of T_rec)]; significant [flag]; threshold_strain [1]\n")
-        f.write("curve,strain,clock_advance,delay_at_least,significant,threshold_strain\n")
-        for p in points:
-            f.write(",".join(str(v) for v in p) + "\n")
-    os.replace(csv_path + ".part", csv_path)
+    # OUT.png is the make target: written last (pipelines/atomic_outputs.py).
+    with Outputs(target=out) as outputs:
+        outputs.check(csv_path, stem + ".pdf", out)
+        with outputs.open(csv_path) as f:
+            f.write("\n".join(header) + "\n" + f"# figure: {figure} from {table}\n")
+            f.write(f"# title: {title}\n")
+            f.write("# units: curve [label]; strain [1]; clock_advance [1 (of the recurrence interval T_rec)]; "
+                    "delay_at_least [1 (of T_rec)]; significant [flag]; threshold_strain [1]\n")
+            f.write("curve,strain,clock_advance,delay_at_least,significant,threshold_strain\n")
+            for p in points:
+                f.write(",".join(str(v) for v in p) + "\n")
+        outputs.savefig(fig, stem + ".pdf", dpi=150)
+        outputs.savefig(fig, out, dpi=150)
 
 
 if __name__ == "__main__":

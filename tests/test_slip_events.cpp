@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
+#include <string>
 
 #include "analysis/slip_events.hpp"
 
@@ -62,6 +65,28 @@ TEST(SlipEvents, FindsEveryLargeDropOfANoisySawtooth) {
     }
   }
   EXPECT_EQ(events.size(), large.size()) << "noise below the band must not produce microslips";
+  EXPECT_TRUE(std::isnan(large[0].recurrence)) << "the first large slip has no previous onset: undefined, not 0";
+}
+
+// The report prints an undefined recurrence as "-", never as 0.0000, and the regularity line
+// comes from the onsets alone.
+TEST(SlipEvents, ReportShowsTheFirstRecurrenceAsUndefined) {
+  const double nan = std::nan("");
+  std::vector<SlipEvent> events{{1.0, 1.1, 0.3, 0.2, 0.1, 1.0, true, nan},
+                                {1.5, 1.6, 0.3, 0.29, 0.01, 1.0, false, nan},
+                                {3.0, 3.1, 0.3, 0.2, 0.1, 1.0, true, 2.0}};
+  char* text = nullptr;
+  std::size_t size = 0;
+  std::FILE* out = open_memstream(&text, &size);
+  ASSERT_NE(out, nullptr);
+  print_slip_report(out, events);
+  std::fclose(out);
+  const std::string report(text, size);
+  std::free(text);
+  EXPECT_NE(report.find(" -\n"), std::string::npos) << report;
+  EXPECT_NE(report.find(" 2.0000\n"), std::string::npos) << report;
+  EXPECT_EQ(report.find("0.0000\n"), std::string::npos) << report;
+  EXPECT_NE(report.find("recurrence 2.000 t0 (one interval)"), std::string::npos) << report;
 }
 
 TEST(SlipEvents, SmallDropsAreMicroslipsNotLargeEvents) {

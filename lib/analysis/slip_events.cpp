@@ -21,8 +21,11 @@ std::optional<SlipEvent> SlipDetector::emit() {
   pending_.reset();
   e.drop = e.mu_start - e.mu_end;
   e.large = e.drop >= s_.large_drop;
+  // Undefined without a previous large onset, and for microslips: NaN, never a 0 that a mean
+  // over the column would take for an interval.
+  e.recurrence = std::numeric_limits<double>::quiet_NaN();
   if (e.large) {
-    e.recurrence = last_large_onset_ >= 0.0 ? e.t_start - last_large_onset_ : 0.0;
+    if (last_large_onset_ >= 0.0) e.recurrence = e.t_start - last_large_onset_;
     last_large_onset_ = e.t_start;
   }
   events_.push_back(e);
@@ -148,9 +151,12 @@ void print_slip_report(std::FILE* out, const std::vector<SlipEvent>& events) {
                "[M0 L0^2/t0^2]", "[t0]");
   int index = 0;
   for (const auto& e : events)
-    if (e.large)
-      std::fprintf(out, "%-9d %-10.4f %-10.4f %-8.4f %-8.4f %-8.4f %-13.4g %.4f\n", ++index, e.t_start, e.t_end,
-                   e.mu_start, e.mu_end, e.drop, e.ke_peak, e.recurrence);
+    if (e.large) {
+      char recurrence[32] = "-";  // the first large slip has none
+      if (std::isfinite(e.recurrence)) std::snprintf(recurrence, sizeof recurrence, "%.4f", e.recurrence);
+      std::fprintf(out, "%-9d %-10.4f %-10.4f %-8.4f %-8.4f %-8.4f %-13.4g %s\n", ++index, e.t_start, e.t_end,
+                   e.mu_start, e.mu_end, e.drop, e.ke_peak, recurrence);
+    }
   std::fprintf(out, "large slips: %d, microslips: %zu\n", index, events.size() - index);
   const SlipStatistics st = summarize_slips(events);
   if (st.large >= 3)

@@ -24,7 +24,8 @@ struct SlipEvent {
   double drop;              // mu_start - mu_end
   double ke_peak;           // largest gouge kinetic energy between onset and end
   bool large;
-  double recurrence;        // large events: time since the previous large onset (0 for the first)
+  double recurrence;        // large events: time since the previous large onset; NaN for the first
+                            // large slip and for microslips, where it is undefined
 };
 
 class SlipDetector {

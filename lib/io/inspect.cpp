@@ -231,10 +231,10 @@ std::string report_text(const FileReport& r) {
     const std::size_t rows = r.events.front().values.size();
     out << "slip events: " << rows << "\n ";
     for (const auto& c : r.events) out << " " << c.name << (c.unit.empty() ? "" : " [" + c.unit + "]");
-    out << "\n";
+    out << "\n";  // "-": undefined (the recurrence of the first large slip and of microslips)
     for (std::size_t k = 0; k < rows; ++k) {
       out << " ";
-      for (const auto& c : r.events) out << " " << format_double(c.values[k]);
+      for (const auto& c : r.events) out << " " << (std::isnan(c.values[k]) ? "-" : format_double(c.values[k]));
       out << "\n";
     }
   }

@@ -145,7 +145,8 @@ void ShearProtocol::on_large_slip(const SlipEvent& e, ShearRunResult& result) {
                       {"mu_drop", format_double(e.drop)},
                       {"mu_peak", format_double(e.mu_start)},
                       {"mu_trough", format_double(e.mu_end)},
-                      {"recurrence", format_double(e.recurrence)},
+                      // 0: unknown, as /gouge/stick records it (SlipEvent's NaN for the first slip)
+                      {"recurrence", format_double(std::isfinite(e.recurrence) ? e.recurrence : 0.0)},
                       {"fraction", format_double(fraction)},
                       {"time", format_double(at.state.time)}});
       result.written.push_back(path);

@@ -1,0 +1,52 @@
+#!/bin/bash
+# The defects of the user audit, each as the user met it: one section per defect, numbered as
+# in the audit. Each refusal: its exit status, one line on stderr, nothing written.
+set -uo pipefail
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+data="$EXAMPLES/../data"
+
+"$BIN/pack" -q --config "$data/scenes/tiny.ini" --seed 1 --scene.gouge_particles 60 --out p.h5 >/dev/null &&
+  "$BIN/shear" -q --in p.h5 --out s.h5 --duration 0.01 >/dev/null || { echo "cannot build the scene"; exit 1; }
+cp "$data/prepared/events/event1.h5" stick.h5
+"$BIN/perturb" -q --in stick.h5 --out zero.h5 --series zero-series.h5 --amplitude 0 --max-duration 0.03 \
+  --vibration.duration 0.02 >/dev/null || { echo "cannot run perturb"; exit 1; }
+# A reference series with one large slip written into it (as in test_perturb.sh).
+"$PYTHON" - <<'PY' || exit 1
+import h5py, shutil
+shutil.copy("zero-series.h5", "ref.h5")
+with h5py.File("ref.h5", "r+") as f:
+    st = f["gouge/perturbation/reference"].attrs
+    t = f["observables/mu/time"][()]
+    peak, drop, at = float(st["mu_peak"]), float(st["mu_drop"]), t[0] + 0.01
+    f["observables/mu/value"][...] = [peak if x < at else peak - drop / (2 if x > at + 0.01 else 1) for x in t]
+PY
+
+# expect NAME STATUS PATTERN COMMAND...: status, one line on stderr matching PATTERN, and no
+# file appeared (COMMAND runs here; its stdout goes to NAME.stdout unless it redirects it).
+expect() {
+  local name=$1 want=$2 pattern=$3
+  shift 3
+  local before status=0
+  before=$(ls -A | grep -v '^case\.' | sort)
+  "$@" >"case.$name.stdout" 2>"case.$name.stderr" || status=$?
+  [ "$status" = "$want" ] || fail "$name: exit status $status, expected $want: $(head -c 300 "case.$name.stderr")"
+  [ "$(awk 'END { print NR }' "case.$name.stderr")" = 1 ] || fail "$name: stderr is not one line: $(head -c 600 "case.$name.stderr")"
+  grep -Eq -- "$pattern" "case.$name.stderr" || fail "$name: stderr does not match /$pattern/: $(head -c 600 "case.$name.stderr")"
+  [ "$(ls -A | grep -v '^case\.' | sort)" = "$before" ] || fail "$name: files appeared: $(diff <(echo "$before") <(ls -A | grep -v '^case\.' | sort))"
+}
+# full NAME COMMAND...: COMMAND with stdout on /dev/full fails with exit 1 and one line. The
+# reason is known when the last flush fails (output shorter than stdio's buffer); stdio keeps
+# none for an earlier write.
+full() {
+  local name=$1
+  shift
+  expect "$name" 1 '^[a-z-]+: error: standard output: write failed(: No space left on device)?$' bash -c '"$@" >/dev/full' _ "$@"
+}
+
+# --- 7. The first large slip has no recurrence: "-" in text, not 0.0000.
+"$BIN/clock-advance" --reference ref.h5 >report.txt
+grep -Eq '^1 .* -$' report.txt || fail "the first slip's recurrence is not shown as '-': $(grep '^1 ' report.txt)"
+
+echo "user-audit checks: $failures failed"
+[ "$failures" = 0 ]

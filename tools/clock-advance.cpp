@@ -79,6 +79,12 @@ int main(int argc, char** argv) {
     }
     if (out.empty()) throw UsageError("--out is required with --perturbed");
     check_table_path(out, "--out");
+    // A reference given again among --perturbed would count as a null member that agrees with
+    // it exactly, lowering the noise floor.
+    std::vector<FileUse> reference_uses, perturbed_uses;
+    for (const auto& path : references) reference_uses.push_back({"--reference", path});
+    for (const auto& path : perturbed) perturbed_uses.push_back({"--perturbed", path});
+    check_distinct_files(reference_uses, perturbed_uses, "a reference is no perturbed run");
     const SlipSettingsOf settings = [&](const Provenance& p, const std::string& origin) {
       return slip_settings_of(p, inv, slip, origin);
     };

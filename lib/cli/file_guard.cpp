@@ -124,6 +124,17 @@ void check_file_uses(const std::vector<FileUse>& inputs, const std::vector<FileU
       }
 }
 
+void check_distinct_files(const std::vector<FileUse>& a, const std::vector<FileUse>& b, const std::string& why) {
+  std::vector<Identity> first, second;
+  for (const auto& u : a) first.push_back(identify(u));
+  for (const auto& u : b) second.push_back(identify(u));
+  for (const auto& x : first)
+    for (const auto& y : second)
+      if (same_file(x, y))
+        throw UsageError(y.use->path + ": given as " + y.use->option + " and as " + x.use->option + " " + x.use->path +
+                         " (" + why + ")");
+}
+
 std::vector<DerivedOutput> xdmf_sidecar_of(const std::string& path) { return {{xdmf_path_for(path)}}; }
 
 void declared_file_uses(const ConfigSchema& schema, std::vector<FileUse>& inputs, std::vector<FileUse>& outputs) {

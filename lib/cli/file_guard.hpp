@@ -35,6 +35,10 @@ struct FileUse {
 // Throws UsageError (exit status 2) with one line naming the file and the problem.
 void check_file_uses(const std::vector<FileUse>& inputs, const std::vector<FileUse>& outputs);
 
+// Throws UsageError when a file of `a` is also one of `b`, however either is spelled (two
+// roles of one command that must not be played by the same file); `why` ends the message.
+void check_distinct_files(const std::vector<FileUse>& a, const std::vector<FileUse>& b, const std::string& why);
+
 // The inputs and outputs (with their derived names) the schema declares, empty values left out.
 void declared_file_uses(const ConfigSchema& schema, std::vector<FileUse>& inputs, std::vector<FileUse>& outputs);
 

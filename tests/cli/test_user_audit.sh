@@ -44,6 +44,15 @@ full() {
   expect "$name" 1 '^[a-z-]+: error: standard output: write failed(: No space left on device)?$' bash -c '"$@" >/dev/full' _ "$@"
 }
 
+# --- 6. The reference as a perturbed run, however spelled.
+ln -s ref.h5 link.h5
+n=0
+for spelling in ref.h5 ./ref.h5 "$PWD/ref.h5" link.h5; do
+  n=$((n + 1))
+  expect "reference-as-perturbed-$n" 2 "given as --perturbed and as --reference ref\.h5 " \
+    "$BIN/clock-advance" --reference ref.h5 --perturbed zero-series.h5 "$spelling" --out t.csv
+done
+
 # --- 7. The first large slip has no recurrence: "-" in text, not 0.0000.
 "$BIN/clock-advance" --reference ref.h5 >report.txt
 grep -Eq '^1 .* -$' report.txt || fail "the first slip's recurrence is not shown as '-': $(grep '^1 ' report.txt)"

@@ -6,6 +6,7 @@
 #include "core/units.hpp"
 #include "engine/simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "io/table.hpp"
 #include "protocol/modulus_probe.hpp"
 #include "scene/gouge_scene.hpp"
 
@@ -41,6 +42,9 @@ int main(int argc, char** argv) {
   s.add_output("csv", &csv, "result as CSV (quantity, value, unit, SI value, SI unit)");
   return fe.main(argc, argv, [&](Invocation& inv) {
     if (in.empty()) throw UsageError("--in is required");
+    // The format goes with the option, so a wrong ending would name a file of the other format.
+    if (!out.empty()) check_path_ending(out, "--out", {".h5"}, "the result file (HDF5)");
+    if (!csv.empty()) check_path_ending(csv, "--csv", {".csv"}, "the result table (CSV)");
     LoadedCheckpoint loaded = read_checkpoint(in);
     inv.apply_base_known(loaded.parameters, in);  // drive, servo and slip keys do not concern the probe
     if (inv.stop_after_print_config()) return;

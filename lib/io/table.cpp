@@ -95,9 +95,18 @@ void Table::write_h5(const h5::File& f, const Provenance& provenance) const {
   provenance.write(f);
 }
 
+void check_path_ending(const std::string& path, const std::string& what, const std::vector<std::string>& endings,
+                       const std::string& kind) {
+  std::string listed;
+  for (std::size_t k = 0; k < endings.size(); ++k) {
+    if (ends_with(path, endings[k])) return;
+    listed += (k == 0 ? "" : k + 1 == endings.size() ? " or " : ", ") + endings[k];
+  }
+  throw UsageError(what + " " + path + ": " + kind + " is written as " + listed);
+}
+
 void check_table_path(const std::string& path, const std::string& what) {
-  if (!ends_with(path, ".csv") && !ends_with(path, ".h5"))
-    throw UsageError(what + " " + path + ": a table is written as .csv or .h5");
+  check_path_ending(path, what, {".csv", ".h5"}, "a table");
 }
 
 std::string table_bytes(const std::string& path, const Table& table, const Provenance& provenance) {

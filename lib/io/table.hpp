@@ -41,7 +41,12 @@ class Table {
   std::vector<std::string> notes_;
 };
 
-// True for names ending in .csv or .h5; `what` names the option in the UsageError otherwise.
+// A UsageError naming the option (`what`) and `path` unless the name ends in one of `endings`
+// (".csv", ".h5"): a tool picks the format by the ending, so a wrong one is a mistake, not a
+// file of the other format under a misleading name. `kind` says what the file is.
+void check_path_ending(const std::string& path, const std::string& what, const std::vector<std::string>& endings,
+                       const std::string& kind);
+// check_path_ending for a table: .csv or .h5.
 void check_table_path(const std::string& path, const std::string& what);
 // Writes the table to `path` atomically, CSV or HDF5 by its ending.
 void write_table(const std::string& path, const Table& table, const Provenance& provenance);

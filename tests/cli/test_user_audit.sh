@@ -44,6 +44,10 @@ full() {
   expect "$name" 1 '^[a-z-]+: error: standard output: write failed(: No space left on device)?$' bash -c '"$@" >/dev/full' _ "$@"
 }
 
+# --- 5. probe-modulus writes HDF5 to --out and CSV to --csv, and refuses other endings.
+expect probe-out-csv 2 '--out x\.csv: .*\.h5' "$BIN/probe-modulus" -q --in s.h5 --out x.csv
+expect probe-csv-h5 2 '--csv y\.h5: .*\.csv' "$BIN/probe-modulus" -q --in s.h5 --csv y.h5
+
 # --- 6. The reference as a perturbed run, however spelled.
 ln -s ref.h5 link.h5
 n=0

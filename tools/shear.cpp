@@ -38,7 +38,14 @@ int main(int argc, char** argv) {
   settings.register_keys(s);
   register_shear_files(s, files, settings.output);
   s.add("duration", &duration, "simulated time to run", Range::non_negative(), false);
-  s.add("steps", &steps, "number of steps (instead of --duration)", Range{0, 1e15}, false);
+  s.add("steps", &steps, "number of steps, instead of --duration (0: not used)", Range{0, 1e15}, false);
+  // Both at once used to let --steps win silently. 0 is "not used" for either, so that the
+  // output of --print-config, which shows both, is a valid --config file.
+  s.add_rule({"duration", "steps"}, [&] {
+    if (duration > 0 && steps > 0)
+      throw UsageError("--duration " + format_double(duration) + " and --steps " + std::to_string(steps) +
+                       " both set the run's length: give one of them");
+  });
   s.add("resume", &resume,
         "continue from OUT.restart.h5 (output.checkpoint_every) if it was written by this very command (same "
         "--in, duration and settings): the result equals an uninterrupted run's",

@@ -44,6 +44,12 @@ full() {
   expect "$name" 1 '^[a-z-]+: error: standard output: write failed(: No space left on device)?$' bash -c '"$@" >/dev/full' _ "$@"
 }
 
+# --- 3. --duration with --steps.
+expect duration-and-steps 2 '--duration 0\.02 and --steps 100' "$BIN/shear" -q --in s.h5 --out q.h5 --duration 0.02 --steps 100
+printf 'duration = 0.02\nsteps = 100\n' >both.ini
+expect duration-and-steps-ini 2 '--duration 0\.02 and --steps 100' "$BIN/shear" -q --in s.h5 --out q.h5 --config both.ini
+rm both.ini
+
 # --- 5. probe-modulus writes HDF5 to --out and CSV to --csv, and refuses other endings.
 expect probe-out-csv 2 '--out x\.csv: .*\.h5' "$BIN/probe-modulus" -q --in s.h5 --out x.csv
 expect probe-csv-h5 2 '--csv y\.h5: .*\.csv' "$BIN/probe-modulus" -q --in s.h5 --csv y.h5

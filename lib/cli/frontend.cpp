@@ -4,6 +4,7 @@
 
 #include <boost/program_options.hpp>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -158,6 +159,18 @@ std::string one_line(std::string m) {
   return m;
 }
 
+// What the tool printed is its result: a write to stdout that failed (a full disk, a closed
+// pipe) must not end in success. Flushes stdout; empty when everything was written. The reason
+// is known when this last flush fails; stdio keeps no reason for an earlier failed write.
+std::string stdout_failure() {
+  errno = 0;
+  std::cout.flush();  // synced with stdio (the default): this flushes stdout, printf's lines too
+  const bool flushed = std::fflush(stdout) == 0 && !std::cout.bad();
+  const int reason = errno;
+  if (flushed && !std::ferror(stdout)) return "";
+  return std::string("standard output: write failed") + (reason ? std::string(": ") + std::strerror(reason) : "");
+}
+
 // The --help line of a key: its default and unit, or what kind of file it names.
 std::string describe(const ConfigSchema::Entry& e) {
   if (e.role == FileRole::input) return e.help + " [input file]";
@@ -171,12 +184,20 @@ Frontend::Frontend(std::string tool, std::string summary) : tool_(std::move(tool
 
 int Frontend::run(int argc, char** argv, const std::function<void(Invocation&)>& body) {
   rethrow_ = true;
-  return main(argc, argv, body);
+  return dispatch(argc, argv, body);
 }
 
 int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>& body) {
   // From the start, so that SIGINT/SIGTERM during set-up also end in a clean stop.
-  if (!rethrow_) install_stop_handlers();
+  install_stop_handlers();
+  const int status = dispatch(argc, argv, body);
+  const std::string failure = stdout_failure();
+  if (failure.empty()) return status;
+  std::cerr << tool_ << ": error: " << failure << "\n";
+  return status == 0 ? 1 : status;  // a failure already reported keeps its own status
+}
+
+int Frontend::dispatch(int argc, char** argv, const std::function<void(Invocation&)>& body) {
   try {
     po::options_description generic("General options");
     generic.add_options()("help,h", "show this help and exit")("version", "show the version and exit")(

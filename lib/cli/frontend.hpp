@@ -60,7 +60,8 @@ class Frontend {
   // A switch without a value (--json), not a configuration key: absent false, given true.
   void add_flag(const std::string& name, bool* target, const std::string& help) { flags_.push_back({name, target, help}); }
   // Parses argv, checks the files (Invocation::check_files), then runs body; returns the exit
-  // status (0 ok, 2 usage, 1 other failure).
+  // status (0 ok, 2 usage, 3 refused result, 1 other failure, also when stdout could not be
+  // written, 128 + N after signal N).
   int main(int argc, char** argv, const std::function<void(Invocation&)>& body);
   // The same without signal handlers, letting every exception out instead of mapping it to a
   // status, so that a fuzz target can tell gouge errors from the rest. 0 after --help/--version.
@@ -75,6 +76,7 @@ class Frontend {
     std::string help;
   };
   std::vector<Flag> flags_;
+  int dispatch(int argc, char** argv, const std::function<void(Invocation&)>& body);
   bool rethrow_ = false;  // set by run()
 };
 

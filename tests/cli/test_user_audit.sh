@@ -44,6 +44,23 @@ full() {
   expect "$name" 1 '^[a-z-]+: error: standard output: write failed(: No space left on device)?$' bash -c '"$@" >/dev/full' _ "$@"
 }
 
+# --- 1. A failed write to stdout: every tool, through the shared front end.
+full pack-print-config "$BIN/pack" --config "$data/scenes/tiny.ini" --print-config
+full inspect-json "$BIN/inspect" --json s.h5
+full inspect-text "$BIN/inspect" s.h5
+full clock-advance-report "$BIN/clock-advance" --reference ref.h5
+full analyze-contacts-lines "$BIN/analyze-contacts" --in s.h5
+full shear-help "$BIN/shear" --help
+full perturb-print-config "$BIN/perturb" --in stick.h5 --out x.h5 --series y.h5 --print-config
+full probe-version "$BIN/probe-modulus" --version
+grep -q 'No space left on device' case.inspect-json.stderr || fail "inspect --json: the reason is not given"
+# The same commands on a writable stdout succeed (the failures are the device's).
+"$BIN/inspect" --json s.h5 >ok.json && "$BIN/clock-advance" --reference ref.h5 >ok.txt ||
+  fail "the commands fail on a writable stdout"
+# A usage error keeps its status when stdout is full too.
+status=0; "$BIN/shear" --dur 1 >/dev/full 2>/dev/null || status=$?
+[ "$status" = 2 ] || fail "a usage error with stdout full: exit $status, expected 2"
+
 # --- 3. --duration with --steps.
 expect duration-and-steps 2 '--duration 0\.02 and --steps 100' "$BIN/shear" -q --in s.h5 --out q.h5 --duration 0.02 --steps 100
 printf 'duration = 0.02\nsteps = 100\n' >both.ini

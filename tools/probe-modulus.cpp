@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   auto& s = fe.schema();
   config.register_keys(s);
   scene.register_keys(s);
+  s.carry("scene", "pack");  // the probe measures the scene in --in, as pack built it
   probe.register_keys(s);
   s.add_input("in", &in, "input checkpoint (HDF5)", xdmf_sidecar_of);
   s.add_output("out", &out, "result file (HDF5; root attributes in model units)");

@@ -87,7 +87,7 @@ void Invocation::apply_base_known(const std::map<std::string, std::string>& stor
 }
 
 bool Invocation::stop_after_print_config() const {
-  if (print_config_) std::cout << schema_.to_ini();
+  if (print_config_) std::cout << schema_.to_ini(true);
   return print_config_;
 }
 
@@ -159,6 +159,15 @@ std::string one_line(std::string m) {
   return m;
 }
 
+// A key another tool reads (ConfigSchema::carry) comes from the input checkpoint; given here,
+// it would be ignored by the run and yet recorded in its outputs' /parameters.
+void refuse_carried(const ConfigSchema::Entry& e, const std::string& tool, const std::string& where) {
+  if (e.read_by.empty()) return;
+  const std::string section = e.key.substr(0, e.key.find('.'));
+  throw UsageError(where + e.key + ": only " + e.read_by + " reads " + section + ".* keys (" + tool +
+                   " takes them from its input checkpoint)");
+}
+
 // What the tool printed is its result: a write to stdout that failed (a full disk, a closed
 // pipe) must not end in success. Flushes stdout; empty when everything was written. The reason
 // is known when this last flush fails; stdio keeps no reason for an earlier failed write.
@@ -175,6 +184,7 @@ std::string stdout_failure() {
 std::string describe(const ConfigSchema::Entry& e) {
   if (e.role == FileRole::input) return e.help + " [input file]";
   if (e.role == FileRole::output) return e.help + " [output file]";
+  if (!e.read_by.empty()) return e.help + " [read by " + e.read_by + "; taken from the input checkpoint]";
   return e.help + " [" + e.get() + (e.unit.empty() ? "" : " " + e.unit) + "]";
 }
 
@@ -252,6 +262,7 @@ int Frontend::dispatch(int argc, char** argv, const std::function<void(Invocatio
     std::map<std::string, std::string> values;
     for (const auto& e : schema_.entries()) {
       if (!cli.count(e.key)) continue;
+      refuse_carried(e, tool_, "--");
       if (!e.multiple) {
         values[e.key] = cli[e.key].as<std::string>();
         continue;
@@ -277,6 +288,7 @@ int Frontend::dispatch(int argc, char** argv, const std::function<void(Invocatio
       }
       for (const auto& e : schema_.entries()) {
         if (!file_values.count(e.key) || values.count(e.key)) continue;
+        refuse_carried(e, tool_, path + ": ");
         if (e.multiple) throw UsageError(path + ": list option '" + e.key + "' belongs on the command line");
         const std::string value = file_values[e.key].as<std::string>();
         // Checked here so that a bad value names the file it came from (Invocation sets it again).

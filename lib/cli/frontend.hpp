@@ -29,7 +29,8 @@ class Invocation {
   void apply_base(const std::map<std::string, std::string>& stored, const std::string& origin);
   // The same for a file another tool wrote: stored keys this tool does not have are ignored.
   void apply_base_known(const std::map<std::string, std::string>& stored, const std::string& origin);
-  // With --print-config: prints the effective configuration and returns true (tool stops).
+  // With --print-config: prints the effective configuration as a --config file of this tool
+  // (ConfigSchema::to_ini(true)) and returns true (tool stops).
   bool stop_after_print_config() const;
   bool quiet() const { return quiet_; }
   bool given(const std::string& key) const { return explicit_.count(key) > 0; }

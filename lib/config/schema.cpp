@@ -209,6 +209,11 @@ void ConfigSchema::add(const std::string& key, std::vector<std::string>* target,
   entries_.back().multiple = true;
 }
 
+void ConfigSchema::carry(const std::string& section, const std::string& tool) {
+  for (auto& e : entries_)
+    if (e.key.rfind(section + ".", 0) == 0) e.read_by = tool;
+}
+
 const ConfigSchema::Entry* ConfigSchema::find(const std::string& key) const {
   for (const auto& e : entries_)
     if (e.key == key) return &e;
@@ -230,7 +235,7 @@ std::map<std::string, std::string> ConfigSchema::persistent_values() const {
   return out;
 }
 
-std::string ConfigSchema::to_ini() const {
+std::string ConfigSchema::to_ini(bool config_file) const {
   std::map<std::string, std::vector<const Entry*>> sections;
   for (const auto& e : entries_) {
     const auto dot = e.key.find('.');
@@ -241,7 +246,13 @@ std::string ConfigSchema::to_ini() const {
     if (!section.empty()) out << "[" << section << "]\n";
     for (const Entry* e : list) {
       const std::string name = section.empty() ? e->key : e->key.substr(section.size() + 1);
-      out << "# " << e->help << (e->unit.empty() ? "" : " (" + e->unit + ")") << "\n" << name << " = " << e->get() << "\n";
+      out << "# " << e->help << (e->unit.empty() ? "" : " (" + e->unit + ")") << "\n";
+      if (config_file && !e->read_by.empty())
+        out << "# " << name << " = " << e->get() << "  (read by " << e->read_by << "; taken from the input)\n";
+      else if (config_file && e->multiple)
+        out << "# " << name << " = " << e->get() << "  (a list: on the command line only, --" << e->key << ")\n";
+      else
+        out << name << " = " << e->get() << "\n";
     }
     out << "\n";
   }

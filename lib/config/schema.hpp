@@ -45,6 +45,9 @@ class ConfigSchema {
     std::vector<DeriveOutputs> derived;  // further files named after this one (an input's companions)
     std::string unit;                    // model unit of the value ("" for none), from config/units
     std::function<std::vector<std::string>()> paths;  // files: the names given (none when empty)
+    // The tool that reads the key when it is not this one (scene.* is pack's): this tool only
+    // carries the value from its input's /parameters to its outputs, so it cannot be given here.
+    std::string read_by;
   };
 
   void add(const std::string& key, double* target, const std::string& help, Range range = {},
@@ -85,13 +88,20 @@ class ConfigSchema {
   void add_rule(std::vector<std::string> keys, std::function<void()> check);
   const std::vector<Rule>& rules() const { return rules_; }
 
+  // Marks the keys of `section` ("scene") registered so far as read by `tool` ("pack") alone
+  // (Entry::read_by): a tool that registers them only to carry them from its input refuses
+  // them on its command line and in --config.
+  void carry(const std::string& section, const std::string& tool);
+
   const std::vector<Entry>& entries() const { return entries_; }
   const Entry* find(const std::string& key) const;
   // Applies key=value pairs; an unknown key is a UsageError naming `origin`.
   void apply(const std::map<std::string, std::string>& values, const std::string& origin);
   std::map<std::string, std::string> persistent_values() const;
-  // INI text of every key with its current value, grouped by section.
-  std::string to_ini() const;
+  // INI text of every key with its current value, grouped by section. With `config_file`, the
+  // keys a --config file cannot hold (lists, keys another tool reads) are comment lines, so
+  // that the text is a valid --config file of the same tool (--print-config).
+  std::string to_ini(bool config_file = false) const;
 
  private:
   void push(const std::string& key, const std::string& help, bool persistent,

@@ -14,6 +14,7 @@ namespace gouge {
 void ShearSettings::register_keys(ConfigSchema& s) {
   config.register_keys(s);
   scene.register_keys(s);
+  s.carry("scene", "pack");  // the scene is built: its keys come with the checkpoint
   drive.register_keys(s);
   slip.register_keys(s);
   load.register_keys(s);

@@ -61,11 +61,50 @@ grep -q 'No space left on device' case.inspect-json.stderr || fail "inspect --js
 status=0; "$BIN/shear" --dur 1 >/dev/full 2>/dev/null || status=$?
 [ "$status" = 2 ] || fail "a usage error with stdout full: exit $status, expected 2"
 
+# --- 2. --print-config output read back as --config, in all seven tools: the same settings
+# again, and the command runs. Lists (--in of analyze-contacts, --reference, --perturbed) stay
+# on the command line; scene.* comes from the input (both are comment lines in the file).
+roundtrip() {  # NAME "ARGS" "COMMAND-LINE-ONLY ARGS" TOOL
+  local name=$1 args=$2 cli_only=$3 tool=$4
+  # shellcheck disable=SC2086
+  "$BIN/$tool" $args --print-config >"rt-$name.ini" 2>"rt-$name.err" || { fail "$name: --print-config: $(cat "rt-$name.err")"; return; }
+  # shellcheck disable=SC2086
+  "$BIN/$tool" --config "rt-$name.ini" $cli_only --print-config >"rt-$name.again" 2>"rt-$name.err" ||
+    { fail "$name: its --print-config is no --config file: $(cat "rt-$name.err")"; return; }
+  diff "rt-$name.ini" "rt-$name.again" >/dev/null || fail "$name: the settings differ after the round trip: $(diff "rt-$name.ini" "rt-$name.again" | head -4)"
+}
+roundtrip pack "--config $data/scenes/tiny.ini --out p2.h5 --seed 3" "" pack
+roundtrip shear "--in s.h5 --out q.h5 --duration 0.01 --series qs.h5" "" shear
+roundtrip perturb "--in stick.h5 --out pe.h5 --series ps.h5 --amplitude 1e-6" "" perturb
+roundtrip probe "--in s.h5 --out m.h5 --csv m.csv" "" probe-modulus
+roundtrip analyze "--in s.h5 --out t.csv" "--in s.h5" analyze-contacts
+roundtrip clock "--reference ref.h5 --slip.large_drop 0.03" "--reference ref.h5" clock-advance
+roundtrip inspect "s.h5" "" inspect
+grep -q '^# in = s.h5 ' rt-analyze.ini || fail "analyze-contacts: the list --in is not a comment line"
+grep -q '^# lx = ' rt-shear.ini || fail "shear: scene.lx is not a comment line"
+"$BIN/analyze-contacts" -q --config rt-analyze.ini --in s.h5 || fail "analyze-contacts --config (its --print-config) fails"
+[ -s t.csv ] || fail "analyze-contacts --config: no t.csv"
+"$BIN/clock-advance" --config rt-clock.ini --reference ref.h5 >rt-clock.txt || fail "clock-advance --config fails"
+grep -q 'slip.large_drop 0.03' rt-clock.txt || fail "clock-advance --config: the file's slip.large_drop is not used"
+"$BIN/shear" -q --config rt-shear.ini >/dev/null || fail "shear --config (its --print-config) fails"
+[ -s q.h5 ] && [ -s qs.h5 ] || fail "shear --config: no q.h5 and qs.h5"
+"$BIN/inspect" --config rt-inspect.ini >rt-inspect.txt && grep -q '^kind: checkpoint' rt-inspect.txt || fail "inspect --config fails"
+rm -f t.csv q.h5 q.xdmf qs.h5
+
 # --- 3. --duration with --steps.
 expect duration-and-steps 2 '--duration 0\.02 and --steps 100' "$BIN/shear" -q --in s.h5 --out q.h5 --duration 0.02 --steps 100
 printf 'duration = 0.02\nsteps = 100\n' >both.ini
 expect duration-and-steps-ini 2 '--duration 0\.02 and --steps 100' "$BIN/shear" -q --in s.h5 --out q.h5 --config both.ini
 rm both.ini
+
+# --- 4. scene.* belongs to pack; other tools take it from their input and refuse it.
+expect shear-scene 2 '--scene\.lx: only pack reads scene\.\* keys \(shear takes' "$BIN/shear" -q --in s.h5 --out z.h5 --scene.lx 99 --duration 0.01
+expect perturb-scene 2 '--scene\.density: only pack reads' "$BIN/perturb" -q --in stick.h5 --out z.h5 --series zs.h5 --scene.density 2
+expect probe-scene 2 '--scene\.block_radius: only pack reads' "$BIN/probe-modulus" -q --in s.h5 --out z.h5 --scene.block_radius 0.6
+printf '[scene]\nlx = 99\n' >scene.ini
+expect shear-scene-ini 2 'scene\.ini: scene\.lx: only pack reads' "$BIN/shear" -q --in s.h5 --out z.h5 --duration 0.01 --config scene.ini
+"$BIN/pack" --config scene.ini --print-config >pack.ini && grep -qx 'lx = 99' pack.ini || fail "pack no longer reads scene.lx from --config"
+rm scene.ini pack.ini
 
 # --- 5. probe-modulus writes HDF5 to --out and CSV to --csv, and refuses other endings.
 expect probe-out-csv 2 '--out x\.csv: .*\.h5' "$BIN/probe-modulus" -q --in s.h5 --out x.csv

@@ -1,6 +1,7 @@
 // The configuration front end as a user meets it: an output's ending names its format,
-// --print-config writes a file that --config reads back and keys another
-// tool reads are refused.
+// --print-config writes a file that --config reads back, keys another tool reads are refused,
+// a configuration file that is not UTF-8 text is refused with its line, and quoted values
+// cannot carry control characters to the terminal.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -105,3 +106,29 @@ TEST(ConfigSchema, KeysAnotherToolReadsAreRefusedWithItsName) {
   EXPECT_EQ(from_file.lx, 10.0);
 }
 
+TEST(ConfigSchema, ControlCharactersInQuotedValuesAreEscaped) {
+  EXPECT_EQ(escape_control("a\x1b[31mb\x7f\tc"), "a\\x1b[31mb\\x7f\\x09c");
+  EXPECT_EQ(escape_control("50 \xc2\xb5m"), "50 \xc2\xb5m") << "UTF-8 passes as it is";
+  EXPECT_EQ(shorten_value("\x1b[2J"), "\\x1b[2J");
+  const std::string shortened = shorten_value(std::string(100, '\x07'));
+  EXPECT_EQ(shortened.find('\x07'), std::string::npos);
+  EXPECT_NE(shortened.find("(100 characters)"), std::string::npos);
+}
+
+TEST(ConfigSchema, AConfigFileThatIsNotUtf8TextIsRefused) {
+  Keys keys;
+  const std::string nul = write_file("nul.ini", std::string("[contact]\nmu_static = 0.4\0junk\n", 31));
+  EXPECT_EQ(usage_error({"--config", nul}, keys), nul + ": not a UTF-8 text file (NUL byte at line 2)");
+  EXPECT_EQ(keys.mu, 0.5) << "nothing of the file is applied";
+  for (const std::string& bom : {std::string("\xff\xfe"), std::string("\xfe\xff"), std::string("\xff\xfe\0\0", 4),
+                                 std::string("\0\0\xfe\xff", 4)}) {
+    Keys k;
+    const std::string path = write_file("bom.ini", bom + std::string("[\0c\0]\0", 6));
+    EXPECT_NE(usage_error({"--config", path}, k).find(": not a UTF-8 text file (it starts with a UTF-16 or UTF-32"),
+              std::string::npos);
+  }
+  Keys utf8;  // a UTF-8 byte-order mark is read as before
+  const std::string path = write_file("utf8.ini", "\xef\xbb\xbf[contact]\nmu_static = 0.7\n");
+  EXPECT_EQ(usage_error({"--config", path}, utf8), "");
+  EXPECT_EQ(utf8.mu, 0.7);
+}

@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cerrno>
 #include <cstdio>
@@ -129,6 +130,21 @@ namespace {
 // from filling the memory, and a directory or a fifo is refused before it is opened.
 constexpr long kMaxConfigBytes = 1 << 20;
 
+// The INI parser stops a line at a NUL byte (the rest of it silently lost) and reads UTF-16 as
+// bytes, so a file that is not UTF-8 text is refused with one line instead.
+void check_utf8_text(const std::string& text, const std::string& path) {
+  // UTF-32 LE starts like UTF-16 LE (FF FE), so it is caught here too.
+  const std::string marks[] = {"\xFF\xFE", "\xFE\xFF", std::string("\0\0\xFE\xFF", 4)};
+  for (const std::string& mark : marks)
+    if (text.compare(0, mark.size(), mark) == 0)
+      throw UsageError(path + ": not a UTF-8 text file (it starts with a UTF-16 or UTF-32 byte-order mark)");
+  const auto nul = text.find('\0');
+  if (nul != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+    throw UsageError(path + ": not a UTF-8 text file (NUL byte at line " + std::to_string(line) + ")");
+  }
+}
+
 std::string read_config_file(const std::string& path) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0)
@@ -144,19 +160,21 @@ std::string read_config_file(const std::string& path) {
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (static_cast<long>(text.size()) > kMaxConfigBytes)
     throw UsageError(path + ": the configuration file is larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+  check_utf8_text(text, path);
   // Windows editors start UTF-8 files with a byte-order mark, which the INI parser would take
   // for part of the first line.
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   return text;
 }
 
-// One line of at most kMaxMessage characters: a message can quote a value from a file.
+// One line of at most kMaxMessage characters: a message can quote a value from a file (the
+// parser's own messages quote whole lines), whose control characters are shown escaped.
 constexpr std::size_t kMaxMessage = 400;
 std::string one_line(std::string m) {
   for (char& c : m)
     if (c == '\n' || c == '\r') c = ' ';
   if (m.size() > kMaxMessage) m = m.substr(0, kMaxMessage) + "... (" + std::to_string(m.size()) + " characters)";
-  return m;
+  return escape_control(m);
 }
 
 // A key another tool reads (ConfigSchema::carry) comes from the input checkpoint; given here,

@@ -20,10 +20,25 @@ std::string format_double(double v) {
   return buf;
 }
 
+std::string escape_control(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte != 0x7f) {
+      out += c;
+      continue;
+    }
+    char hex[5];
+    std::snprintf(hex, sizeof hex, "\\x%02x", byte);
+    out += hex;
+  }
+  return out;
+}
+
 std::string shorten_value(const std::string& text) {
   constexpr std::size_t kMax = 60;
-  if (text.size() <= kMax) return text;
-  return text.substr(0, kMax) + "...(" + std::to_string(text.size()) + " characters)";
+  if (text.size() <= kMax) return escape_control(text);
+  return escape_control(text.substr(0, kMax)) + "...(" + std::to_string(text.size()) + " characters)";
 }
 
 namespace {

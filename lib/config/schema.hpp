@@ -111,8 +111,11 @@ class ConfigSchema {
 };
 
 // A value as error messages quote it: at most 60 characters, longer ones cut with their length
-// said (a 10 MB value in an INI file must not become a 10 MB error line).
+// said (a 10 MB value in an INI file must not become a 10 MB error line), control characters
+// escaped (escape_control) so that a value cannot drive the user's terminal.
 std::string shorten_value(const std::string& text);
+// Control characters (below 0x20, and 0x7f) as \xHH; other bytes, UTF-8 included, as they are.
+std::string escape_control(const std::string& text);
 
 // Number formatting that round-trips a double exactly (17 significant digits when needed).
 std::string format_double(double v);

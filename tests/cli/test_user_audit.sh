@@ -123,5 +123,19 @@ done
 "$BIN/clock-advance" --reference ref.h5 >report.txt
 grep -Eq '^1 .* -$' report.txt || fail "the first slip's recurrence is not shown as '-': $(grep '^1 ' report.txt)"
 
+# --- 8. Configuration files that are not UTF-8 text, and control characters in values.
+printf '[contact]\nmu_static = 0.6\0junk\n' >nul.ini
+expect ini-nul 2 '^shear: error: nul\.ini: not a UTF-8 text file \(NUL byte at line 2\)' "$BIN/shear" -q --in s.h5 --out n.h5 --duration 0.01 --config nul.ini
+printf '\xff\xfe[\0c\0o\0n\0t\0a\0c\0t\0]\0\n\0' >utf16.ini
+expect ini-utf16 2 'utf16\.ini: not a UTF-8 text file \(it starts with a UTF-16' "$BIN/shear" -q --in s.h5 --out n.h5 --duration 0.01 --config utf16.ini
+printf '[contact]\nmu_static = \x1b[31mred\x07\n' >escape.ini
+expect ini-escape 2 "bad value '\\\\x1b\[31mred\\\\x07' for contact\.mu_static" "$BIN/shear" -q --in s.h5 --out n.h5 --duration 0.01 --config escape.ini
+expect cli-escape 2 "bad value '\\\\x1b\]0;title\\\\x07' for contact\.kn" "$BIN/shear" -q --in s.h5 --out n.h5 --duration 0.01 --contact.kn $'\e]0;title\a'
+printf '[contact]\n\x1b[2Jjunk line\n' >line.ini
+expect ini-escape-line 2 'line\.ini: .*\\x1b\[2Jjunk' "$BIN/shear" -q --in s.h5 --out n.h5 --duration 0.01 --config line.ini
+for f in case.ini-*.stderr case.cli-escape.stderr; do
+  LC_ALL=C grep -q $'[\x01-\x08\x0b-\x1f\x7f-\xff]' "$f" && fail "$f: raw control or non-text bytes on stderr: $(od -c "$f" | head -3)"
+done
+
 echo "user-audit checks: $failures failed"
 [ "$failures" = 0 ]

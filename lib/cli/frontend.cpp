@@ -2,8 +2,10 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -86,7 +88,7 @@ void Invocation::apply_base_known(const std::map<std::string, std::string>& stor
 }
 
 bool Invocation::stop_after_print_config() const {
-  if (print_config_) std::cout << schema_.to_ini();
+  if (print_config_) std::cout << schema_.to_ini(true);
   return print_config_;
 }
 
@@ -128,6 +130,21 @@ namespace {
 // from filling the memory, and a directory or a fifo is refused before it is opened.
 constexpr long kMaxConfigBytes = 1 << 20;
 
+// The INI parser stops a line at a NUL byte (the rest of it silently lost) and reads UTF-16 as
+// bytes, so a file that is not UTF-8 text is refused with one line instead.
+void check_utf8_text(const std::string& text, const std::string& path) {
+  // UTF-32 LE starts like UTF-16 LE (FF FE), so it is caught here too.
+  const std::string marks[] = {"\xFF\xFE", "\xFE\xFF", std::string("\0\0\xFE\xFF", 4)};
+  for (const std::string& mark : marks)
+    if (text.compare(0, mark.size(), mark) == 0)
+      throw UsageError(path + ": not a UTF-8 text file (it starts with a UTF-16 or UTF-32 byte-order mark)");
+  const auto nul = text.find('\0');
+  if (nul != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+    throw UsageError(path + ": not a UTF-8 text file (NUL byte at line " + std::to_string(line) + ")");
+  }
+}
+
 std::string read_config_file(const std::string& path) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0)
@@ -143,25 +160,49 @@ std::string read_config_file(const std::string& path) {
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (static_cast<long>(text.size()) > kMaxConfigBytes)
     throw UsageError(path + ": the configuration file is larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+  check_utf8_text(text, path);
   // Windows editors start UTF-8 files with a byte-order mark, which the INI parser would take
   // for part of the first line.
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   return text;
 }
 
-// One line of at most kMaxMessage characters: a message can quote a value from a file.
+// One line of at most kMaxMessage characters: a message can quote a value from a file (the
+// parser's own messages quote whole lines), whose control characters are shown escaped.
 constexpr std::size_t kMaxMessage = 400;
 std::string one_line(std::string m) {
   for (char& c : m)
     if (c == '\n' || c == '\r') c = ' ';
   if (m.size() > kMaxMessage) m = m.substr(0, kMaxMessage) + "... (" + std::to_string(m.size()) + " characters)";
-  return m;
+  return escape_control(m);
+}
+
+// A key another tool reads (ConfigSchema::carry) comes from the input checkpoint; given here,
+// it would be ignored by the run and yet recorded in its outputs' /parameters.
+void refuse_carried(const ConfigSchema::Entry& e, const std::string& tool, const std::string& where) {
+  if (e.read_by.empty()) return;
+  const std::string section = e.key.substr(0, e.key.find('.'));
+  throw UsageError(where + e.key + ": only " + e.read_by + " reads " + section + ".* keys (" + tool +
+                   " takes them from its input checkpoint)");
+}
+
+// What the tool printed is its result: a write to stdout that failed (a full disk, a closed
+// pipe) must not end in success. Flushes stdout; empty when everything was written. The reason
+// is known when this last flush fails; stdio keeps no reason for an earlier failed write.
+std::string stdout_failure() {
+  errno = 0;
+  std::cout.flush();  // synced with stdio (the default): this flushes stdout, printf's lines too
+  const bool flushed = std::fflush(stdout) == 0 && !std::cout.bad();
+  const int reason = errno;
+  if (flushed && !std::ferror(stdout)) return "";
+  return std::string("standard output: write failed") + (reason ? std::string(": ") + std::strerror(reason) : "");
 }
 
 // The --help line of a key: its default and unit, or what kind of file it names.
 std::string describe(const ConfigSchema::Entry& e) {
   if (e.role == FileRole::input) return e.help + " [input file]";
   if (e.role == FileRole::output) return e.help + " [output file]";
+  if (!e.read_by.empty()) return e.help + " [read by " + e.read_by + "; taken from the input checkpoint]";
   return e.help + " [" + e.get() + (e.unit.empty() ? "" : " " + e.unit) + "]";
 }
 
@@ -171,12 +212,20 @@ Frontend::Frontend(std::string tool, std::string summary) : tool_(std::move(tool
 
 int Frontend::run(int argc, char** argv, const std::function<void(Invocation&)>& body) {
   rethrow_ = true;
-  return main(argc, argv, body);
+  return dispatch(argc, argv, body);
 }
 
 int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>& body) {
   // From the start, so that SIGINT/SIGTERM during set-up also end in a clean stop.
-  if (!rethrow_) install_stop_handlers();
+  install_stop_handlers();
+  const int status = dispatch(argc, argv, body);
+  const std::string failure = stdout_failure();
+  if (failure.empty()) return status;
+  std::cerr << tool_ << ": error: " << failure << "\n";
+  return status == 0 ? 1 : status;  // a failure already reported keeps its own status
+}
+
+int Frontend::dispatch(int argc, char** argv, const std::function<void(Invocation&)>& body) {
   try {
     po::options_description generic("General options");
     generic.add_options()("help,h", "show this help and exit")("version", "show the version and exit")(
@@ -231,6 +280,7 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
     std::map<std::string, std::string> values;
     for (const auto& e : schema_.entries()) {
       if (!cli.count(e.key)) continue;
+      refuse_carried(e, tool_, "--");
       if (!e.multiple) {
         values[e.key] = cli[e.key].as<std::string>();
         continue;
@@ -256,6 +306,7 @@ int Frontend::main(int argc, char** argv, const std::function<void(Invocation&)>
       }
       for (const auto& e : schema_.entries()) {
         if (!file_values.count(e.key) || values.count(e.key)) continue;
+        refuse_carried(e, tool_, path + ": ");
         if (e.multiple) throw UsageError(path + ": list option '" + e.key + "' belongs on the command line");
         const std::string value = file_values[e.key].as<std::string>();
         // Checked here so that a bad value names the file it came from (Invocation sets it again).

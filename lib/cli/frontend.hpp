@@ -29,7 +29,8 @@ class Invocation {
   void apply_base(const std::map<std::string, std::string>& stored, const std::string& origin);
   // The same for a file another tool wrote: stored keys this tool does not have are ignored.
   void apply_base_known(const std::map<std::string, std::string>& stored, const std::string& origin);
-  // With --print-config: prints the effective configuration and returns true (tool stops).
+  // With --print-config: prints the effective configuration as a --config file of this tool
+  // (ConfigSchema::to_ini(true)) and returns true (tool stops).
   bool stop_after_print_config() const;
   bool quiet() const { return quiet_; }
   bool given(const std::string& key) const { return explicit_.count(key) > 0; }
@@ -60,7 +61,8 @@ class Frontend {
   // A switch without a value (--json), not a configuration key: absent false, given true.
   void add_flag(const std::string& name, bool* target, const std::string& help) { flags_.push_back({name, target, help}); }
   // Parses argv, checks the files (Invocation::check_files), then runs body; returns the exit
-  // status (0 ok, 2 usage, 1 other failure).
+  // status (0 ok, 2 usage, 3 refused result, 1 other failure, also when stdout could not be
+  // written, 128 + N after signal N).
   int main(int argc, char** argv, const std::function<void(Invocation&)>& body);
   // The same without signal handlers, letting every exception out instead of mapping it to a
   // status, so that a fuzz target can tell gouge errors from the rest. 0 after --help/--version.
@@ -75,6 +77,7 @@ class Frontend {
     std::string help;
   };
   std::vector<Flag> flags_;
+  int dispatch(int argc, char** argv, const std::function<void(Invocation&)>& body);
   bool rethrow_ = false;  // set by run()
 };
 

@@ -158,11 +158,19 @@ def main():
             t = num(rs[0]["threshold_strain"])
             f = num(rs[0]["frequency_hz"])
             ratio = num(rs[0]["wavelength_L0"]) / num(rs[0]["mean_diameter_L0"])
-            pts.append((f, t, ratio))
+            largest = max(num(r["strain"]) for r in rs)
+            pts.append((f, t, ratio, largest))
         pts.sort()
-        found = [(f, t * 1e6) for f, t, _ in pts if not math.isnan(t)]
+        found = [(f, t * 1e6) for f, t, _, _ in pts if not math.isnan(t)]
         if found:
             inset.plot(*zip(*found), "ko-", markersize=3)
+        # A frequency without a threshold in range: its threshold lies above the largest strain
+        # tried, an open triangle there (left out, it would look like a gap in the sweep).
+        above = [(f, largest * 1e6) for f, t, _, largest in pts if math.isnan(t)]
+        if above:
+            inset.plot(*zip(*above), "k^", markerfacecolor="none", markersize=6, linestyle="none",
+                       label="none up to this strain")
+            inset.legend(fontsize=7, loc="best")
         inset.set_xlabel("frequency (Hz)", fontsize=9)
         inset.set_ylabel("threshold strain ε (10⁻⁶)", fontsize=9)
         inset.tick_params(labelsize=7)

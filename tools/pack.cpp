@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   return fe.main(argc, argv, [&](Invocation& inv) {
     if (inv.stop_after_print_config()) return;
     if (out.empty()) throw UsageError("--out is required");
+    inv.check_rules();  // e.g. contact.mu_dynamic above contact.mu_static, stored for shear
     const CompactedLayer layer = compact_layer(build_gouge_scene(scene, static_cast<std::uint64_t>(seed)), config,
                                                scene, drive, compaction, !inv.quiet());
     Provenance prov = inv.provenance();

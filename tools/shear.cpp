@@ -64,8 +64,7 @@ int main(int argc, char** argv) {
     const bool driven = loaded.state.particles.find_group(settings.drive.group) >= 0 &&
                         (settings.drive.mode != "off" || settings.drive.servo);
     if (!driven) {
-      if (loaded.state.particles.find_group(settings.drive.group) >= 0 &&
-          hold_drive_group(loaded.state, settings.drive) > 0 && !inv.quiet())
+      if (hold_drive_group(loaded.state, settings.drive) > 0 && !inv.quiet())
         std::printf("drive.mode off and no servo: the drive group '%s' is held at rest\n",
                     settings.drive.group.c_str());
       FreeRun run(inv, s, std::move(loaded), settings, files, duration, steps, resume);

@@ -25,6 +25,8 @@ import sys
 import h5py
 import numpy as np
 
+from scene_file import write_scene
+
 # ---------------------------------------------------------------- the law, both codes
 KN = 1.0e5              # absolute normal stiffness (contact.kn, scale_by_radius = false)
 KT = 2.0 / 7.0 * KN     # tangential stiffness
@@ -87,34 +89,10 @@ def tension_fraction(e=None):
 
 # ---------------------------------------------------------------- writers
 def write_ours(path, pos, vel, radius, mass, dt, walls=()):
-    with h5py.File(path, "w") as f:
-        f.create_group("h5md").attrs["version"] = np.array([1, 1], dtype=np.int32)
-        f["h5md"].create_group("author").attrs["name"] = "bench/crosscheck"
-        f["h5md"].create_group("creator").attrs["name"] = "cc.py"
-        f.create_group("h5md/modules/gouge").attrs["version"] = "1"
-        p = f.create_group("particles/all")
-        box = p.create_group("box")
-        box.attrs["dimension"] = 3
-        box.attrs["boundary"] = np.array([b"none", b"none", b"none"])
-        box["edges"] = np.array([10.0, 10.0, 10.0])
-        p["position"] = np.asarray(pos, dtype=float)
-        p["velocity"] = np.asarray(vel, dtype=float)
-        p["radius"] = np.asarray(radius, dtype=float)
-        p["mass"] = np.asarray(mass, dtype=float)
-        p["id"] = np.arange(1, len(pos) + 1, dtype=np.int64)
-        if walls:
-            g = f.create_group("gouge/walls")
-            g["point"] = np.array([w[0] for w in walls], dtype=float)
-            g["normal"] = np.array([w[1] for w in walls], dtype=float)
-            g["velocity"] = np.zeros((len(walls), 3))
-            g.attrs["names"] = np.array([b"wall%d" % k for k in range(len(walls))])
-        par = f.create_group("parameters")
-        for k, v in {"contact.model": "linear", "contact.scale_by_radius": "false",
-                     "contact.kn": repr(KN), "contact.kt": repr(KT),
-                     "contact.mu_static": repr(MU), "contact.mu_dynamic": repr(MU),
-                     "contact.restitution": repr(E), "contact.tangential_damping": "0",
-                     "time.dt": repr(dt), "neighbor.skin": "0.3"}.items():
-            par.attrs[k] = v
+    write_scene(path, pos, vel, radius, mass, np.arange(1, len(pos) + 1), {
+        "contact.model": "linear", "contact.scale_by_radius": "false", "contact.kn": repr(KN), "contact.kt": repr(KT),
+        "contact.mu_static": repr(MU), "contact.mu_dynamic": repr(MU), "contact.restitution": repr(E),
+        "contact.tangential_damping": "0", "time.dt": repr(dt), "neighbor.skin": "0.3"}, "cc.py", walls)
 
 
 def write_lammps(path, pos, vel, radius, mass, dt, nsteps, wall):

@@ -16,6 +16,8 @@ import sys
 import h5py
 import numpy as np
 
+from scene_file import write_scene
+
 RADIUS, MASS, GAP, VN = 0.5, 1.0, 1e-3, 1.0
 KN, MU = 1e8, 0.5
 KT = KN * 2.0 / 7.0  # tangential and normal modes of equal spheres share one period
@@ -30,31 +32,14 @@ def case(vt):
             "dt": DT, "steps": steps}
 
 
-def write_scene(c, path):
+def write_case_scene(c, path):
     offset = c["vt"] * c["gap"] / c["vn"]
-    centre = 5.0
-    with h5py.File(path, "w") as f:
-        f.create_group("h5md").attrs["version"] = np.array([1, 1], dtype=np.int32)
-        f["h5md"].create_group("author").attrs["name"] = "crosscheck"
-        f["h5md"].create_group("creator").attrs["name"] = "two_sphere_case.py"
-        f.create_group("h5md/modules/gouge").attrs["version"] = "1"
-        a = f.create_group("particles/all")
-        box = a.create_group("box")
-        box.attrs["dimension"] = 3
-        box.attrs["boundary"] = np.array([b"none", b"none", b"none"])
-        box["edges"] = np.array([10.0, 10.0, 10.0])
-        r, g = c["radius"], c["gap"]
-        a["position"] = np.array([[centre - r - g, centre - offset, centre], [centre + r + g, centre + offset, centre]])
-        a["velocity"] = np.array([[c["vn"], c["vt"], 0.0], [-c["vn"], -c["vt"], 0.0]])
-        a["radius"] = np.full(2, r)
-        a["mass"] = np.full(2, c["mass"])
-        a["id"] = np.array([0, 1], dtype=np.int64)
-        p = f.create_group("parameters")
-        settings = {"contact.model": "linear", "contact.scale_by_radius": "false", "contact.kn": repr(c["kn"]),
-                    "contact.kt": repr(c["kt"]), "contact.mu_static": repr(c["mu"]),
-                    "contact.mu_dynamic": repr(c["mu"]), "contact.restitution": "1", "time.dt": repr(c["dt"])}
-        for key, value in settings.items():
-            p.attrs[key] = value
+    centre, r, g = 5.0, c["radius"], c["gap"]
+    write_scene(path, [[centre - r - g, centre - offset, centre], [centre + r + g, centre + offset, centre]],
+                [[c["vn"], c["vt"], 0.0], [-c["vn"], -c["vt"], 0.0]], [r, r], [c["mass"]] * 2, [0, 1],
+                {"contact.model": "linear", "contact.scale_by_radius": "false", "contact.kn": repr(c["kn"]),
+                 "contact.kt": repr(c["kt"]), "contact.mu_static": repr(c["mu"]), "contact.mu_dynamic": repr(c["mu"]),
+                 "contact.restitution": "1", "time.dt": repr(c["dt"])}, "two_sphere_case.py")
 
 
 def last(group, name):
@@ -117,7 +102,7 @@ if __name__ == "__main__":
     c = case(vt)
     if command == "case":
         json.dump(c, open(sys.argv[3], "w"))
-        write_scene(c, sys.argv[4])
+        write_case_scene(c, sys.argv[4])
     elif command == "compare":
         sys.exit(0 if compare(vt, c, sys.argv[4], sys.argv[5]) else 1)
     else:

@@ -80,6 +80,10 @@ void Invocation::apply_base(const std::map<std::string, std::string>& stored, co
   }
 }
 
+void Invocation::check_rules() const {
+  for (const auto& rule : schema_.rules()) rule.check();
+}
+
 void Invocation::apply_base_known(const std::map<std::string, std::string>& stored, const std::string& origin) {
   std::map<std::string, std::string> known;
   for (const auto& [key, value] : stored)

@@ -29,6 +29,9 @@ class Invocation {
   void apply_base(const std::map<std::string, std::string>& stored, const std::string& origin);
   // The same for a file another tool wrote: stored keys this tool does not have are ignored.
   void apply_base_known(const std::map<std::string, std::string>& stored, const std::string& origin);
+  // The rules between keys (ConfigSchema::add_rule) on the command line and --config alone, for
+  // a tool that reads no stored configuration (pack): apply_base runs them for the others.
+  void check_rules() const;
   // With --print-config: prints the effective configuration as a --config file of this tool
   // (ConfigSchema::to_ini(true)) and returns true (tool stops).
   bool stop_after_print_config() const;

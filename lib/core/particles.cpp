@@ -1,6 +1,7 @@
 #include "core/particles.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 #include "core/storage_order.hpp"
 
@@ -66,6 +67,21 @@ int Particles::group_index(const std::string& name) {
 int Particles::find_group(const std::string& name) const {
   auto it = std::find(group_names.begin(), group_names.end(), name);
   return it == group_names.end() ? -1 : static_cast<int>(it - group_names.begin());
+}
+
+Particles::GroupList Particles::find_groups(const std::string& names) const {
+  GroupList out;
+  std::stringstream list(names);
+  for (std::string name; std::getline(list, name, ',');) {
+    if (name.empty()) continue;
+    const int g = find_group(name);
+    if (g >= 0) {
+      out.groups.push_back(g);
+    } else if (out.unknown.empty()) {
+      out.unknown = name;
+    }
+  }
+  return out;
 }
 
 }  // namespace gouge

@@ -39,6 +39,13 @@ struct Particles {
   int group_index(const std::string& name);
   // Index of a named group, or -1.
   int find_group(const std::string& name) const;
+  // The groups of a comma-separated list of names (empty names skipped); `unknown` is the
+  // first name no group has ("" when all exist).
+  struct GroupList {
+    std::vector<int> groups;
+    std::string unknown;
+  };
+  GroupList find_groups(const std::string& names) const;
 
   bool is_kinematic(Index i) const { return flags[i] & kKinematic; }
   bool rotates(Index i) const { return !(flags[i] & (kFixedOrientation | kKinematic)); }

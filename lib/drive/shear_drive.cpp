@@ -122,6 +122,7 @@ void ShearDrive::read(const h5::File& f) {
 std::size_t hold_drive_group(State& state, const DriveSettings& settings) {
   Particles& p = state.particles;
   const int g = p.find_group(settings.group);
+  if (g < 0) return 0;
   std::size_t stopped = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.group[i] == g && p.is_kinematic(i) && p.velocity[i] != Vec3::Zero()) {

@@ -173,14 +173,10 @@ Simulation::Simulation(State state) : s_(std::move(state)) {
 
   damped_.assign(n, 0);
   if (s_.config.damping.viscous > 0.0) {
-    std::vector<int> groups;
-    std::stringstream list(s_.config.damping.groups);
-    for (std::string name; std::getline(list, name, ',');) {
-      if (name.empty()) continue;
-      const int g = p.find_group(name);
-      if (g < 0) throw Error("damping.groups names group '" + name + "', which the scene does not have");
-      groups.push_back(g);
-    }
+    const Particles::GroupList list = p.find_groups(s_.config.damping.groups);
+    if (!list.unknown.empty())
+      throw Error("damping.groups names group '" + list.unknown + "', which the scene does not have");
+    const std::vector<int>& groups = list.groups;
     for (std::size_t i = 0; i < n; ++i)
       damped_[i] = !p.is_kinematic(i) &&
                    (groups.empty() || std::find(groups.begin(), groups.end(), p.group[i]) != groups.end());
@@ -262,12 +258,16 @@ void Simulation::reorder(const std::vector<Index>& order) {
   wall_contacts_.renumber(new_of_old);
 }
 
-void Simulation::validate_scene() const {
-  const Particles& p = s_.particles;
+double contact_cutoff(const Particles& p, double skin) {
   double rmax = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!(p.flags[i] & kBondOnly)) rmax = std::max(rmax, p.radius[i]);
-  const double cut = 2.0 * rmax + s_.config.neighbor.skin;
+  return 2.0 * rmax + skin;
+}
+
+void Simulation::validate_scene() const {
+  const Particles& p = s_.particles;
+  const double cut = contact_cutoff(p, s_.config.neighbor.skin);
   static const char* axis = "xyz";
   for (int a = 0; a < 3; ++a)
     if (s_.box.periodic[a] && s_.box.edges[a] <= 2.0 * cut)

@@ -22,6 +22,10 @@ namespace gouge {
 struct LaneLaw;  // engine/contact_kernel.hpp
 struct LaneSources;
 
+// The contact cutoff of a scene: twice the largest radius of the spheres that have contacts
+// (bond-only block interiors excluded) plus the Verlet skin. A periodic edge must exceed twice it.
+double contact_cutoff(const Particles& p, double skin);
+
 struct EnergyBudget {
   double kinetic_translational = 0, kinetic_rotational = 0;
   double contact_elastic = 0, bond_elastic = 0, gravitational = 0;

@@ -43,7 +43,7 @@ std::string xml_text(const std::string& raw) {
 
 std::string base_name(const std::string& path) {
   const auto slash = path.rfind('/');
-  return xml_text(slash == std::string::npos ? path : path.substr(slash + 1));
+  return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
 struct GridWriter {
@@ -69,7 +69,7 @@ struct GridWriter {
 
 std::string xdmf_sidecar_text(const std::string& h5_path, const State& state) {
   const std::size_t n = state.particles.size();
-  const std::string file = base_name(h5_path);
+  const std::string file = xml_text(base_name(h5_path));
   // Time-dependent elements hold one frame (F = 1) in every file the tools write, so the whole
   // (1, N, 3) value is the frame. ParaView's Xdmf3 readers (its default for .xdmf) read no
   // points through a HyperSlab item, and make no cells of a Polyvertex without explicit
@@ -94,7 +94,7 @@ std::string xdmf_sidecar_text(const std::string& h5_path, const State& state) {
 }
 
 std::string network_xdmf_text(const std::string& h5_path, std::size_t contacts, double time) {
-  const std::string file = base_name(h5_path);
+  const std::string file = xml_text(base_name(h5_path));
   const std::string c = std::to_string(contacts);
   GridWriter g("contact_network", time);
   g.x << "   <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << c << "\" NodesPerElement=\"2\">\n      "

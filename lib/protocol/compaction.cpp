@@ -1,7 +1,5 @@
 #include "protocol/compaction.hpp"
 
-#include <sstream>
-
 #include <cmath>
 
 #include "cli/progress.hpp"
@@ -29,23 +27,17 @@ void CompactionSettings::register_keys(ConfigSchema& s) {
 
 namespace {
 
-// What shear would refuse in the stored configuration or the built scene, refused here
-// instead: the compaction runs with its own damping and friction, so its engine does not see
-// them, and the packed state would be written only for every later tool to refuse it.
+// What shear would refuse in the built scene with the stored configuration, refused here
+// instead: the compaction runs with its own damping, so its engine does not see them, and the
+// packed state would be written only for every later tool to refuse it.
 void check_stored_physics(const State& built, const SimConfig& config, const GougeSceneSettings& scene) {
-  make_contact_model(config.contact);  // e.g. contact.mu_dynamic above contact.mu_static
-  std::stringstream list(config.damping.groups);
-  for (std::string name; std::getline(list, name, ',');)
-    if (!name.empty() && built.particles.find_group(name) < 0) {
-      std::string known;
-      for (const auto& g : built.particles.group_names) known += (known.empty() ? "" : ", ") + g;
-      throw UsageError("damping.groups names group '" + name + "', which the gouge scene does not have (" + known + ")");
-    }
-  // The engine's cutoff: the largest sphere that has contacts (block interiors are bond-only).
-  double rmax = 0.0;
-  for (std::size_t i = 0; i < built.particles.size(); ++i)
-    if (!(built.particles.flags[i] & kBondOnly)) rmax = std::max(rmax, built.particles.radius[i]);
-  const double cut = 2.0 * rmax + config.neighbor.skin;
+  const std::string unknown = built.particles.find_groups(config.damping.groups).unknown;
+  if (!unknown.empty()) {
+    std::string known;
+    for (const auto& g : built.particles.group_names) known += (known.empty() ? "" : ", ") + g;
+    throw UsageError("damping.groups names group '" + unknown + "', which the gouge scene does not have (" + known + ")");
+  }
+  const double cut = contact_cutoff(built.particles, config.neighbor.skin);
   const char* keys[3] = {"scene.lx", nullptr, "scene.lz"};
   const double asked[3] = {scene.lx, 0.0, scene.lz};
   for (int a : {0, 2})
